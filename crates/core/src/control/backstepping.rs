@@ -1,0 +1,195 @@
+//! Backstepping with the biologically-inspired shunting model (eqs. 22-23).
+
+use super::params::{non_negative, positive};
+use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use crate::{Real, Velocity};
+
+/// Grossberg's shunting model of eq. 23:
+/// `V_x' = -A V_x + (B - V_x) f(x_e) - (D + V_x) g(x_e)`, `f(x) = max(x, 0)`,
+/// `g(x) = max(-x, 0)`. Its output stays in `[-D, B]`.
+///
+/// ```
+/// use waylay_core::ShuntingModel;
+/// let m = ShuntingModel { a: 37.2667_f64, b: 100.0, d: 100.0 };
+/// // Steady state for x_e = 0.5: B x_e / (A + x_e) = 50 / 37.7667.
+/// assert!((m.steady_state(0.5) - 50.0 / 37.7667).abs() < 1e-12);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShuntingModel<T> {
+    /// Passive decay rate `A` (1/s).
+    pub a: T,
+    /// Upper bound `B` of the output (m).
+    pub b: T,
+    /// Lower bound `-D` of the output (m).
+    pub d: T,
+}
+
+impl<T: Real> ShuntingModel<T> {
+    /// The decay rate `A + f(x_e) + g(x_e) = A + abs(x_e)` and the equilibrium
+    /// `(B f(x_e) - D g(x_e)) / (A + abs(x_e))` for input `x_e` held fixed.
+    #[inline]
+    fn rate_and_equilibrium(&self, x_e: T) -> (T, T) {
+        let f = x_e.max(T::ZERO);
+        let g = (-x_e).max(T::ZERO);
+        let rate = self.a + f + g;
+        let eq = if rate > T::ZERO { (self.b * f - self.d * g) / rate } else { T::ZERO };
+        (rate, eq)
+    }
+
+    /// `V_x'` of eq. 23 (m/s).
+    #[inline]
+    pub fn derivative(&self, v_x: T, x_e: T) -> T {
+        let f = x_e.max(T::ZERO);
+        let g = (-x_e).max(T::ZERO);
+        -self.a * v_x + (self.b - v_x) * f - (self.d + v_x) * g
+    }
+
+    /// The steady state for a constant input `x_e` (m); 0 when `A = x_e = 0`.
+    #[inline]
+    pub fn steady_state(&self, x_e: T) -> T {
+        self.rate_and_equilibrium(x_e).1
+    }
+
+    /// Advances `v_x` exactly over `h` seconds with `x_e` held (the ODE is then linear):
+    /// `V(h) = V_inf + (V - V_inf) exp(-(A + abs(x_e)) h)`, kept in `[-D, B]`.
+    #[inline]
+    pub fn step(&self, v_x: T, x_e: T, h: T) -> T {
+        let (rate, eq) = self.rate_and_equilibrium(x_e);
+        let next = if rate > T::ZERO { eq + (v_x - eq) * (-rate * h).exp() } else { v_x };
+        next.clamp_to(-self.d, self.b)
+    }
+}
+
+/// The backstepping law of eq. 22 with `x_e` replaced by the shunting model's `V_x`:
+/// `v_c = k_1 V_x + v_d cos theta_e`, `w_c = w_d + k_2 v_d y_e + k_3 v_d sin theta_e`.
+///
+/// `V_x` starts at 0 and is advanced exactly over each control period with `x_e` held.
+///
+/// ```
+/// use waylay_core::{Backstepping, ControlInput, KinematicController, PostureError};
+/// let mut c = Backstepping::<f64>::default();
+/// let e = PostureError { x: 0.0, y: 0.1, theta: 0.0 };
+/// let out = c.update(&ControlInput { error: e, v_d: 4.0, w_d: 1.0, dt: 0.001 });
+/// assert!((out.command.w - (1.0 + 6.0 * 4.0 * 0.1)).abs() < 1e-12);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Backstepping<T> {
+    /// `k_1` (1/s; Table 2: 2).
+    pub k1: T,
+    /// `k_2` (1/m^2; Table 2: 6).
+    pub k2: T,
+    /// `k_3` (1/m; Table 2: 6).
+    pub k3: T,
+    /// The shunting model (Table 6).
+    pub shunting: ShuntingModel<T>,
+    /// The shunting model's state `V_x` (m).
+    pub v_x: T,
+}
+
+impl<T: Real> Default for Backstepping<T> {
+    /// Table 2 (`k = (2, 6, 6)`), Table 6's gains for `theta_TVR` (`A = 55.1726`,
+    /// `B = D = 100`), `V_x = 0`.
+    fn default() -> Self {
+        Self {
+            k1: T::TWO,
+            k2: T::lit(6.0),
+            k3: T::lit(6.0),
+            shunting: ShuntingModel { a: T::lit(55.1726), b: T::lit(100.0), d: T::lit(100.0) },
+            v_x: T::ZERO,
+        }
+    }
+}
+
+const NAMES: &[&str] = &["a", "bd", "b", "d", "k1", "k2", "k3"];
+
+impl<T: Real> KinematicController<T> for Backstepping<T> {
+    #[inline]
+    fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
+        let e = &input.error;
+        let feedforward = Velocity::new(input.v_d * e.theta.cos(), input.w_d);
+        let feedback = Velocity::new(
+            self.k1 * self.v_x,
+            self.k2 * input.v_d * e.y + self.k3 * input.v_d * e.theta.sin(),
+        );
+        self.v_x = self.shunting.step(self.v_x, e.x, input.dt);
+        ControlOutput {
+            command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),
+            feedforward,
+            feedback,
+            guarded: false,
+        }
+    }
+    fn reset(&mut self) {
+        self.v_x = T::ZERO;
+    }
+    fn param_names(&self) -> &'static [&'static str] {
+        NAMES
+    }
+    fn param(&self, name: &str) -> Option<T> {
+        Some(match name {
+            "a" => self.shunting.a,
+            "b" | "bd" => self.shunting.b,
+            "d" => self.shunting.d,
+            "k1" => self.k1,
+            "k2" => self.k2,
+            "k3" => self.k3,
+            _ => return None,
+        })
+    }
+    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
+        match name {
+            "a" => self.shunting.a = value,
+            "bd" => {
+                self.shunting.b = value;
+                self.shunting.d = value;
+            }
+            "b" => self.shunting.b = value,
+            "d" => self.shunting.d = value,
+            "k1" => self.k1 = value,
+            "k2" => self.k2 = value,
+            "k3" => self.k3 = value,
+            _ => return Err(ParamError::Unknown { controller: "backstepping", accepted: NAMES }),
+        }
+        Ok(())
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        non_negative("a", self.shunting.a)?;
+        positive("b", self.shunting.b)?;
+        positive("d", self.shunting.d)?;
+        non_negative("k1", self.k1)?;
+        non_negative("k2", self.k2)?;
+        non_negative("k3", self.k3)?;
+        if !(self.v_x >= -self.shunting.d && self.v_x <= self.shunting.b) {
+            return Err(ParamError::OutOfRange {
+                name: "v_x",
+                value: self.v_x.to_f64(),
+                accepted: "[-D, B]",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_step_reaches_steady_state() {
+        let m = ShuntingModel { a: 2.0_f64, b: 3.0, d: 3.0 };
+        // x_e = 1: rate 3, equilibrium 1; after 10 s from 0 it is 1 to machine precision.
+        let v = m.step(0.0, 1.0, 10.0);
+        assert!((v - 1.0).abs() < 1e-12);
+        assert!(m.derivative(1.0, 1.0).abs() < 1e-12);
+        // One step of h from V: V_inf + (V - V_inf) e^{-3h}.
+        let h = 0.1;
+        assert!((m.step(0.0, 1.0, h) - (1.0 - (-3.0 * h).exp())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn negative_input_uses_d() {
+        let m = ShuntingModel { a: 1.0_f64, b: 5.0, d: 2.0 };
+        // x_e = -1: rate 2, equilibrium -D * 1 / 2 = -1.
+        assert!((m.steady_state(-1.0) + 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,168 @@
+//! Kinematic controllers behind one trait: they turn the posture error and the desired velocities
+//! into a commanded body velocity `(v_c, w_c)`.
+//!
+//! - [`SlidingMode`]: the first-order sliding-mode controller (eqs. 19-21).
+//! - [`Backstepping`]: backstepping with the biologically-inspired shunting model (eqs. 22-23).
+//! - [`Kanayama`]: the classical Kanayama et al. (1990) tracking law, a baseline.
+//!
+//! [`Controller`] holds any of them, so that the controller is a run-time choice.
+
+mod backstepping;
+mod kanayama;
+mod params;
+mod sliding_mode;
+
+pub use backstepping::{Backstepping, ShuntingModel};
+pub use kanayama::Kanayama;
+pub use params::ParamError;
+pub use sliding_mode::{saturate, Lambda2, SlidingMode, SlidingModeTerms};
+
+use crate::{PostureError, Real, Velocity};
+
+/// What a kinematic controller sees at one control tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlInput<T> {
+    /// The posture error `q_e` (eqs. 4-5) with the strategy's desired heading.
+    pub error: PostureError<T>,
+    /// Desired linear speed `v_d` (m/s).
+    pub v_d: T,
+    /// Desired angular rate `w_d` (rad/s): the reference's, or the desired heading's own rate.
+    pub w_d: T,
+    /// Control period (s): how long the command will be held, for controllers with states.
+    pub dt: T,
+}
+
+/// A kinematic controller's output: the command and its parts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlOutput<T> {
+    /// Commanded body velocity `(v_c, w_c)` (m/s, rad/s).
+    pub command: Velocity<T>,
+    /// The model-based part (the sliding mode's equivalent control; the feed-forward
+    /// `(v_d cos theta_e, w_d)` of the other laws).
+    pub feedforward: Velocity<T>,
+    /// The error-feedback part (the sliding mode's switching term), `command - feedforward`.
+    pub feedback: Velocity<T>,
+    /// Whether a singularity guard changed the law this tick (sliding mode only).
+    pub guarded: bool,
+}
+
+/// A kinematic controller: one call per control tick.
+///
+/// Implementations never panic and return finite commands for finite input and valid
+/// parameters ([`KinematicController::check`]).
+pub trait KinematicController<T: Real> {
+    /// Computes the command for this tick and advances internal states by `input.dt`.
+    fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T>;
+    /// Resets internal states to their initial values.
+    fn reset(&mut self);
+    /// The names of the tunable parameters.
+    fn param_names(&self) -> &'static [&'static str];
+    /// The value of a named parameter.
+    fn param(&self, name: &str) -> Option<T>;
+    /// Sets a named parameter.
+    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError>;
+    /// Checks the parameters; the error names the offending one and the accepted range.
+    fn check(&self) -> Result<(), ParamError>;
+}
+
+impl<T: Real, C: KinematicController<T> + ?Sized> KinematicController<T> for &mut C {
+    fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
+        (**self).update(input)
+    }
+    fn reset(&mut self) {
+        (**self).reset()
+    }
+    fn param_names(&self) -> &'static [&'static str] {
+        (**self).param_names()
+    }
+    fn param(&self, name: &str) -> Option<T> {
+        (**self).param(name)
+    }
+    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
+        (**self).set_param(name, value)
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        (**self).check()
+    }
+}
+
+/// Any of the kinematic controllers, chosen at run time.
+///
+/// ```
+/// use waylay_core::{ControlInput, Controller, KinematicController, PostureError};
+/// let mut c = Controller::<f64>::backstepping();
+/// let out = c.update(&ControlInput { error: PostureError::default(), v_d: 4.0, w_d: 1.0, dt: 0.001 });
+/// assert_eq!((out.command.v, out.command.w), (4.0, 1.0)); // zero error: pure feed-forward
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Controller<T> {
+    /// First-order sliding mode (eqs. 19-21).
+    SlidingMode(SlidingMode<T>),
+    /// Backstepping with the shunting model (eqs. 22-23).
+    Backstepping(Backstepping<T>),
+    /// Kanayama's law.
+    Kanayama(Kanayama<T>),
+}
+
+impl<T: Real> Controller<T> {
+    /// Sliding mode with Table 2's constants and Table 3's gains for `theta_TVR`.
+    pub fn sliding_mode() -> Self {
+        Self::SlidingMode(SlidingMode::default())
+    }
+    /// Backstepping with Table 2's constants and Table 6's gains for `theta_TVR`.
+    pub fn backstepping() -> Self {
+        Self::Backstepping(Backstepping::default())
+    }
+    /// Kanayama's law with its defaults.
+    pub fn kanayama() -> Self {
+        Self::Kanayama(Kanayama::default())
+    }
+    /// A short name: `sliding_mode`, `backstepping` or `kanayama`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::SlidingMode(_) => "sliding_mode",
+            Self::Backstepping(_) => "backstepping",
+            Self::Kanayama(_) => "kanayama",
+        }
+    }
+    fn inner(&self) -> &dyn KinematicController<T> {
+        match self {
+            Self::SlidingMode(c) => c,
+            Self::Backstepping(c) => c,
+            Self::Kanayama(c) => c,
+        }
+    }
+    fn inner_mut(&mut self) -> &mut dyn KinematicController<T> {
+        match self {
+            Self::SlidingMode(c) => c,
+            Self::Backstepping(c) => c,
+            Self::Kanayama(c) => c,
+        }
+    }
+}
+
+impl<T: Real> KinematicController<T> for Controller<T> {
+    #[inline]
+    fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
+        match self {
+            Self::SlidingMode(c) => c.update(input),
+            Self::Backstepping(c) => c.update(input),
+            Self::Kanayama(c) => c.update(input),
+        }
+    }
+    fn reset(&mut self) {
+        self.inner_mut().reset()
+    }
+    fn param_names(&self) -> &'static [&'static str] {
+        self.inner().param_names()
+    }
+    fn param(&self, name: &str) -> Option<T> {
+        self.inner().param(name)
+    }
+    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
+        self.inner_mut().set_param(name, value)
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        self.inner().check()
+    }
+}

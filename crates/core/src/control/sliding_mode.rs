@@ -1,0 +1,254 @@
+//! The first-order sliding-mode controller (FOSMC) of eqs. 19-21, made explicit in NOTES.md.
+
+use super::params::{non_negative, positive};
+use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use crate::{Real, Velocity};
+
+/// How `lambda_2` is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Lambda2<T> {
+    /// A fixed `lambda_2` (Table 2: 6), with the singularity guard.
+    Fixed(T),
+    /// The paper's condition `lambda_2 = lambda_3 k`, `k = kappa / (abs(x_e) + 1)`, with
+    /// `kappa` in [0, 1]: `lambda_2 x_e + lambda_3 >= lambda_3 / (abs(x_e) + 1) > 0`, so
+    /// `B_0sigma` is never singular. `lambda_2` is frozen over each tick (its dependence on
+    /// `x_e` is left out of `d sigma / d q_e`, as in the paper).
+    StateDependent {
+        /// `kappa` in [0, 1].
+        kappa: T,
+    },
+}
+
+/// Saturation of eq. 21 (with the third case corrected, NOTES.md): `s` clipped to `[-phi, phi]`.
+///
+/// ```
+/// use waylay_core::saturate;
+/// assert_eq!(saturate(0.2_f64, 0.5), 0.2);
+/// assert_eq!(saturate(-3.0_f64, 0.5), -0.5);
+/// ```
+#[inline]
+pub fn saturate<T: Real>(s: T, phi: T) -> T {
+    s.clamp_to(-phi, phi)
+}
+
+/// The intermediate terms of the sliding-mode law at one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SlidingModeTerms<T> {
+    /// Sliding variable `sigma = (lambda_1 x_e, lambda_2 y_e + lambda_3 theta_e)`.
+    pub sigma: [T; 2],
+    /// `sigma* = B_0sigma^T sigma` (eq. 20, corrected).
+    pub sigma_star: [T; 2],
+    /// `A_0sigma` (eq. 20).
+    pub a0_sigma: [T; 2],
+    /// `lambda_2 x_e + lambda_3`, so `det B_0sigma = lambda_1 (lambda_2 x_e + lambda_3)`.
+    pub det_factor: T,
+    /// The `lambda_2` used this tick.
+    pub lambda2: T,
+    /// Equivalent control `-B_0sigma^{-1} A_0sigma`.
+    pub equivalent: Velocity<T>,
+    /// Switching term `-G sat(sigma*)`.
+    pub switching: Velocity<T>,
+    /// Whether the singularity guard replaced `det_factor` by `+-margin`.
+    pub guarded: bool,
+}
+
+/// First-order sliding-mode controller (eqs. 19-21):
+/// `u = -B_0sigma^{-1} A_0sigma - G sat(sigma*)`, `G = diag(g_1, g_2)`, with
+/// `A_0sigma = (lambda_1 v_d cos theta_e, lambda_2 v_d sin theta_e + lambda_3 w_d)`,
+/// `B_0sigma = [[-lambda_1, lambda_1 y_e], [0, -(lambda_2 x_e + lambda_3)]]` and
+/// `sigma* = (-lambda_1^2 x_e, lambda_1^2 x_e y_e - (lambda_2 x_e + lambda_3)(lambda_2 y_e + lambda_3 theta_e))`.
+/// Along eq. 7 this gives `V' = -sigma*^T G sat(sigma*) <= 0` for `V = sigma^T sigma / 2`.
+///
+/// ```
+/// use waylay_core::{ControlInput, KinematicController, PostureError, SlidingMode};
+/// let mut c = SlidingMode::<f64>::default();
+/// let e = PostureError { x: 0.1, y: 0.0, theta: 0.0 };
+/// let out = c.update(&ControlInput { error: e, v_d: 4.0, w_d: 1.0, dt: 0.001 });
+/// // v_eq = v_d = 4, w_eq = lambda_3 w_d / (6 * 0.1 + 1) = 0.625; sigma*_1 = -0.1 -> +g1 * 0.1.
+/// assert!((out.command.v - (4.0 + 13.1741 * 0.1)).abs() < 1e-12);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlidingMode<T> {
+    /// Boundary-layer thickness `phi` (Table 2: 0.5).
+    pub phi: T,
+    /// `lambda_1` (Table 2: 1).
+    pub lambda1: T,
+    /// `lambda_2` (Table 2: 6, fixed).
+    pub lambda2: Lambda2<T>,
+    /// `lambda_3` (Table 2: 1).
+    pub lambda3: T,
+    /// Gain `g_1` (1/s, or m/s per unit of `sigma*`; Table 3).
+    pub g1: T,
+    /// Gain `g_2` (Table 3).
+    pub g2: T,
+    /// Smallest `abs(lambda_2 x_e + lambda_3)` the inversion uses (NOTES.md's guard).
+    pub singularity_margin: T,
+}
+
+impl<T: Real> Default for SlidingMode<T> {
+    /// Table 2 (`phi = 0.5`, `lambda = (1, 6, 1)`), Table 3's gains for `theta_TVR`
+    /// (`g = (13.1741, 32.7398)`), guard margin 0.05.
+    fn default() -> Self {
+        Self {
+            phi: T::lit(0.5),
+            lambda1: T::ONE,
+            lambda2: Lambda2::Fixed(T::lit(6.0)),
+            lambda3: T::ONE,
+            g1: T::lit(13.1741),
+            g2: T::lit(32.7398),
+            singularity_margin: T::lit(0.05),
+        }
+    }
+}
+
+const NAMES: &[&str] = &["g1", "g2", "phi", "lambda1", "lambda2", "lambda3", "singularity_margin"];
+
+impl<T: Real> SlidingMode<T> {
+    /// Every term of the law for this input (no state; see [`SlidingModeTerms`]).
+    #[inline]
+    pub fn terms(&self, input: &ControlInput<T>) -> SlidingModeTerms<T> {
+        let e = &input.error;
+        let (l1, l3) = (self.lambda1, self.lambda3);
+        let l2 = match self.lambda2 {
+            Lambda2::Fixed(l2) => l2,
+            Lambda2::StateDependent { kappa } => l3 * kappa / (e.x.abs() + T::ONE),
+        };
+        let sigma = [l1 * e.x, l2 * e.y + l3 * e.theta];
+        let a0 = [l1 * input.v_d * e.theta.cos(), l2 * input.v_d * e.theta.sin() + l3 * input.w_d];
+        let det_factor = l2 * e.x + l3;
+        let sigma_star = [-l1.sq() * e.x, l1.sq() * e.x * e.y - det_factor * sigma[1]];
+        let margin = self.singularity_margin;
+        let guarded = !(det_factor.abs() >= margin);
+        let den = if guarded { det_factor.sign_or_one() * margin } else { det_factor };
+        // -B^{-1} A with B = [[-l1, l1 y_e], [0, -den]].
+        let equivalent = Velocity::new(a0[0] / l1 + e.y * a0[1] / den, a0[1] / den);
+        let switching = Velocity::new(
+            -self.g1 * saturate(sigma_star[0], self.phi),
+            -self.g2 * saturate(sigma_star[1], self.phi),
+        );
+        SlidingModeTerms {
+            sigma,
+            sigma_star,
+            a0_sigma: a0,
+            det_factor,
+            lambda2: l2,
+            equivalent,
+            switching,
+            guarded,
+        }
+    }
+}
+
+impl<T: Real> KinematicController<T> for SlidingMode<T> {
+    #[inline]
+    fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
+        let t = self.terms(input);
+        ControlOutput {
+            command: Velocity::new(t.equivalent.v + t.switching.v, t.equivalent.w + t.switching.w),
+            feedforward: t.equivalent,
+            feedback: t.switching,
+            guarded: t.guarded,
+        }
+    }
+    fn reset(&mut self) {}
+    fn param_names(&self) -> &'static [&'static str] {
+        NAMES
+    }
+    fn param(&self, name: &str) -> Option<T> {
+        Some(match name {
+            "g1" => self.g1,
+            "g2" => self.g2,
+            "phi" => self.phi,
+            "lambda1" => self.lambda1,
+            "lambda2" => match self.lambda2 {
+                Lambda2::Fixed(l) => l,
+                Lambda2::StateDependent { .. } => return None,
+            },
+            "lambda3" => self.lambda3,
+            "singularity_margin" => self.singularity_margin,
+            _ => return None,
+        })
+    }
+    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
+        match name {
+            "g1" => self.g1 = value,
+            "g2" => self.g2 = value,
+            "phi" => self.phi = value,
+            "lambda1" => self.lambda1 = value,
+            "lambda2" => self.lambda2 = Lambda2::Fixed(value),
+            "lambda3" => self.lambda3 = value,
+            "singularity_margin" => self.singularity_margin = value,
+            _ => return Err(ParamError::Unknown { controller: "sliding_mode", accepted: NAMES }),
+        }
+        Ok(())
+    }
+    fn check(&self) -> Result<(), ParamError> {
+        non_negative("g1", self.g1)?;
+        non_negative("g2", self.g2)?;
+        positive("phi", self.phi)?;
+        positive("lambda1", self.lambda1)?;
+        match self.lambda2 {
+            Lambda2::Fixed(l) => non_negative("lambda2", l)?,
+            Lambda2::StateDependent { kappa } => {
+                if !(kappa >= T::ZERO && kappa <= T::ONE) {
+                    return Err(ParamError::OutOfRange {
+                        name: "kappa",
+                        value: kappa.to_f64(),
+                        accepted: "[0, 1]",
+                    });
+                }
+            }
+        }
+        positive("lambda3", self.lambda3)?;
+        positive("singularity_margin", self.singularity_margin)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::PostureError;
+
+    fn input(x: f64, y: f64, th: f64) -> ControlInput<f64> {
+        ControlInput { error: PostureError { x, y, theta: th }, v_d: 4.0, w_d: 1.0, dt: 1e-3 }
+    }
+
+    #[test]
+    fn terms_by_hand() {
+        // x_e = 0.5, y_e = 0.2, theta_e = 0.1, lambda = (1, 6, 1):
+        // sigma = (0.5, 1.3); det factor = 4; sigma* = (-0.5, 0.1 - 5.2 = -5.1).
+        let c = SlidingMode::<f64>::default();
+        let t = c.terms(&input(0.5, 0.2, 0.1));
+        assert!((t.sigma[0] - 0.5).abs() < 1e-12 && (t.sigma[1] - 1.3).abs() < 1e-12);
+        assert!((t.det_factor - 4.0).abs() < 1e-12);
+        assert!((t.sigma_star[0] + 0.5).abs() < 1e-12 && (t.sigma_star[1] + 5.1).abs() < 1e-12);
+        // A0sigma = (4 cos 0.1, 24 sin 0.1 + 1); w_eq = A2 / 4; v_eq = 4 cos 0.1 + 0.2 A2 / 4.
+        let a2 = 24.0 * 0.1f64.sin() + 1.0;
+        assert!((t.equivalent.w - a2 / 4.0).abs() < 1e-12);
+        assert!((t.equivalent.v - (4.0 * 0.1f64.cos() + 0.2 * a2 / 4.0)).abs() < 1e-12);
+        // Both sigma* saturate at phi = 0.5: switching = (+g1 0.5, +g2 0.5).
+        assert!((t.switching.v - 13.1741 * 0.5).abs() < 1e-12);
+        assert!((t.switching.w - 32.7398 * 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn guard_at_the_singularity() {
+        let c = SlidingMode::<f64>::default();
+        let t = c.terms(&input(-1.0 / 6.0, 0.3, 0.2));
+        assert!(t.guarded);
+        assert!(t.equivalent.v.is_finite() && t.equivalent.w.is_finite());
+        let away = c.terms(&input(0.0, 0.3, 0.2));
+        assert!(!away.guarded);
+    }
+
+    #[test]
+    fn state_dependent_lambda2_keeps_det_positive() {
+        let c = SlidingMode::<f64> { lambda2: Lambda2::StateDependent { kappa: 1.0 }, ..Default::default() };
+        for x in [-100.0, -1.0, -0.1667, 0.0, 3.0] {
+            let t = c.terms(&input(x, 0.1, 0.1));
+            // lambda_2 x_e + lambda_3 >= lambda_3 / (|x_e| + 1).
+            assert!(t.det_factor >= 1.0 / (x.abs() + 1.0) - 1e-15, "x = {x}");
+            assert_eq!(t.guarded, t.det_factor < c.singularity_margin, "x = {x}");
+        }
+    }
+}

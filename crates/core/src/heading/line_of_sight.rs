@@ -1,0 +1,61 @@
+//! The line of sight `theta_TR` (eq. 12) and the close-range blend of NOTES.md, convention 4.
+
+use super::{Bearing, DesiredHeading, HeadingInput, InterceptStatus};
+use crate::{wrap_angle, Real};
+
+/// The line-of-sight heading `theta_d = theta_TR = atan2(y_d - y, x_d - x)` (eq. 12).
+///
+/// The paper has no close-range blend for it; `blend_radius` turns one on (off by default).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LineOfSight<T> {
+    /// Radius `eps` (m) within which the heading blends to `theta_r`; `None` for none.
+    pub blend_radius: Option<T>,
+}
+
+impl<T: Real> LineOfSight<T> {
+    /// The desired heading; its rate is `d theta_TR / dt` from both robots' velocities.
+    #[inline]
+    pub fn desired(&self, input: &HeadingInput<T>) -> DesiredHeading<T> {
+        let b = Bearing::new(&input.robot, input.robot_velocity, &input.target);
+        let (theta, rate, blended) = match self.blend_radius {
+            Some(eps) => smoothstep_blend(b.theta, b.theta_rate, &b, &input.target, eps),
+            None => (b.theta, b.theta_rate, false),
+        };
+        DesiredHeading { theta, rate, intercept: InterceptStatus::NotPredicted, blended }
+    }
+}
+
+/// The close-range blend of NOTES.md, convention 4: within `d_2 < eps` (m),
+/// `theta_d = theta_r + s(d_2 / eps) wrap(theta_raw - theta_r)` with `s(a) = a^2 (3 - 2a)`,
+/// continuous with its slope at `d_2 = eps` and equal to `theta_r` at `d_2 = 0`.
+///
+/// Returns the blended heading (rad, wrapped), its rate (rad/s) and whether the blend was active.
+/// A non-positive or non-finite `eps` disables the blend.
+///
+/// ```
+/// use waylay_core::{smoothstep_blend, Bearing, Pose, TargetState, Velocity};
+/// let target = TargetState::new(Pose::new(0.0_f64, 0.0, 0.3), 1.0, 0.0);
+/// let b = Bearing::new(&Pose::new(0.0, 0.0, 0.0), Velocity::default(), &target);
+/// let (theta, _, blended) = smoothstep_blend(1.0, 0.0, &b, &target, 0.05);
+/// assert!(blended && (theta - 0.3).abs() < 1e-15); // at d_2 = 0 the heading is theta_r
+/// ```
+#[inline]
+pub fn smoothstep_blend<T: Real>(
+    raw_theta: T,
+    raw_rate: T,
+    bearing: &Bearing<T>,
+    target: &super::TargetState<T>,
+    eps: T,
+) -> (T, T, bool) {
+    if !(eps > T::ZERO) || !eps.is_finite() || !(bearing.distance < eps) {
+        return (wrap_angle(raw_theta), raw_rate, false);
+    }
+    let a = bearing.distance / eps;
+    let s = a.sq() * (T::lit(3.0) - T::TWO * a);
+    let ds = T::lit(6.0) * a * (T::ONE - a);
+    let da = bearing.distance_rate / eps;
+    let gap = wrap_angle(raw_theta - target.pose.theta);
+    let theta = wrap_angle(target.pose.theta + s * gap);
+    let rate = target.w + ds * da * gap + s * (raw_rate - target.w);
+    (theta, rate, true)
+}

@@ -1,0 +1,114 @@
+//! Desired-heading strategies (the paper's Fig. 4 separation: the error block chooses `theta_d`,
+//! the control law does not care how).
+//!
+//! - [`HeadingStrategy::Reference`]: the reference robot's own orientation `theta_r` (eq. 9).
+//! - [`HeadingStrategy::LineOfSight`]: the line of sight `theta_TR` (eq. 12).
+//! - [`HeadingStrategy::Intercept`]: the interception heading `theta_TVR` (eqs. 14-16).
+//!
+//! Each strategy also gives the rate of its desired heading (rad/s), so that a controller can be
+//! fed that rate instead of the reference's `w_d` ([`RateSource`]).
+
+mod geometry;
+mod intercept;
+mod line_of_sight;
+
+pub use geometry::{Bearing, TargetState};
+pub use intercept::{solve_interception, InterceptHeading, InterceptStatus, Interception};
+pub use line_of_sight::{smoothstep_blend, LineOfSight};
+
+use crate::{Pose, Real, Velocity};
+
+/// Which angular rate the kinematic controller is fed as `w_d`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RateSource {
+    /// The reference robot's `w_d`, as the paper does (exact only for `theta_d = theta_r`).
+    #[default]
+    Reference,
+    /// The rate of the desired heading itself, so that eq. 7 holds for every strategy.
+    Heading,
+}
+
+/// What a heading strategy sees at one control tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HeadingInput<T> {
+    /// The robot's (measured) pose.
+    pub robot: Pose<T>,
+    /// The robot's (measured) body velocity; `v` enters eq. 15.
+    pub robot_velocity: Velocity<T>,
+    /// The reference robot.
+    pub target: TargetState<T>,
+}
+
+/// The desired heading `theta_d` and what came with it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DesiredHeading<T> {
+    /// Desired heading `theta_d` (rad), in [-pi, pi].
+    pub theta: T,
+    /// Its time derivative (rad/s), analytic (see each strategy for what it holds fixed).
+    pub rate: T,
+    /// The interception prediction (only the interception heading makes one).
+    pub intercept: InterceptStatus<T>,
+    /// Whether the close-range blend towards `theta_r` was active (NOTES.md, convention 4).
+    pub blended: bool,
+}
+
+/// A desired-heading strategy: one type, so that any strategy composes with any controller.
+///
+/// ```
+/// use waylay_core::{HeadingInput, HeadingStrategy, Pose, TargetState};
+/// let input = HeadingInput {
+///     robot: Pose::new(6.0_f64, 2.0, core::f64::consts::PI),
+///     target: TargetState::new(Pose::new(4.0, 0.0, core::f64::consts::FRAC_PI_2), 4.0, 1.0),
+///     ..Default::default()
+/// };
+/// let los = HeadingStrategy::line_of_sight().desired(&input);
+/// // atan2(-2, -2) = -3 pi / 4.
+/// assert!((los.theta + 0.75 * core::f64::consts::PI).abs() < 1e-12);
+/// let r = HeadingStrategy::Reference.desired(&input);
+/// assert_eq!(r.theta, core::f64::consts::FRAC_PI_2);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HeadingStrategy<T> {
+    /// `theta_d = theta_r` (eq. 9); rate `w_d`.
+    Reference,
+    /// `theta_d = theta_TR` (eq. 12).
+    LineOfSight(LineOfSight<T>),
+    /// `theta_d = theta_TVR` (eqs. 14-16).
+    Intercept(InterceptHeading<T>),
+}
+
+impl<T: Real> HeadingStrategy<T> {
+    /// The line of sight with its defaults (no close-range blend, as the paper).
+    pub fn line_of_sight() -> Self {
+        Self::LineOfSight(LineOfSight::default())
+    }
+
+    /// The interception heading with its defaults (NOTES.md, conventions 3-4).
+    pub fn intercept() -> Self {
+        Self::Intercept(InterceptHeading::default())
+    }
+
+    /// The desired heading for this tick. Never NaN for finite input.
+    #[inline]
+    pub fn desired(&self, input: &HeadingInput<T>) -> DesiredHeading<T> {
+        match self {
+            Self::Reference => DesiredHeading {
+                theta: crate::wrap_angle(input.target.pose.theta),
+                rate: input.target.w,
+                intercept: InterceptStatus::NotPredicted,
+                blended: false,
+            },
+            Self::LineOfSight(los) => los.desired(input),
+            Self::Intercept(i) => i.desired(input),
+        }
+    }
+
+    /// A short name: `reference`, `line_of_sight` or `intercept`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Reference => "reference",
+            Self::LineOfSight(_) => "line_of_sight",
+            Self::Intercept(_) => "intercept",
+        }
+    }
+}

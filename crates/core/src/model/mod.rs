@@ -1,0 +1,12 @@
+//! The robot: pose and unicycle kinematics (eq. 1), physical parameters (Table 1), the dynamic
+//! model with wheel torques (eq. 8), wheel speeds, and the dynamic (torque) controller.
+
+mod dynamic_controller;
+mod dynamics;
+mod kinematics;
+mod params;
+
+pub use dynamic_controller::{DynamicController, TorqueCommand, VelocityLoop};
+pub use dynamics::{DynamicState, Torques};
+pub use kinematics::{Pose, Velocity, WheelSpeeds};
+pub use params::RobotParams;

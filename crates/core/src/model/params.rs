@@ -1,0 +1,92 @@
+//! Physical parameters of the robot (the paper's Table 1 and the symbols of eq. 8).
+
+use crate::Real;
+
+/// Physical parameters of a differential-drive robot, the symbols of eq. 8.
+///
+/// [`RobotParams::paper`] gives Table 1: `L = 0.15 m, R = 0.03 m, m = 4.5 kg, I = 3 kg m^2`, with
+/// `d = 0` and `I_w = 0` as the paper states.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotParams<T> {
+    /// Half of the track width `L` (m).
+    pub half_track: T,
+    /// Wheel radius `R` (m).
+    pub wheel_radius: T,
+    /// Total mass `m` (kg).
+    pub mass: T,
+    /// Platform mass without wheels and actuators `m_c` (kg).
+    pub platform_mass: T,
+    /// Total moment of inertia about the vertical axis `I` (kg m^2).
+    pub inertia: T,
+    /// Moment of inertia of each wheel about its axle `I_w` (kg m^2).
+    pub wheel_inertia: T,
+    /// Distance `d` from the centre of mass to the middle of the wheel axle (m).
+    pub com_offset: T,
+}
+
+impl<T: Real> RobotParams<T> {
+    /// The paper's robot (Table 1): `L = 0.15 m, R = 0.03 m, m = m_c = 4.5 kg, I = 3 kg m^2,
+    /// I_w = 0, d = 0`.
+    ///
+    /// ```
+    /// let p = waylay_core::RobotParams::<f64>::paper();
+    /// assert_eq!((p.half_track, p.wheel_radius, p.mass, p.inertia), (0.15, 0.03, 4.5, 3.0));
+    /// ```
+    pub fn paper() -> Self {
+        Self {
+            half_track: T::lit(0.15),
+            wheel_radius: T::lit(0.03),
+            mass: T::lit(4.5),
+            platform_mass: T::lit(4.5),
+            inertia: T::lit(3.0),
+            wheel_inertia: T::ZERO,
+            com_offset: T::ZERO,
+        }
+    }
+
+    /// Effective translational mass `m + 2 I_w / R^2` (kg), the factor of `v'` in eq. 8.
+    #[inline]
+    pub fn effective_mass(&self) -> T {
+        self.mass + T::TWO * self.wheel_inertia / self.wheel_radius.sq()
+    }
+
+    /// Effective rotational inertia `I + 2 L^2 I_w / R^2` (kg m^2), the factor of `w'` in eq. 8.
+    #[inline]
+    pub fn effective_inertia(&self) -> T {
+        self.inertia + T::TWO * self.half_track.sq() * self.wheel_inertia / self.wheel_radius.sq()
+    }
+
+    /// Checks that every parameter is finite and physical (lengths, masses and inertias positive,
+    /// `I_w >= 0`, `0 < m_c <= m`); returns the name of the first offending field.
+    pub fn check(&self) -> Result<(), &'static str> {
+        let pos = |x: T| x.is_finite() && x > T::ZERO;
+        if !pos(self.half_track) {
+            return Err("half_track");
+        }
+        if !pos(self.wheel_radius) {
+            return Err("wheel_radius");
+        }
+        if !pos(self.mass) {
+            return Err("mass");
+        }
+        if !pos(self.platform_mass) || self.platform_mass > self.mass {
+            return Err("platform_mass");
+        }
+        if !pos(self.inertia) {
+            return Err("inertia");
+        }
+        if !self.wheel_inertia.is_finite() || self.wheel_inertia < T::ZERO {
+            return Err("wheel_inertia");
+        }
+        if !self.com_offset.is_finite() {
+            return Err("com_offset");
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> Default for RobotParams<T> {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
