@@ -1,1 +1,5 @@
+//! Cross-crate, property and end-to-end tests of the waylay workspace, one module per area.
 
+mod core_properties;
+mod heading_rates;
+mod simulator;

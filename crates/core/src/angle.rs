@@ -19,15 +19,16 @@ pub fn wrap_angle<T: Real>(a: T) -> T {
     if a >= -T::PI && a <= T::PI {
         return a;
     }
-    // a - 2 pi round(a / 2 pi), then a final correction for rounding at the edges.
-    let turns = ((a + T::PI) / T::TAU).floor();
-    let w = a - turns * T::TAU;
-    if w > T::PI {
-        w - T::TAU
-    } else if w < -T::PI {
-        w + T::TAU
+    // Within one turn of the range, a -+ TAU is exact (Sterbenz: TAU/2 <= |a| <= 2 TAU) and
+    // equals the IEEE remainder below; beyond, the remainder is exact and lies in
+    // [-TAU/2, TAU/2] = [-PI, PI] (TAU = 2 PI exactly).
+    let three_pi = T::lit(3.0) * T::PI;
+    if a > T::PI && a < three_pi {
+        a - T::TAU
+    } else if a < -T::PI && a > -three_pi {
+        a + T::TAU
     } else {
-        w
+        a.remainder(T::TAU)
     }
 }
 
@@ -43,5 +44,9 @@ mod tests {
         assert!((wrap_angle(-2.0 * PI - 0.25) + 0.25).abs() < 1e-12);
         assert!((wrap_angle(7.0 * PI) - PI).abs() < 1e-12 || (wrap_angle(7.0 * PI) + PI).abs() < 1e-12);
         assert!(wrap_angle(f64::INFINITY).is_nan());
+        // The shortcut within one turn gives the remainder's bits.
+        for a in [3.2f64, 5.0, 9.42, -3.2, -7.7, 9.4247] {
+            assert_eq!(wrap_angle(a), libm::remainder(a, 2.0 * PI), "{a}");
+        }
     }
 }

@@ -79,6 +79,8 @@ pub trait Real:
     fn hypot(self, y: Self) -> Self;
     /// Largest integer not greater than `self` (libm).
     fn floor(self) -> Self;
+    /// IEEE remainder `self - n y` with `n` the integer nearest `self / y` (libm); exact.
+    fn remainder(self, y: Self) -> Self;
     /// Whether the value is neither infinite nor NaN.
     fn is_finite(self) -> bool;
 
@@ -133,7 +135,7 @@ pub trait Real:
 
 macro_rules! impl_real {
     ($t:ident, $m:ident, $sin:ident, $cos:ident, $atan2:ident, $asin:ident, $sqrt:ident,
-     $exp:ident, $fabs:ident, $hypot:ident, $floor:ident) => {
+     $exp:ident, $fabs:ident, $hypot:ident, $floor:ident, $rem:ident) => {
         impl Real for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -191,6 +193,10 @@ macro_rules! impl_real {
                 libm::$floor(self)
             }
             #[inline]
+            fn remainder(self, y: Self) -> Self {
+                libm::$rem(self, y)
+            }
+            #[inline]
             fn is_finite(self) -> bool {
                 $t::is_finite(self)
             }
@@ -198,8 +204,8 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, f32, sinf, cosf, atan2f, asinf, sqrtf, expf, fabsf, hypotf, floorf);
-impl_real!(f64, f64, sin, cos, atan2, asin, sqrt, exp, fabs, hypot, floor);
+impl_real!(f32, f32, sinf, cosf, atan2f, asinf, sqrtf, expf, fabsf, hypotf, floorf, remainderf);
+impl_real!(f64, f64, sin, cos, atan2, asin, sqrt, exp, fabs, hypot, floor, remainder);
 
 #[cfg(test)]
 mod tests {

@@ -68,12 +68,13 @@ impl<T: Real> Tracker<T> {
         target: &TargetState<T>,
         dt: T,
     ) -> Tick<T> {
-        let heading =
-            self.strategy.desired(&HeadingInput { robot: *robot, robot_velocity: velocity, target: *target });
+        let with_rate = self.rate_source == RateSource::Heading;
+        let input = HeadingInput { robot: *robot, robot_velocity: velocity, target: *target };
+        let heading = self.strategy.evaluate(&input, with_rate);
         let error = PostureError::new(robot, target.pose.x, target.pose.y, heading.theta);
         let w_d = match self.rate_source {
             RateSource::Reference => target.w,
-            RateSource::Heading => heading.rate,
+            RateSource::Heading => heading.rate.unwrap_or(target.w),
         };
         let control = self.controller.update(&ControlInput { error, v_d: target.v, w_d, dt });
         let torque = self.dynamic.torques(control.command, velocity);

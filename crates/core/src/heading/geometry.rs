@@ -46,10 +46,10 @@ pub struct Bearing<T> {
     pub distance: T,
     /// Line of sight `theta_TR = atan2(y_d - y, x_d - x)` (rad, eq. 12); 0 when `d_2 = 0`.
     pub theta: T,
-    /// `d theta_TR / dt` (rad/s); 0 when `d_2 = 0`.
-    pub theta_rate: T,
-    /// `d d_2 / dt` (m/s); 0 when `d_2 = 0`.
-    pub distance_rate: T,
+    /// `d theta_TR / dt` (rad/s); 0 when `d_2 = 0`; `None` from [`Bearing::position_only`].
+    pub theta_rate: Option<T>,
+    /// `d d_2 / dt` (m/s); 0 when `d_2 = 0`; `None` from [`Bearing::position_only`].
+    pub distance_rate: Option<T>,
 }
 
 impl<T: Real> Bearing<T> {
@@ -60,13 +60,11 @@ impl<T: Real> Bearing<T> {
     /// let t = TargetState::new(Pose::new(1.0_f64, 0.0, core::f64::consts::FRAC_PI_2), 2.0, 0.0);
     /// let b = Bearing::new(&Pose::new(0.0, 0.0, 0.0), Velocity::new(0.0, 0.0), &t);
     /// // Target 1 m away moving sideways at 2 m/s: the line of sight turns at 2 rad/s.
-    /// assert!((b.theta_rate - 2.0).abs() < 1e-12 && b.distance_rate.abs() < 1e-12);
+    /// assert!((b.theta_rate.unwrap() - 2.0).abs() < 1e-12 && b.distance_rate.unwrap().abs() < 1e-12);
     /// ```
     #[inline]
     pub fn new(robot: &Pose<T>, u: Velocity<T>, target: &TargetState<T>) -> Self {
-        let dx = target.pose.x - robot.x;
-        let dy = target.pose.y - robot.y;
-        let distance = dx.hypot(dy);
+        let Self { dx, dy, distance, theta, .. } = Self::position_only(robot, target);
         let (tvx, tvy) = target.world_velocity();
         let ddx = tvx - u.v * robot.theta.cos();
         let ddy = tvy - u.v * robot.theta.sin();
@@ -76,6 +74,24 @@ impl<T: Real> Bearing<T> {
         } else {
             (T::ZERO, T::ZERO)
         };
-        Self { dx, dy, distance, theta: dy.atan2(dx), theta_rate, distance_rate }
+        Self { dx, dy, distance, theta, theta_rate: Some(theta_rate), distance_rate: Some(distance_rate) }
+    }
+
+    /// The bearing without its rates.
+    #[inline]
+    pub fn position_only(robot: &Pose<T>, target: &TargetState<T>) -> Self {
+        let dx = target.pose.x - robot.x;
+        let dy = target.pose.y - robot.y;
+        Self { dx, dy, distance: dx.hypot(dy), theta: dy.atan2(dx), theta_rate: None, distance_rate: None }
+    }
+
+    /// The bearing, with its rates when `with_rate`.
+    #[inline]
+    pub fn evaluate(robot: &Pose<T>, u: Velocity<T>, target: &TargetState<T>, with_rate: bool) -> Self {
+        if with_rate {
+            Self::new(robot, u, target)
+        } else {
+            Self::position_only(robot, target)
+        }
     }
 }

@@ -65,12 +65,19 @@ impl<T: Real> InterceptStatus<T> {
 pub fn solve_interception<T: Real>(x: T, y: T, v_i: T, target: &TargetState<T>) -> InterceptStatus<T> {
     let dx = target.pose.x - x;
     let dy = target.pose.y - y;
-    let d2 = dx.hypot(dy);
-    let theta_tr = dy.atan2(dx);
-    solve_on_bearing(d2, theta_tr, v_i, target)
+    solve_on_bearing(dx, dy, dx.hypot(dy), dy.atan2(dx), v_i, target)
 }
 
-fn solve_on_bearing<T: Real>(d2: T, theta_tr: T, v_i: T, target: &TargetState<T>) -> InterceptStatus<T> {
+/// The geometry on a known bearing: offset `(dx, dy)` (m), distance `d2` (m), line of sight
+/// `theta_tr` (rad).
+fn solve_on_bearing<T: Real>(
+    dx: T,
+    dy: T,
+    d2: T,
+    theta_tr: T,
+    v_i: T,
+    target: &TargetState<T>,
+) -> InterceptStatus<T> {
     if !(d2 > T::ZERO) {
         return InterceptStatus::Predicted(Interception {
             time: T::ZERO,
@@ -84,13 +91,14 @@ fn solve_on_bearing<T: Real>(d2: T, theta_tr: T, v_i: T, target: &TargetState<T>
         return InterceptStatus::Unreachable;
     }
     let beta = wrap_angle(target.pose.theta - theta_tr);
-    let arg = target.v / v_i * beta.sin();
+    let (sin_b, cos_b) = (beta.sin(), beta.cos());
+    let arg = target.v / v_i * sin_b;
     if !(arg.abs() <= T::ONE) {
         return InterceptStatus::Unreachable;
     }
     let theta_p = arg.asin();
     let along = v_i * theta_p.cos();
-    let target_along = target.v * beta.cos();
+    let target_along = target.v * cos_b;
     // Closing speeds of the two branches: cos(pi - theta_p) = -cos(theta_p).
     let close_first = along - target_along;
     let close_second = -along - target_along;
@@ -105,7 +113,10 @@ fn solve_on_bearing<T: Real>(d2: T, theta_tr: T, v_i: T, target: &TargetState<T>
     if !time.is_finite() {
         return InterceptStatus::Outrun { theta_p };
     }
-    let (tvx, tvy) = target.world_velocity();
+    // The target's direction theta_r = theta_TR + beta, from the bearing's unit vector
+    // (cos theta_TR, sin theta_TR) and beta's sine and cosine (no further trigonometry).
+    let (c_tr, s_tr) = (dx / d2, dy / d2);
+    let (tvx, tvy) = (target.v * (c_tr * cos_b - s_tr * sin_b), target.v * (s_tr * cos_b + c_tr * sin_b));
     InterceptStatus::Predicted(Interception {
         time,
         x: target.pose.x + tvx * time,
@@ -165,20 +176,23 @@ impl<T: Real> InterceptHeading<T> {
         }
     }
 
-    /// The desired heading for this tick.
+    /// The desired heading for this tick, with its rate.
     #[inline]
     pub fn desired(&self, input: &HeadingInput<T>) -> DesiredHeading<T> {
+        self.evaluate(input, true)
+    }
+
+    /// The desired heading, with its rate when `with_rate`.
+    #[inline]
+    pub fn evaluate(&self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
         let target = &input.target;
-        let b = Bearing::new(&input.robot, input.robot_velocity, target);
+        let b = Bearing::evaluate(&input.robot, input.robot_velocity, target, with_rate);
         let v_i = self.interceptor_speed(input.robot_velocity.v);
-        let status = solve_on_bearing(b.distance, b.theta, v_i, target);
+        let status = solve_on_bearing(b.dx, b.dy, b.distance, b.theta, v_i, target);
+        let lead = |second: bool| b.theta_rate.map(|r| r + lead_rate(&b, r, v_i, target, second));
         let (raw, raw_rate) = match status {
-            InterceptStatus::Predicted(i) => {
-                (b.theta + i.theta_p, b.theta_rate + lead_rate(&b, v_i, target, i.second_branch))
-            }
-            InterceptStatus::Outrun { theta_p } => {
-                (b.theta + theta_p, b.theta_rate + lead_rate(&b, v_i, target, false))
-            }
+            InterceptStatus::Predicted(i) => (b.theta + i.theta_p, lead(i.second_branch)),
+            InterceptStatus::Outrun { theta_p } => (b.theta + theta_p, lead(false)),
             _ => (b.theta, b.theta_rate),
         };
         let (theta, rate, blended) = match self.blend_radius {
@@ -192,10 +206,16 @@ impl<T: Real> InterceptHeading<T> {
 /// `d theta_p / dt` from eq. 15 with `v_i` held: `theta_p = asin(a)`, `a = v_d sin(beta) / v_i`,
 /// `beta = theta_r - theta_TR`; the other branch has the opposite rate.
 #[inline]
-fn lead_rate<T: Real>(b: &Bearing<T>, v_i: T, target: &TargetState<T>, second_branch: bool) -> T {
+fn lead_rate<T: Real>(
+    b: &Bearing<T>,
+    los_rate: T,
+    v_i: T,
+    target: &TargetState<T>,
+    second_branch: bool,
+) -> T {
     let beta = target.pose.theta - b.theta;
     let arg = target.v / v_i * beta.sin();
-    let darg = (target.accel * beta.sin() + target.v * beta.cos() * (target.w - b.theta_rate)) / v_i;
+    let darg = (target.accel * beta.sin() + target.v * beta.cos() * (target.w - los_rate)) / v_i;
     // Near |a| = 1 the derivative of asin is unbounded; floor its denominator.
     let root = (T::ONE - arg.sq()).max(T::ZERO).sqrt().max(T::lit(1e-3));
     let rate = darg / root;

@@ -16,7 +16,13 @@ impl<T: Real> LineOfSight<T> {
     /// The desired heading; its rate is `d theta_TR / dt` from both robots' velocities.
     #[inline]
     pub fn desired(&self, input: &HeadingInput<T>) -> DesiredHeading<T> {
-        let b = Bearing::new(&input.robot, input.robot_velocity, &input.target);
+        self.evaluate(input, true)
+    }
+
+    /// The desired heading, with its rate when `with_rate`.
+    #[inline]
+    pub fn evaluate(&self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
+        let b = Bearing::evaluate(&input.robot, input.robot_velocity, &input.target, with_rate);
         let (theta, rate, blended) = match self.blend_radius {
             Some(eps) => smoothstep_blend(b.theta, b.theta_rate, &b, &input.target, eps),
             None => (b.theta, b.theta_rate, false),
@@ -29,33 +35,39 @@ impl<T: Real> LineOfSight<T> {
 /// `theta_d = theta_r + s(d_2 / eps) wrap(theta_raw - theta_r)` with `s(a) = a^2 (3 - 2a)`,
 /// continuous with its slope at `d_2 = eps` and equal to `theta_r` at `d_2 = 0`.
 ///
-/// Returns the blended heading (rad, wrapped), its rate (rad/s) and whether the blend was active.
-/// A non-positive or non-finite `eps` disables the blend.
+/// Returns the blended heading (rad, wrapped), its rate (rad/s; `None` unless both `raw_rate`
+/// and the bearing's rates are given) and whether the blend was active. A non-positive or
+/// non-finite `eps` disables the blend.
 ///
 /// ```
 /// use waylay_core::{smoothstep_blend, Bearing, Pose, TargetState, Velocity};
 /// let target = TargetState::new(Pose::new(0.0_f64, 0.0, 0.3), 1.0, 0.0);
 /// let b = Bearing::new(&Pose::new(0.0, 0.0, 0.0), Velocity::default(), &target);
-/// let (theta, _, blended) = smoothstep_blend(1.0, 0.0, &b, &target, 0.05);
+/// let (theta, rate, blended) = smoothstep_blend(1.0, Some(0.0), &b, &target, 0.05);
+/// assert_eq!(rate, Some(1.0 * 0.0)); // w_d = 0 at the centre
 /// assert!(blended && (theta - 0.3).abs() < 1e-15); // at d_2 = 0 the heading is theta_r
 /// ```
 #[inline]
 pub fn smoothstep_blend<T: Real>(
     raw_theta: T,
-    raw_rate: T,
+    raw_rate: Option<T>,
     bearing: &Bearing<T>,
     target: &super::TargetState<T>,
     eps: T,
-) -> (T, T, bool) {
+) -> (T, Option<T>, bool) {
     if !(eps > T::ZERO) || !eps.is_finite() || !(bearing.distance < eps) {
         return (wrap_angle(raw_theta), raw_rate, false);
     }
     let a = bearing.distance / eps;
     let s = a.sq() * (T::lit(3.0) - T::TWO * a);
-    let ds = T::lit(6.0) * a * (T::ONE - a);
-    let da = bearing.distance_rate / eps;
     let gap = wrap_angle(raw_theta - target.pose.theta);
     let theta = wrap_angle(target.pose.theta + s * gap);
-    let rate = target.w + ds * da * gap + s * (raw_rate - target.w);
+    let rate = match (raw_rate, bearing.distance_rate) {
+        (Some(raw_rate), Some(d_rate)) => {
+            let ds = T::lit(6.0) * a * (T::ONE - a);
+            Some(target.w + ds * (d_rate / eps) * gap + s * (raw_rate - target.w))
+        }
+        _ => None,
+    };
     (theta, rate, true)
 }

@@ -44,8 +44,9 @@ pub struct HeadingInput<T> {
 pub struct DesiredHeading<T> {
     /// Desired heading `theta_d` (rad), in [-pi, pi].
     pub theta: T,
-    /// Its time derivative (rad/s), analytic (see each strategy for what it holds fixed).
-    pub rate: T,
+    /// Its time derivative (rad/s), analytic (see each strategy for what it holds fixed);
+    /// `None` when not asked for ([`HeadingStrategy::desired_without_rate`]).
+    pub rate: Option<T>,
     /// The interception prediction (only the interception heading makes one).
     pub intercept: InterceptStatus<T>,
     /// Whether the close-range blend towards `theta_r` was active (NOTES.md, convention 4).
@@ -88,18 +89,31 @@ impl<T: Real> HeadingStrategy<T> {
         Self::Intercept(InterceptHeading::default())
     }
 
-    /// The desired heading for this tick. Never NaN for finite input.
+    /// The desired heading for this tick and its rate. Never NaN for finite input.
     #[inline]
     pub fn desired(&self, input: &HeadingInput<T>) -> DesiredHeading<T> {
+        self.evaluate(input, true)
+    }
+
+    /// The desired heading without its rate (`rate = None`), which saves the trigonometry the
+    /// rate needs when the controller is fed the reference's `w_d`.
+    #[inline]
+    pub fn desired_without_rate(&self, input: &HeadingInput<T>) -> DesiredHeading<T> {
+        self.evaluate(input, false)
+    }
+
+    /// The desired heading, with its rate when `with_rate`.
+    #[inline]
+    pub fn evaluate(&self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
         match self {
             Self::Reference => DesiredHeading {
                 theta: crate::wrap_angle(input.target.pose.theta),
-                rate: input.target.w,
+                rate: Some(input.target.w),
                 intercept: InterceptStatus::NotPredicted,
                 blended: false,
             },
-            Self::LineOfSight(los) => los.desired(input),
-            Self::Intercept(i) => i.desired(input),
+            Self::LineOfSight(los) => los.evaluate(input, with_rate),
+            Self::Intercept(i) => i.evaluate(input, with_rate),
         }
     }
 

@@ -1,0 +1,183 @@
+//! Metrics of a run (NOTES.md, conventions 5-7), accumulated step by step without allocation.
+
+use super::{StepRecord, Thresholds};
+use crate::{InterceptStatus, PostureError, Real, Torques, WheelSpeeds};
+
+/// Integrals of one posture error over the horizon (trapezoidal rule).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ErrorIntegrals<T> {
+    /// ITSE, `integral t (x_e^2 + y_e^2 + theta_e^2) dt` (eq. 24).
+    pub itse: T,
+    /// ISE, `integral (x_e^2 + y_e^2 + theta_e^2) dt`.
+    pub ise: T,
+    /// IAE, `integral (abs(x_e) + abs(y_e) + abs(theta_e)) dt`.
+    pub iae: T,
+    /// Convergence time (s): the first time after which `abs(x_e), abs(y_e) <= position` and
+    /// `abs(theta_e) <= heading` hold for the rest of the horizon; `None` if they do not hold at
+    /// the horizon.
+    pub convergence_time: Option<T>,
+    /// The error at the horizon.
+    pub final_error: PostureError<T>,
+}
+
+/// Everything measured on one run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Metrics<T> {
+    /// On the tracking error (`theta_e = theta_r - theta`).
+    pub tracking: ErrorIntegrals<T>,
+    /// On the control error (the strategy's own `theta_e`), what the paper's J is.
+    pub control: ErrorIntegrals<T>,
+    /// `integral (T_R^2 + T_L^2) dt` (N^2 m^2 s).
+    pub torque_energy: T,
+    /// Mechanical energy `integral (abs(T_R w_R) + abs(T_L w_L)) dt` (J).
+    pub mechanical_energy: T,
+    /// Total variation of `v_c` over the control ticks (m/s).
+    pub tv_v: T,
+    /// Total variation of `w_c` (rad/s).
+    pub tv_w: T,
+    /// Largest wheel torque magnitude (N m).
+    pub peak_torque: T,
+    /// Largest `abs(v_c)` (m/s).
+    pub peak_v: T,
+    /// Largest `abs(w_c)` (rad/s).
+    pub peak_w: T,
+    /// First time the distance to the target is at most the reach radius (s).
+    pub reached_at: Option<T>,
+    /// Distance to the target at the horizon (m).
+    pub final_distance: T,
+    /// Control ticks where the sliding-mode singularity guard acted.
+    pub guard_ticks: u64,
+    /// Control ticks where the interception heading found no interception.
+    pub no_interception_ticks: u64,
+    /// Control ticks where the torque limit clipped a wheel.
+    pub saturated_ticks: u64,
+    /// Integration steps taken.
+    pub steps: u64,
+}
+
+/// What the accumulator keeps of the previous sample.
+#[derive(Clone, Copy, Debug, Default)]
+struct Previous<T> {
+    time: T,
+    tracking: [T; 2],
+    control: [T; 2],
+    torques: Torques<T>,
+    wheels: WheelSpeeds<T>,
+}
+
+/// Accumulates [`Metrics`] from the stream of [`StepRecord`]s.
+#[derive(Clone, Copy, Debug)]
+pub struct MetricsAccumulator<T> {
+    thresholds: Thresholds<T>,
+    dt: T,
+    metrics: Metrics<T>,
+    prev: Option<Previous<T>>,
+    prev_command: Option<(T, T)>,
+    last_violation: [Option<T>; 2],
+    last_time: Option<T>,
+}
+
+impl<T: Real> MetricsAccumulator<T> {
+    /// An empty accumulator with these thresholds, for samples `dt` (s) apart.
+    pub fn new(thresholds: Thresholds<T>, dt: T) -> Self {
+        Self {
+            thresholds,
+            dt,
+            metrics: Metrics::default(),
+            prev: None,
+            prev_command: None,
+            last_violation: [None, None],
+            last_time: None,
+        }
+    }
+
+    #[inline]
+    fn violates(&self, e: &PostureError<T>) -> bool {
+        let th = &self.thresholds;
+        e.x.abs() > th.position || e.y.abs() > th.position || e.theta.abs() > th.heading
+    }
+
+    /// Adds one sample.
+    #[inline]
+    pub fn add(&mut self, r: &StepRecord<T>) {
+        let l1 = |e: &PostureError<T>| e.x.abs() + e.y.abs() + e.theta.abs();
+        let now = Previous {
+            time: r.time,
+            tracking: [r.tracking_error.norm_sq(), l1(&r.tracking_error)],
+            control: [r.control_error.norm_sq(), l1(&r.control_error)],
+            torques: r.torques,
+            wheels: r.wheels,
+        };
+        let m = &mut self.metrics;
+        if let Some(p) = &self.prev {
+            let h = r.time - p.time;
+            let trap = |a: T, b: T| (a + b) * T::HALF * h;
+            let acc = |ei: &mut ErrorIntegrals<T>, a: &[T; 2], b: &[T; 2]| {
+                ei.itse += trap(p.time * a[0], r.time * b[0]);
+                ei.ise += trap(a[0], b[0]);
+                ei.iae += trap(a[1], b[1]);
+            };
+            acc(&mut m.tracking, &p.tracking, &now.tracking);
+            acc(&mut m.control, &p.control, &now.control);
+            // Torques are held over the step; the wheel speeds move, so trapezoid on them.
+            let tq = &p.torques;
+            m.torque_energy += (tq.right.sq() + tq.left.sq()) * h;
+            m.mechanical_energy += trap((tq.right * p.wheels.right).abs(), (tq.right * r.wheels.right).abs())
+                + trap((tq.left * p.wheels.left).abs(), (tq.left * r.wheels.left).abs());
+            m.steps += 1;
+        }
+        if r.control_tick {
+            if let Some((v, w)) = self.prev_command {
+                m.tv_v += (r.command.v - v).abs();
+                m.tv_w += (r.command.w - w).abs();
+            }
+            self.prev_command = Some((r.command.v, r.command.w));
+            if r.heading.intercept != InterceptStatus::NotPredicted
+                && r.heading.intercept.interception().is_none()
+            {
+                m.no_interception_ticks += 1;
+            }
+        }
+        m.peak_torque = m.peak_torque.max(r.torques.right.abs()).max(r.torques.left.abs());
+        m.peak_v = m.peak_v.max(r.command.v.abs());
+        m.peak_w = m.peak_w.max(r.command.w.abs());
+        if m.reached_at.is_none() {
+            let d_sq = r.tracking_error.x.sq() + r.tracking_error.y.sq();
+            if d_sq <= self.thresholds.reach_radius.sq() {
+                m.reached_at = Some(r.time);
+            }
+        }
+        m.tracking.final_error = r.tracking_error;
+        m.control.final_error = r.control_error;
+        if self.violates(&r.tracking_error) {
+            self.last_violation[0] = Some(r.time);
+        }
+        if self.violates(&r.control_error) {
+            self.last_violation[1] = Some(r.time);
+        }
+        self.prev = Some(now);
+        self.last_time = Some(r.time);
+    }
+
+    /// Counts a control tick's guard and saturation flags.
+    #[inline]
+    pub fn add_flags(&mut self, guarded: bool, saturated: bool) {
+        self.metrics.guard_ticks += u64::from(guarded);
+        self.metrics.saturated_ticks += u64::from(saturated);
+    }
+
+    /// The metrics so far (convergence times as if the run ended at the last sample).
+    pub fn metrics(&self) -> Metrics<T> {
+        let mut m = self.metrics;
+        let conv = |violation: Option<T>| match (violation, self.last_time) {
+            (None, Some(_)) => Some(T::ZERO),
+            // The first sample after the last violation.
+            (Some(v), Some(l)) if v < l => Some(v + self.dt),
+            _ => None,
+        };
+        m.tracking.convergence_time = conv(self.last_violation[0]);
+        m.control.convergence_time = conv(self.last_violation[1]);
+        m.final_distance = m.tracking.final_error.x.hypot(m.tracking.final_error.y);
+        m
+    }
+}

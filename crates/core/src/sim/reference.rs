@@ -1,0 +1,109 @@
+//! Every reference trajectory the simulator knows.
+
+use super::{ScenarioError, SplinePath, VelocityProfile};
+use crate::trajectory::{AnalyticTrajectory, Trajectory};
+use crate::{Real, TargetState};
+
+/// A reference trajectory: analytic (no_std) or one that needs allocation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reference<T> {
+    /// Circle, line, lemniscate, figure-eight, sinusoid or a stationary point.
+    Analytic(AnalyticTrajectory<T>),
+    /// A target driven by `(v_d(t), w_d(t))` profiles.
+    Profile(VelocityProfile<T>),
+    /// A cubic spline through waypoints at a constant speed.
+    Spline(SplinePath<T>),
+}
+
+impl<T: Real> Trajectory<T> for Reference<T> {
+    #[inline]
+    fn sample(&self, t: T) -> TargetState<T> {
+        match self {
+            Self::Analytic(a) => a.sample(t),
+            Self::Profile(p) => p.sample(t),
+            Self::Spline(s) => s.sample(t),
+        }
+    }
+}
+
+impl<T: Real> Reference<T> {
+    /// A short name of the kind (`circle`, `line`, ..., `profile`, `spline`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Analytic(a) => match a {
+                AnalyticTrajectory::Circle(_) => "circle",
+                AnalyticTrajectory::Line(_) => "line",
+                AnalyticTrajectory::Lemniscate(_) => "lemniscate",
+                AnalyticTrajectory::FigureEight(_) => "figure_eight",
+                AnalyticTrajectory::Sinusoid(_) => "sinusoid",
+                AnalyticTrajectory::Stationary(_) => "stationary",
+            },
+            Self::Profile(_) => "profile",
+            Self::Spline(_) => "spline",
+        }
+    }
+
+    /// Checks the parameters.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        let finite = |f: &str, x: T| {
+            if x.is_finite() {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(format!("reference.{f}"), x, "a finite number"))
+            }
+        };
+        let positive = |f: &str, x: T| {
+            if x.is_finite() && x > T::ZERO {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(format!("reference.{f}"), x, "finite and > 0"))
+            }
+        };
+        match self {
+            Self::Analytic(AnalyticTrajectory::Circle(c)) => {
+                finite("center_x", c.center_x)?;
+                finite("center_y", c.center_y)?;
+                positive("radius", c.radius)?;
+                finite("speed", c.speed)?;
+                finite("start_angle", c.start_angle)
+            }
+            Self::Analytic(AnalyticTrajectory::Line(l)) => {
+                finite("x0", l.x0)?;
+                finite("y0", l.y0)?;
+                finite("heading", l.heading)?;
+                finite("speed", l.speed)
+            }
+            Self::Analytic(AnalyticTrajectory::Lemniscate(l)) => {
+                finite("center_x", l.center_x)?;
+                finite("center_y", l.center_y)?;
+                positive("a", l.a)?;
+                finite("rate", l.rate)?;
+                finite("phase", l.phase)
+            }
+            Self::Analytic(AnalyticTrajectory::FigureEight(f)) => {
+                finite("center_x", f.center_x)?;
+                finite("center_y", f.center_y)?;
+                positive("a", f.a)?;
+                positive("b", f.b)?;
+                finite("rate", f.rate)?;
+                finite("phase", f.phase)
+            }
+            Self::Analytic(AnalyticTrajectory::Sinusoid(s)) => {
+                finite("x0", s.x0)?;
+                finite("y0", s.y0)?;
+                finite("heading", s.heading)?;
+                finite("speed", s.speed)?;
+                finite("amplitude", s.amplitude)?;
+                positive("period", s.period)
+            }
+            Self::Analytic(AnalyticTrajectory::Stationary(s)) => {
+                if s.pose.is_finite() {
+                    Ok(())
+                } else {
+                    Err(ScenarioError::new("reference.pose", format!("{:?}", s.pose), "finite numbers"))
+                }
+            }
+            Self::Profile(_) | Self::Spline(_) => Ok(()), // checked when built
+        }
+    }
+}

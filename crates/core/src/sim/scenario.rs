@@ -1,0 +1,286 @@
+//! A scenario: robot, plant, reference, strategy, controller and simulation settings.
+
+use super::{Reference, ScenarioError};
+use crate::trajectory::{AnalyticTrajectory, Circle};
+use crate::{
+    Controller, HeadingStrategy, KinematicController, Pose, RateSource, Real, RobotParams, Velocity,
+    VelocityLoop,
+};
+
+/// Which plant the simulator integrates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlantKind {
+    /// The dynamic model of eq. 8 driven by the dynamic controller's torques.
+    #[default]
+    Dynamic,
+    /// The ideal kinematic plant: `v = v_c`, `w = w_c` (after the wheel-speed limit).
+    Kinematic,
+}
+
+/// Actuator limits.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Limits<T> {
+    /// Largest wheel torque magnitude (N m).
+    pub torque: Option<T>,
+    /// Largest wheel speed magnitude (rad/s).
+    pub wheel_speed: Option<T>,
+}
+
+/// Seeded Gaussian measurement noise on the pose the controller sees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Noise<T> {
+    /// Standard deviation of x and y (m).
+    pub position: T,
+    /// Standard deviation of theta (rad).
+    pub heading: T,
+    /// Seed of the noise generator.
+    pub seed: u64,
+}
+
+/// A disturbance torque added to each wheel by the plant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Disturbance<T> {
+    /// None.
+    #[default]
+    None,
+    /// Constant torques (N m) on the right and left wheels.
+    Constant {
+        /// Right wheel (N m).
+        right: T,
+        /// Left wheel (N m).
+        left: T,
+    },
+    /// Zero-mean Gaussian torques of standard deviation `std` (N m), drawn afresh for each wheel
+    /// at every control tick and held over it.
+    Random {
+        /// Standard deviation (N m).
+        std: T,
+        /// Seed.
+        seed: u64,
+    },
+}
+
+/// A bound on the commands: a run whose `abs(v_c)` or `abs(w_c)` exceeds it stops with
+/// [`super::SimError::CommandBound`] (the tuner counts it as failed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommandBound<T> {
+    /// Largest `abs(v_c)` (m/s).
+    pub v: T,
+    /// Largest `abs(w_c)` (rad/s).
+    pub w: T,
+}
+
+/// Thresholds of the convergence and reach metrics (NOTES.md, convention 6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Thresholds<T> {
+    /// `abs(x_e), abs(y_e) <=` this (m). Default 0.05.
+    pub position: T,
+    /// `abs(theta_e) <=` this (rad). Default 0.05.
+    pub heading: T,
+    /// The target counts as reached once the distance is at most this (m). Default 0.05.
+    pub reach_radius: T,
+}
+
+impl<T: Real> Default for Thresholds<T> {
+    fn default() -> Self {
+        Self { position: T::lit(0.05), heading: T::lit(0.05), reach_radius: T::lit(0.05) }
+    }
+}
+
+/// Everything one closed-loop run needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario<T> {
+    /// The controller's model of the robot (Table 1 by default).
+    pub model: RobotParams<T>,
+    /// The plant's parameters (equal to `model` unless there is a mismatch).
+    pub plant: RobotParams<T>,
+    /// Which plant.
+    pub plant_kind: PlantKind,
+    /// Velocity-loop gains of the dynamic controller.
+    pub velocity_loop: VelocityLoop<T>,
+    /// Actuator limits.
+    pub limits: Limits<T>,
+    /// Initial pose of the robot (the paper: `(6, 2, pi)`).
+    pub initial_pose: Pose<T>,
+    /// Initial body velocity (the paper: rest).
+    pub initial_velocity: Velocity<T>,
+    /// The reference trajectory.
+    pub reference: Reference<T>,
+    /// The desired-heading strategy.
+    pub strategy: HeadingStrategy<T>,
+    /// The kinematic controller.
+    pub controller: Controller<T>,
+    /// Which rate the controller is fed as `w_d`.
+    pub rate_source: RateSource,
+    /// Integration step (s). Default 1 ms.
+    pub dt: T,
+    /// Horizon (s). Default 10 s.
+    pub horizon: T,
+    /// The controller runs every this many integration steps (>= 1).
+    pub control_every: u32,
+    /// Measurement noise.
+    pub noise: Option<Noise<T>>,
+    /// Disturbance torque.
+    pub disturbance: Disturbance<T>,
+    /// Command bound (a failed run beyond it).
+    pub command_bound: Option<CommandBound<T>>,
+    /// Metric thresholds.
+    pub thresholds: Thresholds<T>,
+}
+
+/// The most integration steps one run may take (10^8 steps: a trace of that would be gigabytes).
+pub const MAX_STEPS: f64 = 1e8;
+
+impl<T: Real> Scenario<T> {
+    /// The paper's scenario: Table 1 robot from `(6, 2, pi)` at rest, the circle of eq. 27,
+    /// interception heading, sliding mode with Table 3's gains, dynamic plant with `K = 50`,
+    /// RK4 at 1 ms for 10 s.
+    pub fn paper() -> Self {
+        Self {
+            model: RobotParams::paper(),
+            plant: RobotParams::paper(),
+            plant_kind: PlantKind::Dynamic,
+            velocity_loop: VelocityLoop::default(),
+            limits: Limits::default(),
+            initial_pose: Pose::new(T::lit(6.0), T::TWO, T::PI),
+            initial_velocity: Velocity::default(),
+            reference: Reference::Analytic(AnalyticTrajectory::Circle(Circle::paper())),
+            strategy: HeadingStrategy::intercept(),
+            controller: Controller::sliding_mode(),
+            rate_source: RateSource::Reference,
+            dt: T::lit(1e-3),
+            horizon: T::lit(10.0),
+            control_every: 1,
+            noise: None,
+            disturbance: Disturbance::None,
+            command_bound: None,
+            thresholds: Thresholds::default(),
+        }
+    }
+
+    /// The number of integration steps, `round(horizon / dt)`.
+    pub fn steps(&self) -> usize {
+        let n = (self.horizon / self.dt).to_f64().round();
+        if (0.0..=MAX_STEPS).contains(&n) {
+            n as usize
+        } else {
+            0
+        }
+    }
+
+    /// Checks every value; the error names the field (as in the TOML file), the value and what is
+    /// accepted.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        let dt = self.dt.to_f64();
+        let horizon = self.horizon.to_f64();
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(ScenarioError::new("simulation.dt", dt, "a finite time step > 0 s"));
+        }
+        if !(horizon > 0.0 && horizon.is_finite()) {
+            return Err(ScenarioError::new("simulation.horizon", horizon, "a finite horizon > 0 s"));
+        }
+        if dt > horizon {
+            return Err(ScenarioError::new(
+                "simulation.dt",
+                dt,
+                format!("at most the horizon ({horizon} s)"),
+            ));
+        }
+        if horizon / dt > MAX_STEPS {
+            return Err(ScenarioError::new(
+                "simulation.horizon",
+                horizon,
+                format!("at most {MAX_STEPS:e} steps of dt = {dt} s (here {:.3e})", horizon / dt),
+            ));
+        }
+        if self.control_every == 0 {
+            return Err(ScenarioError::new("simulation.control_every", 0, "an integer >= 1"));
+        }
+        for (prefix, p) in [("robot", &self.model), ("plant", &self.plant)] {
+            if let Err(field) = p.check() {
+                let value = match field {
+                    "half_track" => p.half_track,
+                    "wheel_radius" => p.wheel_radius,
+                    "mass" => p.mass,
+                    "platform_mass" => p.platform_mass,
+                    "inertia" => p.inertia,
+                    "wheel_inertia" => p.wheel_inertia,
+                    _ => p.com_offset,
+                };
+                let accepted = match field {
+                    "platform_mass" => "0 < platform_mass <= mass (kg)",
+                    "wheel_inertia" => "finite and >= 0 (kg m^2)",
+                    "com_offset" => "finite (m)",
+                    _ => "finite and > 0",
+                };
+                return Err(ScenarioError::new(format!("{prefix}.{field}"), value, accepted));
+            }
+        }
+        let pos = |field: &str, x: T, unit: &str| -> Result<(), ScenarioError> {
+            if x.is_finite() && x > T::ZERO {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(field, x, format!("finite and > 0 ({unit})")))
+            }
+        };
+        pos("plant.velocity_gain_v", self.velocity_loop.k_v, "1/s")?;
+        pos("plant.velocity_gain_w", self.velocity_loop.k_w, "1/s")?;
+        if let Some(t) = self.limits.torque {
+            pos("robot.torque_limit", t, "N m")?;
+        }
+        if let Some(w) = self.limits.wheel_speed {
+            pos("robot.wheel_speed_limit", w, "rad/s")?;
+        }
+        if !self.initial_pose.is_finite() {
+            return Err(ScenarioError::new(
+                "robot.initial_pose",
+                format!("{:?}", self.initial_pose),
+                "finite numbers",
+            ));
+        }
+        if !self.initial_velocity.is_finite() {
+            return Err(ScenarioError::new(
+                "robot.initial_velocity",
+                format!("{:?}", self.initial_velocity),
+                "finite",
+            ));
+        }
+        self.controller.check().map_err(|e| {
+            ScenarioError::new(format!("controller.{}", self.controller.name()), e, "valid parameters")
+        })?;
+        if let HeadingStrategy::Intercept(h) = &self.strategy {
+            pos("heading.min_speed", h.min_speed, "m/s")?;
+            if let Some(v) = h.nominal_speed {
+                pos("heading.nominal_speed", v, "m/s")?;
+            }
+        }
+        if let Some(n) = &self.noise {
+            for (f, x) in [("noise.position", n.position), ("noise.heading", n.heading)] {
+                if !(x.is_finite() && x >= T::ZERO) {
+                    return Err(ScenarioError::new(f, x, "finite and >= 0"));
+                }
+            }
+        }
+        match self.disturbance {
+            Disturbance::Constant { right, left } if !(right.is_finite() && left.is_finite()) => {
+                return Err(ScenarioError::new(
+                    "disturbance.torque",
+                    format!("({right}, {left})"),
+                    "finite (N m)",
+                ));
+            }
+            Disturbance::Random { std, .. } if !(std.is_finite() && std >= T::ZERO) => {
+                return Err(ScenarioError::new("disturbance.std", std, "finite and >= 0 (N m)"));
+            }
+            _ => {}
+        }
+        if let Some(b) = &self.command_bound {
+            pos("simulation.command_bound_v", b.v, "m/s")?;
+            pos("simulation.command_bound_w", b.w, "rad/s")?;
+        }
+        pos("metrics.position_threshold", self.thresholds.position, "m")?;
+        pos("metrics.heading_threshold", self.thresholds.heading, "rad")?;
+        pos("metrics.reach_radius", self.thresholds.reach_radius, "m")?;
+        self.reference.check()
+    }
+}
