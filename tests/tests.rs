@@ -3,3 +3,4 @@
 mod core_properties;
 mod heading_rates;
 mod simulator;
+mod tuner;

@@ -1,1 +1,23 @@
-//! tune
+//! The particle swarm tuner (behind `std`): MATLAB's documented `particleswarm` algorithm
+//! (NOTES.md, convention 8), parallel with rayon and bit-identical for a seed whatever the number
+//! of threads; and the objective that tunes controller gains on scenarios.
+//!
+//! ```
+//! use waylay_core::tune::{Bounds, Swarm, SwarmOptions};
+//! let sphere = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+//! let bounds = Bounds::new(vec![(-5.0, 5.0); 2]).unwrap();
+//! let result = Swarm::new(SwarmOptions::default(), bounds, 7, &sphere).unwrap().run(&sphere, &mut ());
+//! assert!(result.best_cost < 1e-6);
+//! ```
+
+mod gains;
+mod metric;
+mod objective;
+mod options;
+mod swarm;
+
+pub use gains::{Aggregate, GainObjective, TunedParam};
+pub use metric::Metric;
+pub use objective::Objective;
+pub use options::{Bounds, InertiaRule, SwarmOptions, TuneError};
+pub use swarm::{IterationInfo, StopReason, Swarm, SwarmObserver, SwarmResult};

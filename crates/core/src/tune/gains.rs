@@ -1,0 +1,183 @@
+//! The objective that tunes named controller parameters on one scenario or a set of them.
+
+use super::{Bounds, Metric, Objective, TuneError};
+use crate::sim::{Scenario, Simulation};
+use crate::KinematicController;
+use serde::{Deserialize, Serialize};
+use std::string::String;
+use core::sync::atomic::{AtomicU64, Ordering};
+use std::vec::Vec;
+
+/// A tuned controller parameter and its bounds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TunedParam {
+    /// The parameter's name (`g1`, `g2` for sliding mode; `a`, `bd` for backstepping; ...).
+    pub name: String,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// How the costs of several scenarios combine.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// The mean over the scenarios.
+    #[default]
+    Mean,
+    /// The worst scenario.
+    Worst,
+}
+
+/// Tunes controller parameters: the cost of a position is the chosen metric of each scenario
+/// run with those parameters, combined by `aggregate`. A run that fails (non-finite state, or a
+/// command beyond the scenario's bound) costs `penalty`, and is counted.
+///
+/// ```
+/// use waylay_core::sim::Scenario;
+/// use waylay_core::tune::{Aggregate, GainObjective, Metric, Objective, TunedParam};
+/// let mut s = Scenario::<f64>::paper();
+/// s.horizon = 1.0;
+/// let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
+/// let obj = GainObjective::new(vec![s], vec![p("g1"), p("g2")], Metric::ItseControl, Aggregate::Mean).unwrap();
+/// assert!(obj.cost(&[13.1741, 32.7398]).is_finite());
+/// ```
+#[derive(Debug)]
+pub struct GainObjective {
+    scenarios: Vec<Scenario<f64>>,
+    params: Vec<TunedParam>,
+    metric: Metric,
+    aggregate: Aggregate,
+    /// The cost of a failed run.
+    pub penalty: f64,
+    runs: AtomicU64,
+    failures: AtomicU64,
+}
+
+/// The default cost of a failed run.
+pub const DEFAULT_PENALTY: f64 = 1e6;
+
+impl GainObjective {
+    /// Checks that every parameter exists on every scenario's controller, that its bounds are
+    /// ordered, and that the scenarios are valid.
+    pub fn new(
+        scenarios: Vec<Scenario<f64>>,
+        params: Vec<TunedParam>,
+        metric: Metric,
+        aggregate: Aggregate,
+    ) -> Result<Self, TuneError> {
+        if scenarios.is_empty() {
+            return Err(TuneError::new("tune: at least one scenario is needed"));
+        }
+        if params.is_empty() {
+            return Err(TuneError::new("tune.params: at least one parameter is needed"));
+        }
+        for (i, s) in scenarios.iter().enumerate() {
+            s.check().map_err(|e| TuneError::new(format!("scenario {i}: {e}")))?;
+            for p in &params {
+                if s.controller.param(&p.name).is_none() {
+                    return Err(TuneError::new(format!(
+                        "tune.params: {} has no parameter `{}`; it has: {}",
+                        s.controller.name(),
+                        p.name,
+                        s.controller.param_names().join(", ")
+                    )));
+                }
+            }
+        }
+        for p in &params {
+            if !(p.min.is_finite() && p.max.is_finite() && p.min <= p.max) {
+                return Err(TuneError::new(format!(
+                    "tune.params.{}: bounds [{}, {}] must be finite with min <= max",
+                    p.name, p.min, p.max
+                )));
+            }
+        }
+        Ok(Self {
+            scenarios,
+            params,
+            metric,
+            aggregate,
+            penalty: DEFAULT_PENALTY,
+            runs: AtomicU64::new(0),
+            failures: AtomicU64::new(0),
+        })
+    }
+
+    /// The swarm's bounds, one pair per parameter.
+    pub fn bounds(&self) -> Bounds {
+        match Bounds::new(self.params.iter().map(|p| (p.min, p.max)).collect()) {
+            Ok(b) => b,
+            Err(_) => unreachable_bounds(),
+        }
+    }
+
+    /// The tuned parameters.
+    pub fn params(&self) -> &[TunedParam] {
+        &self.params
+    }
+
+    /// The scenarios.
+    pub fn scenarios(&self) -> &[Scenario<f64>] {
+        &self.scenarios
+    }
+
+    /// `scenario` with the parameters set to `x`.
+    pub fn apply(&self, scenario: &Scenario<f64>, x: &[f64]) -> Scenario<f64> {
+        let mut s = scenario.clone();
+        for (p, &v) in self.params.iter().zip(x) {
+            // Existence was checked in `new`.
+            let _ = s.controller.set_param(&p.name, v);
+        }
+        s
+    }
+
+    /// The cost of one scenario, `None` for a failed run.
+    pub fn scenario_cost(&self, scenario: &Scenario<f64>, x: &[f64]) -> Option<f64> {
+        let s = self.apply(scenario, x);
+        let horizon = s.horizon;
+        let r = Simulation::new(s).ok()?.run(&mut ()).ok()?;
+        let c = self.metric.value(&r.metrics, horizon);
+        c.is_finite().then_some(c)
+    }
+
+    /// Runs evaluated so far.
+    pub fn runs(&self) -> u64 {
+        self.runs.load(Ordering::Relaxed)
+    }
+
+    /// Runs that failed so far.
+    pub fn failures(&self) -> u64 {
+        self.failures.load(Ordering::Relaxed)
+    }
+}
+
+/// Bounds were checked in `GainObjective::new`; this cannot be reached, but must not panic.
+fn unreachable_bounds() -> Bounds {
+    match Bounds::new(std::vec![(0.0, 0.0)]) {
+        Ok(b) => b,
+        Err(_) => unreachable_bounds(),
+    }
+}
+
+impl Objective for GainObjective {
+    fn cost(&self, x: &[f64]) -> f64 {
+        let mut acc = match self.aggregate {
+            Aggregate::Mean => 0.0,
+            Aggregate::Worst => f64::MIN,
+        };
+        for s in &self.scenarios {
+            self.runs.fetch_add(1, Ordering::Relaxed);
+            let c = self.scenario_cost(s, x).unwrap_or_else(|| {
+                self.failures.fetch_add(1, Ordering::Relaxed);
+                self.penalty
+            });
+            match self.aggregate {
+                Aggregate::Mean => acc += c / self.scenarios.len() as f64,
+                Aggregate::Worst => acc = acc.max(c),
+            }
+        }
+        acc
+    }
+}

@@ -1,0 +1,428 @@
+//! MATLAB's documented `particleswarm` algorithm, one iteration at a time.
+
+use super::{Bounds, InertiaRule, Objective, SwarmOptions, TuneError};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use core::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+use std::vec::Vec;
+
+/// Why the swarm stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The best cost changed by at most `function_tolerance` (relative) over the stall window.
+    Stall,
+    /// `max_iterations` reached.
+    MaxIterations,
+    /// The best cost reached `objective_limit`.
+    ObjectiveLimit,
+    /// `max_time` elapsed.
+    TimeLimit,
+    /// Cancelled from outside.
+    Cancelled,
+}
+
+impl StopReason {
+    /// A short description.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Self::Stall => {
+                "stall: relative change of the best cost within the tolerance over the stall window"
+            }
+            Self::MaxIterations => "maximum number of iterations reached",
+            Self::ObjectiveLimit => "objective limit reached",
+            Self::TimeLimit => "time limit reached",
+            Self::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// What an observer sees after each iteration (iteration 0 is the initial swarm).
+#[derive(Clone, Copy, Debug)]
+pub struct IterationInfo<'a> {
+    /// Iteration number.
+    pub iteration: usize,
+    /// Best cost so far.
+    pub best_cost: f64,
+    /// Best position so far.
+    pub best_position: &'a [f64],
+    /// Mean cost of the swarm's current positions (failed runs at the worst cost excluded).
+    pub mean_cost: f64,
+    /// Inertia `W` for the next iteration.
+    pub inertia: f64,
+    /// Neighbourhood size for the next iteration.
+    pub neighborhood: usize,
+    /// Objective evaluations so far.
+    pub evaluations: u64,
+}
+
+/// Sees every iteration. `()` ignores them; closures `FnMut(&IterationInfo)` work too.
+pub trait SwarmObserver {
+    /// Called after the initial swarm and after each iteration.
+    fn iteration(&mut self, info: &IterationInfo<'_>);
+}
+
+impl SwarmObserver for () {
+    fn iteration(&mut self, _: &IterationInfo<'_>) {}
+}
+
+impl<F: FnMut(&IterationInfo<'_>)> SwarmObserver for F {
+    fn iteration(&mut self, info: &IterationInfo<'_>) {
+        self(info)
+    }
+}
+
+/// The outcome of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SwarmResult {
+    /// Best position found.
+    pub best_position: Vec<f64>,
+    /// Its cost.
+    pub best_cost: f64,
+    /// Iterations run (not counting the initial swarm).
+    pub iterations: usize,
+    /// Objective evaluations.
+    pub evaluations: u64,
+    /// Why it stopped.
+    pub stop_reason: StopReason,
+    /// Best cost after each iteration, starting with the initial swarm.
+    pub best_history: Vec<f64>,
+    /// Mean cost of the swarm after each iteration.
+    pub mean_history: Vec<f64>,
+}
+
+/// The swarm: its whole state serializes, so that a run can be checkpointed and resumed
+/// exactly (the time limit aside, which is wall-clock).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Swarm {
+    options: SwarmOptions,
+    bounds: Bounds,
+    x: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    p: Vec<Vec<f64>>,
+    pf: Vec<f64>,
+    best: Vec<f64>,
+    best_cost: f64,
+    iteration: usize,
+    inertia: f64,
+    min_neighborhood: usize,
+    neighborhood: usize,
+    stall_counter: usize,
+    best_history: Vec<f64>,
+    mean_history: Vec<f64>,
+    evaluations: u64,
+    elapsed: f64,
+    rng: ChaCha8Rng,
+    stopped: Option<StopReason>,
+}
+
+/// A non-finite cost counts as the worst cost (finite, so that checkpoints stay valid JSON).
+pub(crate) const WORST: f64 = f64::MAX;
+
+fn sanitize(c: f64) -> f64 {
+    if c.is_finite() {
+        c
+    } else {
+        WORST
+    }
+}
+
+fn evaluate(objective: &(impl Objective + ?Sized), xs: &[Vec<f64>]) -> Vec<f64> {
+    xs.par_iter().map(|x| sanitize(objective.cost(x))).collect()
+}
+
+fn mean_of(costs: &[f64]) -> f64 {
+    let ok: Vec<f64> = costs.iter().copied().filter(|c| *c < WORST).collect();
+    if ok.is_empty() {
+        WORST
+    } else {
+        ok.iter().sum::<f64>() / ok.len() as f64
+    }
+}
+
+impl Swarm {
+    /// Creates and evaluates the initial swarm: positions uniform in the bounds, velocities
+    /// uniform in `[-span, span]` (iteration 0).
+    pub fn new(
+        options: SwarmOptions,
+        bounds: Bounds,
+        seed: u64,
+        objective: &(impl Objective + ?Sized),
+    ) -> Result<Self, TuneError> {
+        options.check()?;
+        let started = Instant::now();
+        let nvars = bounds.len();
+        let n = options.swarm_size_for(nvars);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (lo, hi) = (bounds.lower().to_vec(), bounds.upper().to_vec());
+        let mut x = Vec::with_capacity(n);
+        let mut v = Vec::with_capacity(n);
+        for _ in 0..n {
+            let xi: Vec<f64> = lo.iter().zip(&hi).map(|(l, h)| l + (h - l) * rng.random::<f64>()).collect();
+            let vi: Vec<f64> =
+                lo.iter().zip(&hi).map(|(l, h)| (h - l) * (2.0 * rng.random::<f64>() - 1.0)).collect();
+            x.push(xi);
+            v.push(vi);
+        }
+        let f = evaluate(objective, &x);
+        let (bi, bc) =
+            f.iter().enumerate().fold((0, WORST), |acc, (i, &c)| if c < acc.1 { (i, c) } else { acc });
+        let min_neighborhood = ((n as f64 * options.min_neighbors_fraction).floor() as usize).max(2);
+        let best = x.get(bi).cloned().unwrap_or_else(|| lo.clone());
+        let mean = mean_of(&f);
+        Ok(Self {
+            inertia: options.inertia_range.1,
+            options,
+            bounds,
+            p: x.clone(),
+            pf: f,
+            x,
+            v,
+            best,
+            best_cost: bc,
+            iteration: 0,
+            min_neighborhood,
+            neighborhood: min_neighborhood,
+            stall_counter: 0,
+            best_history: std::vec![bc],
+            mean_history: std::vec![mean],
+            evaluations: n as u64,
+            elapsed: started.elapsed().as_secs_f64(),
+            rng,
+            stopped: None,
+        })
+    }
+
+    /// The number of particles.
+    pub fn size(&self) -> usize {
+        self.x.len()
+    }
+
+    /// The iteration count (0 after the initial swarm).
+    pub fn iteration(&self) -> usize {
+        self.iteration
+    }
+
+    /// The best cost so far.
+    pub fn best_cost(&self) -> f64 {
+        self.best_cost
+    }
+
+    /// The best position so far.
+    pub fn best_position(&self) -> &[f64] {
+        &self.best
+    }
+
+    /// Every particle's current position.
+    pub fn positions(&self) -> &[Vec<f64>] {
+        &self.x
+    }
+
+    /// The bounds.
+    pub fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    /// Why the swarm stopped, if it did.
+    pub fn stopped(&self) -> Option<StopReason> {
+        self.stopped
+    }
+
+    /// What an observer sees now.
+    pub fn info(&self) -> IterationInfo<'_> {
+        IterationInfo {
+            iteration: self.iteration,
+            best_cost: self.best_cost,
+            best_position: &self.best,
+            mean_cost: self.mean_history.last().copied().unwrap_or(WORST),
+            inertia: self.inertia,
+            neighborhood: self.neighborhood,
+            evaluations: self.evaluations,
+        }
+    }
+
+    /// Marks the swarm as cancelled.
+    pub fn cancel(&mut self) {
+        self.stopped.get_or_insert(StopReason::Cancelled);
+    }
+
+    /// One iteration (MATLAB's steps: velocity with a random neighbourhood's best, position,
+    /// bounds, evaluation, then the adaptive inertia and neighbourhood). Returns why the swarm
+    /// stopped, if it now has.
+    pub fn step(&mut self, objective: &(impl Objective + ?Sized)) -> Option<StopReason> {
+        if self.stopped.is_some() {
+            return self.stopped;
+        }
+        let started = Instant::now();
+        let n = self.x.len();
+        let opts = &self.options;
+        let (lo, hi) = (self.bounds.lower(), self.bounds.upper());
+        let k = self.neighborhood.min(n.saturating_sub(1)).max(1);
+        // Every random number is drawn here, serially and in particle order, so that the result
+        // does not depend on how rayon schedules the evaluations.
+        for i in 0..n {
+            let mut g_best = WORST;
+            let mut g = i;
+            for j in rand::seq::index::sample(&mut self.rng, n - 1, k).into_iter() {
+                let j = if j >= i { j + 1 } else { j };
+                let c = self.pf.get(j).copied().unwrap_or(WORST);
+                if c < g_best || g == i {
+                    g_best = c;
+                    g = j;
+                }
+            }
+            let gi = self.p.get(g).cloned().unwrap_or_default();
+            let (Some(xi), Some(vi), Some(pi)) = (self.x.get_mut(i), self.v.get_mut(i), self.p.get(i)) else {
+                continue;
+            };
+            let dims = xi.iter_mut().zip(vi.iter_mut()).zip(pi.iter().zip(&gi)).zip(lo.iter().zip(hi));
+            for (((x, vel), (p, gd)), (l, h)) in dims {
+                let (u1, u2): (f64, f64) = (self.rng.random(), self.rng.random());
+                let mut nv = self.inertia * *vel
+                    + opts.self_weight * u1 * (p - *x)
+                    + opts.social_weight * u2 * (gd - *x);
+                let mut nx = *x + nv;
+                // Clamp to the bounds; a velocity component pointing outwards is zeroed.
+                if nx < *l {
+                    nx = *l;
+                    nv = nv.max(0.0);
+                } else if nx > *h {
+                    nx = *h;
+                    nv = nv.min(0.0);
+                }
+                *x = nx;
+                *vel = nv;
+            }
+        }
+        let f = evaluate(objective, &self.x);
+        self.evaluations += n as u64;
+        let mut improved = false;
+        for (((&c, x), p), pf) in f.iter().zip(&self.x).zip(self.p.iter_mut()).zip(self.pf.iter_mut()) {
+            if c < *pf {
+                *pf = c;
+                p.clone_from(x);
+            }
+            if c < self.best_cost {
+                self.best_cost = c;
+                self.best.clone_from(x);
+                improved = true;
+            }
+        }
+        let (w_lo, w_hi) = opts.inertia_range;
+        if improved {
+            self.stall_counter = self.stall_counter.saturating_sub(1);
+            self.neighborhood = self.min_neighborhood;
+        } else {
+            self.stall_counter += 1;
+            self.neighborhood = (self.neighborhood + self.min_neighborhood).min(n.saturating_sub(1).max(1));
+        }
+        if improved || opts.inertia_rule == InertiaRule::EveryIteration {
+            if self.stall_counter < 2 {
+                self.inertia *= 2.0;
+            } else if self.stall_counter > 5 {
+                self.inertia /= 2.0;
+            }
+            self.inertia = self.inertia.clamp(w_lo, w_hi);
+        }
+        self.iteration += 1;
+        self.best_history.push(self.best_cost);
+        self.mean_history.push(mean_of(&f));
+        self.elapsed += started.elapsed().as_secs_f64();
+        self.stopped = self.stop_check();
+        self.stopped
+    }
+
+    fn stop_check(&self) -> Option<StopReason> {
+        let o = &self.options;
+        if let Some(limit) = o.objective_limit {
+            if self.best_cost <= limit {
+                return Some(StopReason::ObjectiveLimit);
+            }
+        }
+        let window = o.max_stall_iterations;
+        if self.iteration > window && self.best_cost < WORST {
+            let worst_recent = self.best_history.iter().rev().take(window).copied().fold(f64::MIN, f64::max);
+            let change = (worst_recent - self.best_cost).abs() / self.best_cost.abs().max(1.0);
+            if change <= o.function_tolerance {
+                return Some(StopReason::Stall);
+            }
+        }
+        if self.iteration >= o.max_iterations_for(self.bounds.len()) {
+            return Some(StopReason::MaxIterations);
+        }
+        if let Some(t) = o.max_time {
+            if self.elapsed >= t {
+                return Some(StopReason::TimeLimit);
+            }
+        }
+        None
+    }
+
+    /// Iterates until a stop; `observer` sees the current state first and every iteration after.
+    pub fn run(
+        self,
+        objective: &(impl Objective + ?Sized),
+        observer: &mut impl SwarmObserver,
+    ) -> SwarmResult {
+        self.run_cancellable(objective, observer, None)
+    }
+
+    /// As [`Swarm::run`], also stopping (with [`StopReason::Cancelled`]) once `cancel` is set;
+    /// the flag is read between iterations.
+    pub fn run_cancellable(
+        mut self,
+        objective: &(impl Objective + ?Sized),
+        observer: &mut impl SwarmObserver,
+        cancel: Option<&AtomicBool>,
+    ) -> SwarmResult {
+        if self.iteration == 0 {
+            observer.iteration(&self.info());
+        }
+        self.run_until(objective, observer, cancel, usize::MAX);
+        self.result()
+    }
+
+    /// Runs at most `iterations` iterations (or until a stop), for callers that step a swarm in
+    /// slices (the browser's worker, checkpointing). Returns the stop reason if it stopped.
+    pub fn run_until(
+        &mut self,
+        objective: &(impl Objective + ?Sized),
+        observer: &mut impl SwarmObserver,
+        cancel: Option<&AtomicBool>,
+        iterations: usize,
+    ) -> Option<StopReason> {
+        for _ in 0..iterations {
+            if self.stopped.is_some() {
+                break;
+            }
+            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                self.stopped = Some(StopReason::Cancelled);
+                break;
+            }
+            self.step(objective);
+            observer.iteration(&self.info());
+        }
+        self.stopped
+    }
+
+    /// The result so far (stop reason `Cancelled` if it has not stopped).
+    pub fn result(&self) -> SwarmResult {
+        SwarmResult {
+            best_position: self.best.clone(),
+            best_cost: self.best_cost,
+            iterations: self.iteration,
+            evaluations: self.evaluations,
+            stop_reason: self.stopped.unwrap_or(StopReason::Cancelled),
+            best_history: self.best_history.clone(),
+            mean_history: self.mean_history.clone(),
+        }
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SwarmOptions {
+        &self.options
+    }
+}

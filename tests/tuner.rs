@@ -1,0 +1,198 @@
+//! The particle swarm tuner (issue 4): known optima, determinism across thread counts, bounds,
+//! checkpoint and resume, stall, non-finite costs, and tuning gains on the paper's scenario.
+
+use proptest::prelude::*;
+use waylay_core::sim::{CommandBound, Scenario};
+use waylay_core::tune::{
+    Aggregate, Bounds, GainObjective, Metric, Objective, StopReason, Swarm, SwarmOptions, TunedParam,
+};
+use waylay_core::{Controller, HeadingStrategy};
+
+fn sphere(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum()
+}
+fn rosenbrock(x: &[f64]) -> f64 {
+    x.windows(2).map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (1.0 - w[0]).powi(2)).sum()
+}
+fn rastrigin(x: &[f64]) -> f64 {
+    10.0 * x.len() as f64
+        + x.iter().map(|v| v * v - 10.0 * (2.0 * std::f64::consts::PI * v).cos()).sum::<f64>()
+}
+fn ackley(x: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let s1 = x.iter().map(|v| v * v).sum::<f64>() / n;
+    let s2 = x.iter().map(|v| (2.0 * std::f64::consts::PI * v).cos()).sum::<f64>() / n;
+    -20.0 * (-0.2 * s1.sqrt()).exp() - s2.exp() + 20.0 + std::f64::consts::E
+}
+
+fn minimize(f: &(dyn Fn(&[f64]) -> f64 + Sync), n: usize, bound: f64, seed: u64) -> f64 {
+    let bounds = Bounds::new(vec![(-bound, bound); n]).unwrap();
+    Swarm::new(SwarmOptions::default(), bounds, seed, f).unwrap().run(f, &mut ()).best_cost
+}
+
+/// Each function with MATLAB's default options and budget (swarm min(100, 10 n), at most
+/// 200 n iterations, stall window 20), on seeds 0-4; the optimum is 0 for all of them.
+#[test]
+fn known_optima_are_reached() {
+    type F = fn(&[f64]) -> f64;
+    let cases: [(&str, F, usize, f64, f64); 6] = [
+        ("sphere 5-D", sphere, 5, 5.12, 1e-6),
+        ("rosenbrock 2-D", rosenbrock, 2, 5.0, 1e-3),
+        ("rosenbrock 5-D", rosenbrock, 5, 5.0, 0.5),
+        ("rastrigin 2-D", rastrigin, 2, 5.12, 1e-6),
+        // Multimodal: the swarm ends in a local minimum a few units above the global one.
+        ("rastrigin 10-D", rastrigin, 10, 5.12, 15.0),
+        ("ackley 5-D", ackley, 5, 32.768, 1e-5),
+    ];
+    for (name, f, n, bound, tol) in cases {
+        for seed in 0..5 {
+            let best = minimize(&f, n, bound, seed);
+            assert!(best <= tol, "{name}, seed {seed}: best {best:e} > {tol:e}");
+        }
+    }
+}
+
+fn short_paper(strategy: HeadingStrategy<f64>) -> Scenario<f64> {
+    Scenario { horizon: 1.0, strategy, ..Scenario::paper() }
+}
+
+fn gains(controller: Controller<f64>) -> GainObjective {
+    let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
+    let names: [&str; 2] = if controller.name() == "sliding_mode" { ["g1", "g2"] } else { ["a", "bd"] };
+    let mut s = short_paper(HeadingStrategy::intercept());
+    s.controller = controller;
+    s.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
+    GainObjective::new(vec![s], names.iter().map(|n| p(n)).collect(), Metric::ItseControl, Aggregate::Mean)
+        .unwrap()
+}
+
+#[test]
+fn results_are_identical_whatever_the_thread_count() {
+    let objective = gains(Controller::sliding_mode());
+    let options = SwarmOptions { max_iterations: Some(6), ..SwarmOptions::default() };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            Swarm::new(options.clone(), objective.bounds(), 11, &objective).unwrap().run(&objective, &mut ())
+        })
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(8));
+    assert_eq!(one.iterations, 6);
+}
+
+#[test]
+fn resume_from_a_checkpoint_equals_the_uninterrupted_run() {
+    let f = |x: &[f64]| rosenbrock(x) + 0.1 * rastrigin(x);
+    let bounds = Bounds::new(vec![(-3.0, 3.0); 3]).unwrap();
+    let options = SwarmOptions { max_iterations: Some(80), ..SwarmOptions::default() };
+    let whole = Swarm::new(options.clone(), bounds.clone(), 5, &f).unwrap().run(&f, &mut ());
+    let mut first = Swarm::new(options, bounds, 5, &f).unwrap();
+    first.run_until(&f, &mut (), None, 30);
+    let json = serde_json::to_string(&first).unwrap();
+    drop(first);
+    let resumed: Swarm = serde_json::from_str(&json).unwrap();
+    let rest = resumed.run(&f, &mut ());
+    assert_eq!(whole, rest);
+}
+
+#[test]
+fn stall_stop_fires_on_a_flat_function() {
+    let flat = |_: &[f64]| 3.0;
+    let bounds = Bounds::new(vec![(0.0, 1.0); 2]).unwrap();
+    let r = Swarm::new(SwarmOptions::default(), bounds, 1, &flat).unwrap().run(&flat, &mut ());
+    assert_eq!(r.stop_reason, StopReason::Stall);
+    assert_eq!(r.iterations, 21, "the window is full after 20 iterations and checked after the 21st");
+}
+
+#[test]
+fn objective_limit_and_cancellation_stop_the_run() {
+    let bounds = Bounds::new(vec![(-5.0, 5.0); 2]).unwrap();
+    let options = SwarmOptions { objective_limit: Some(1e-2), ..SwarmOptions::default() };
+    let r = Swarm::new(options, bounds.clone(), 3, &sphere).unwrap().run(&sphere, &mut ());
+    assert_eq!(r.stop_reason, StopReason::ObjectiveLimit);
+    assert!(r.best_cost <= 1e-2);
+    let cancel = std::sync::atomic::AtomicBool::new(true);
+    let r = Swarm::new(SwarmOptions::default(), bounds, 3, &sphere).unwrap().run_cancellable(
+        &sphere,
+        &mut (),
+        Some(&cancel),
+    );
+    assert_eq!((r.stop_reason, r.iterations), (StopReason::Cancelled, 0));
+}
+
+#[test]
+fn non_finite_costs_count_as_the_worst() {
+    // NaN on half the box: the run goes on and finds the optimum in the other half.
+    let f = |x: &[f64]| if x[0] < 0.0 { f64::NAN } else { (x[0] - 1.0).powi(2) + x[1].powi(2) };
+    let bounds = Bounds::new(vec![(-5.0, 5.0); 2]).unwrap();
+    let r = Swarm::new(SwarmOptions::default(), bounds, 9, &f).unwrap().run(&f, &mut ());
+    assert!(r.best_cost < 1e-6 && r.best_position[0] >= 0.0, "{r:?}");
+}
+
+#[test]
+fn observer_sees_every_iteration() {
+    let bounds = Bounds::new(vec![(-5.0, 5.0); 2]).unwrap();
+    let mut seen = Vec::new();
+    let mut obs = |i: &waylay_core::tune::IterationInfo| {
+        seen.push((i.iteration, i.best_cost, i.inertia, i.neighborhood))
+    };
+    let r = Swarm::new(SwarmOptions::default(), bounds, 4, &sphere).unwrap().run(&sphere, &mut obs);
+    assert_eq!(seen.len(), r.iterations + 1);
+    assert!(seen.windows(2).all(|w| w[1].1 <= w[0].1), "best cost never increases");
+    assert_eq!(seen.iter().map(|s| s.1).collect::<Vec<_>>(), r.best_history);
+    assert!(seen.iter().all(|s| (0.1..=1.1).contains(&s.2) && s.3 >= 2 && s.3 <= 19));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+    #[test]
+    fn positions_never_leave_the_bounds(
+        seed in any::<u64>(),
+        pairs in proptest::collection::vec((-100.0f64..100.0, 0.0f64..50.0), 1..5),
+    ) {
+        let bounds = Bounds::new(pairs.iter().map(|(lo, w)| (*lo, lo + w)).collect()).unwrap();
+        // A cost that pulls far outside the box, so that the clamping is exercised.
+        let f = |x: &[f64]| x.iter().map(|v| (v - 1e4).abs()).sum::<f64>();
+        let mut swarm = Swarm::new(SwarmOptions::default(), bounds.clone(), seed, &f).unwrap();
+        for _ in 0..15 {
+            swarm.step(&f);
+            for x in swarm.positions() {
+                for ((v, lo), hi) in x.iter().zip(bounds.lower()).zip(bounds.upper()) {
+                    prop_assert!(*v >= *lo && *v <= *hi, "{v} outside [{lo}, {hi}]");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn tuning_the_paper_gains_improves_on_the_published_ones_and_counts_failures() {
+    for controller in [Controller::sliding_mode(), Controller::backstepping()] {
+        let objective = gains(controller);
+        let published = match controller.name() {
+            "sliding_mode" => [13.1741, 32.7398],
+            _ => [55.1726, 100.0],
+        };
+        let before = objective.cost(&published);
+        let options = SwarmOptions { max_iterations: Some(15), ..SwarmOptions::default() };
+        let r = Swarm::new(options, objective.bounds(), 2, &objective).unwrap().run(&objective, &mut ());
+        assert!(r.best_cost <= before, "{}: tuned {} vs published {before}", controller.name(), r.best_cost);
+        assert_eq!(objective.runs(), r.evaluations + 1);
+        assert!(objective.failures() <= objective.runs());
+    }
+}
+
+#[test]
+fn unknown_parameters_and_bad_bounds_are_rejected() {
+    let s = short_paper(HeadingStrategy::intercept());
+    let p = |n: &str, min, max| TunedParam { name: n.into(), min, max };
+    let err =
+        GainObjective::new(vec![s.clone()], vec![p("k9", 0.1, 1.0)], Metric::ItseTracking, Aggregate::Mean)
+            .unwrap_err();
+    assert!(err.to_string().contains("k9") && err.to_string().contains("g1"), "{err}");
+    let err = GainObjective::new(vec![s], vec![p("g1", 5.0, 1.0)], Metric::ItseTracking, Aggregate::Worst)
+        .unwrap_err();
+    assert!(err.to_string().contains("min <= max"), "{err}");
+}
