@@ -1,1 +1,135 @@
-fn main() {}
+//! `waylay`: simulate, tune and compare interception and tracking controllers of a
+//! differential-drive robot, from TOML scenarios.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use waylay_cli::commands;
+use waylay_cli::error::CliResult;
+
+#[derive(Parser)]
+#[command(name = "waylay", version, about = "Interception and trajectory tracking of differential-drive robots", long_about = None)]
+struct Cli {
+    /// Worker threads for tuning (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs one scenario and prints its metrics.
+    ///
+    /// Example: waylay simulate scenarios/paper-circle.toml --out runs/circle
+    Simulate {
+        /// The scenario file (TOML).
+        file: PathBuf,
+        /// Write trace.csv, summary.json and the figures (SVG) here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the summary as JSON (stable keys) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Tunes the controller's gains with the particle swarm of the scenario's [tune] section.
+    ///
+    /// Example: waylay tune scenarios/paper-circle.toml --out runs/tuned --checkpoint tune.json
+    Tune {
+        /// The scenario file (TOML).
+        file: PathBuf,
+        /// Write result.json, convergence.svg and tuned.toml (the scenario with the tuned gains) here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed of the swarm (overrides tune.seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Save the swarm here after every iteration (and on Ctrl-C).
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        /// Resume a tuning from its checkpoint; it ends exactly as the uninterrupted run.
+        #[arg(long)]
+        resume: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Print the result as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Every heading strategy against every controller, as the paper's Tables 3-6.
+    ///
+    /// Example: waylay compare scenarios/paper-circle.toml --tune --out runs/compare
+    Compare {
+        /// The scenario file (TOML).
+        file: PathBuf,
+        /// Tune each configuration first (with the [tune] section).
+        #[arg(long)]
+        tune: bool,
+        /// Write compare.json and overlaid figures here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the comparison as JSON.
+        #[arg(long)]
+        json: bool,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Checks a scenario and prints it with every default filled in.
+    ///
+    /// Example: waylay validate scenarios/lemniscate.toml
+    Validate {
+        /// The scenario file (TOML).
+        file: PathBuf,
+    },
+    /// Prints a commented scenario to start from.
+    ///
+    /// Example: waylay example > my-scenario.toml
+    Example,
+    /// Redraws the figures of a saved trace.
+    ///
+    /// Example: waylay plot runs/circle/trace.csv --out runs/circle/figures
+    Plot {
+        /// A trace.csv written by `simulate --out`.
+        trace: PathBuf,
+        /// Where to write the figures (default: beside the trace).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn run(cli: Cli) -> CliResult<()> {
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            return Err(waylay_cli::error::CliError::Input("--threads 0: expected at least 1 thread".into()));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| waylay_cli::error::CliError::Run(format!("cannot start {n} threads: {e}")))?;
+    }
+    match cli.command {
+        Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json),
+        Command::Tune { file, out, seed, checkpoint, resume, quiet, json } => commands::tune::run(
+            &file,
+            &commands::tune::TuneArgs { out, seed, checkpoint, resume, quiet, json },
+        ),
+        Command::Compare { file, tune, out, json, quiet } => {
+            commands::compare::run(&file, tune, out.as_deref(), json, quiet)
+        }
+        Command::Validate { file } => commands::inspect::validate(&file),
+        Command::Example => commands::inspect::example(),
+        Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref()),
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -181,3 +181,19 @@ impl<T: Real> MetricsAccumulator<T> {
         m
     }
 }
+
+/// The reduction (percent) of a convergence time `ours` against `classical`, as the paper's
+/// Table 4: `100 (classical - ours) / classical`. `None` when either run did not converge or
+/// `classical` is 0.
+///
+/// ```
+/// use waylay_core::sim::time_reduction;
+/// assert_eq!(time_reduction(Some(0.7), Some(4.0)), Some(82.5));
+/// assert_eq!(time_reduction(None, Some(1.0)), None);
+/// ```
+pub fn time_reduction(ours: Option<f64>, classical: Option<f64>) -> Option<f64> {
+    match (ours, classical) {
+        (Some(o), Some(c)) if c > 0.0 => Some(100.0 * (c - o) / c),
+        _ => None,
+    }
+}

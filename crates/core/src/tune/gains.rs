@@ -3,9 +3,9 @@
 use super::{Bounds, Metric, Objective, TuneError};
 use crate::sim::{Scenario, Simulation};
 use crate::KinematicController;
+use core::sync::atomic::{AtomicU64, Ordering};
 use serde::{Deserialize, Serialize};
 use std::string::String;
-use core::sync::atomic::{AtomicU64, Ordering};
 use std::vec::Vec;
 
 /// A tuned controller parameter and its bounds.

@@ -1,11 +1,11 @@
 //! MATLAB's documented `particleswarm` algorithm, one iteration at a time.
 
 use super::{Bounds, InertiaRule, Objective, SwarmOptions, TuneError};
+use core::sync::atomic::{AtomicBool, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use core::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use std::vec::Vec;
 
@@ -247,6 +247,14 @@ impl Swarm {
     /// Marks the swarm as cancelled.
     pub fn cancel(&mut self) {
         self.stopped.get_or_insert(StopReason::Cancelled);
+    }
+
+    /// Lifts a cancellation (a swarm resumed from the checkpoint of a cancelled run goes on
+    /// exactly where it stopped); other stops stay.
+    pub fn resume(&mut self) {
+        if self.stopped == Some(StopReason::Cancelled) {
+            self.stopped = None;
+        }
     }
 
     /// One iteration (MATLAB's steps: velocity with a random neighbourhood's best, position,

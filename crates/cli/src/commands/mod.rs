@@ -1,0 +1,7 @@
+//! The subcommands.
+
+pub mod compare;
+pub mod inspect;
+pub mod plot;
+pub mod simulate;
+pub mod tune;

@@ -1,0 +1,44 @@
+//! Plain-text tables in Markdown form: aligned in a terminal, rendered in a report.
+
+/// A Markdown table with aligned columns.
+pub fn markdown(headers: &[&str], rows: &[Vec<String>]) -> String {
+    let n = headers.len();
+    let mut widths: Vec<usize> = headers.iter().map(|h| h.chars().count()).collect();
+    for r in rows {
+        for (w, c) in widths.iter_mut().zip(r) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |cells: Vec<String>| {
+        let mut s = String::from("|");
+        for (i, c) in cells.iter().enumerate().take(n) {
+            let pad = widths.get(i).copied().unwrap_or(0).saturating_sub(c.chars().count());
+            s.push(' ');
+            s.push_str(c);
+            s.push_str(&" ".repeat(pad));
+            s.push_str(" |");
+        }
+        s
+    };
+    let mut out = line(headers.iter().map(|h| h.to_string()).collect());
+    out.push('\n');
+    out.push('|');
+    for w in &widths {
+        out.push_str(&"-".repeat(w + 2));
+        out.push('|');
+    }
+    out.push('\n');
+    for r in rows {
+        out.push_str(&line(r.clone()));
+        out.push('\n');
+    }
+    out
+}
+
+/// A number with `digits` significant decimals, or `-` for none.
+pub fn num(v: Option<f64>, digits: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        _ => "-".into(),
+    }
+}
