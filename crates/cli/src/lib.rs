@@ -7,5 +7,6 @@ pub mod error;
 pub mod locate;
 pub mod output;
 pub mod plots;
+pub mod report;
 pub mod schema;
 pub mod table;

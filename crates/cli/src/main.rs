@@ -87,6 +87,20 @@ enum Command {
     ///
     /// Example: waylay example > my-scenario.toml
     Example,
+    /// The paper's six tunings on both plants, side by side with its Tables 3-6, and Figs. 7-14.
+    ///
+    /// Example: waylay reproduce --out reproduction/
+    Reproduce {
+        /// Where to write REPORT.md, results.json and figures/.
+        #[arg(long, default_value = "reproduction")]
+        out: PathBuf,
+        /// A smaller swarm and a 4 s horizon (for tests).
+        #[arg(long)]
+        quick: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Redraws the figures of a saved trace.
     ///
     /// Example: waylay plot runs/circle/trace.csv --out runs/circle/figures
@@ -120,6 +134,7 @@ fn run(cli: Cli) -> CliResult<()> {
         }
         Command::Validate { file } => commands::inspect::validate(&file),
         Command::Example => commands::inspect::example(),
+        Command::Reproduce { out, quick, quiet } => commands::reproduce::run(&out, quick, quiet),
         Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref()),
     }
 }

@@ -197,3 +197,15 @@ pub fn time_reduction(ours: Option<f64>, classical: Option<f64>) -> Option<f64> 
         _ => None,
     }
 }
+
+/// The relative difference (percent) of `ours` from `reference`: `100 (ours - reference) / reference`;
+/// `None` when `reference` is 0 or either is not finite.
+///
+/// ```
+/// use waylay_core::sim::relative_difference;
+/// assert_eq!(relative_difference(1.5, 1.0), Some(50.0));
+/// ```
+pub fn relative_difference(ours: f64, reference: f64) -> Option<f64> {
+    (reference != 0.0 && ours.is_finite() && reference.is_finite())
+        .then(|| 100.0 * (ours - reference) / reference)
+}

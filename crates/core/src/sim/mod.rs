@@ -21,7 +21,7 @@ mod spline;
 
 pub use engine::{RunResult, Simulation};
 pub use error::{ScenarioError, SimError};
-pub use metrics::{time_reduction, ErrorIntegrals, Metrics, MetricsAccumulator};
+pub use metrics::{relative_difference, time_reduction, ErrorIntegrals, Metrics, MetricsAccumulator};
 pub use observer::{Observer, StepRecord, Trace};
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
