@@ -32,7 +32,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Tunes the controller's gains with the particle swarm of the scenario's [tune] section.
+    /// Tunes the controller's gains with the particle swarm of the scenario's `[tune]` section.
     ///
     /// Example: waylay tune scenarios/paper-circle.toml --out runs/tuned --checkpoint tune.json
     Tune {
@@ -63,7 +63,7 @@ enum Command {
     Compare {
         /// The scenario file (TOML).
         file: PathBuf,
-        /// Tune each configuration first (with the [tune] section).
+        /// Tune each configuration first (with the `[tune]` section).
         #[arg(long)]
         tune: bool,
         /// Write compare.json and overlaid figures here.

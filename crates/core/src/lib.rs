@@ -47,6 +47,7 @@
 extern crate std;
 
 mod angle;
+pub mod closed_loop;
 pub mod control;
 pub mod heading;
 pub mod model;

@@ -12,18 +12,20 @@
 
 mod engine;
 mod error;
-mod metrics;
-mod observer;
 mod profile;
 mod reference;
 mod scenario;
 mod spline;
+mod trace;
 
+pub use crate::closed_loop::{
+    relative_difference, time_reduction, CommandBound, ErrorIntegrals, Limits, Metrics, MetricsAccumulator,
+    Observer, PlantKind, SimError, StepRecord, Thresholds,
+};
 pub use engine::{RunResult, Simulation};
-pub use error::{ScenarioError, SimError};
-pub use metrics::{relative_difference, time_reduction, ErrorIntegrals, Metrics, MetricsAccumulator};
-pub use observer::{Observer, StepRecord, Trace};
+pub use error::ScenarioError;
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
-pub use scenario::{CommandBound, Disturbance, Limits, Noise, PlantKind, Scenario, Thresholds};
+pub use scenario::{Disturbance, Noise, Scenario};
 pub use spline::SplinePath;
+pub use trace::Trace;

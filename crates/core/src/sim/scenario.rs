@@ -1,30 +1,12 @@
 //! A scenario: robot, plant, reference, strategy, controller and simulation settings.
 
 use super::{Reference, ScenarioError};
+use crate::closed_loop::{CommandBound, Limits, PlantKind, Thresholds};
 use crate::trajectory::{AnalyticTrajectory, Circle};
 use crate::{
     Controller, HeadingStrategy, KinematicController, Pose, RateSource, Real, RobotParams, Velocity,
     VelocityLoop,
 };
-
-/// Which plant the simulator integrates.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum PlantKind {
-    /// The dynamic model of eq. 8 driven by the dynamic controller's torques.
-    #[default]
-    Dynamic,
-    /// The ideal kinematic plant: `v = v_c`, `w = w_c` (after the wheel-speed limit).
-    Kinematic,
-}
-
-/// Actuator limits.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Limits<T> {
-    /// Largest wheel torque magnitude (N m).
-    pub torque: Option<T>,
-    /// Largest wheel speed magnitude (rad/s).
-    pub wheel_speed: Option<T>,
-}
 
 /// Seeded Gaussian measurement noise on the pose the controller sees.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,33 +40,6 @@ pub enum Disturbance<T> {
         /// Seed.
         seed: u64,
     },
-}
-
-/// A bound on the commands: a run whose `abs(v_c)` or `abs(w_c)` exceeds it stops with
-/// [`super::SimError::CommandBound`] (the tuner counts it as failed).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CommandBound<T> {
-    /// Largest `abs(v_c)` (m/s).
-    pub v: T,
-    /// Largest `abs(w_c)` (rad/s).
-    pub w: T,
-}
-
-/// Thresholds of the convergence and reach metrics (NOTES.md, convention 6).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Thresholds<T> {
-    /// `abs(x_e), abs(y_e) <=` this (m). Default 0.05.
-    pub position: T,
-    /// `abs(theta_e) <=` this (rad). Default 0.05.
-    pub heading: T,
-    /// The target counts as reached once the distance is at most this (m). Default 0.05.
-    pub reach_radius: T,
-}
-
-impl<T: Real> Default for Thresholds<T> {
-    fn default() -> Self {
-        Self { position: T::lit(0.05), heading: T::lit(0.05), reach_radius: T::lit(0.05) }
-    }
 }
 
 /// Everything one closed-loop run needs.

@@ -1,7 +1,6 @@
-//! Observation of each step without allocation, and the trace recorder.
+//! What an observer sees at each sample of a closed-loop run, without allocation.
 
-use crate::{DesiredHeading, Pose, PostureError, Real, TargetState, Torques, Velocity, WheelSpeeds};
-use std::vec::Vec;
+use crate::{DesiredHeading, Pose, PostureError, TargetState, Torques, Velocity, WheelSpeeds};
 
 /// What the simulator shows an observer at each sample time `t_k = k dt`: the true state at
 /// `t_k` and the control held over `[t_k, t_k+1)` (at the horizon, the last one held).
@@ -48,49 +47,5 @@ impl<T, F: FnMut(&StepRecord<T>)> Observer<T> for F {
     #[inline]
     fn observe(&mut self, record: &StepRecord<T>) {
         self(record)
-    }
-}
-
-/// Records every `decimation`-th step (and always the last one), as time series.
-///
-/// ```
-/// use waylay_core::sim::{Scenario, Simulation, Trace};
-/// let mut s = Scenario::<f64>::paper();
-/// s.horizon = 1.0;
-/// let mut trace = Trace::new(10);
-/// Simulation::new(s).unwrap().run(&mut trace).unwrap();
-/// assert_eq!(trace.records.len(), 101); // 1000 steps / 10, plus t = 0
-/// ```
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Trace<T> {
-    /// Keep every this many steps (>= 1).
-    pub decimation: usize,
-    /// The recorded steps.
-    pub records: Vec<StepRecord<T>>,
-    pending: Option<StepRecord<T>>,
-}
-
-impl<T: Real> Trace<T> {
-    /// A recorder keeping every `decimation`-th step (0 counts as 1).
-    pub fn new(decimation: usize) -> Self {
-        Self { decimation: decimation.max(1), records: Vec::new(), pending: None }
-    }
-
-    /// Flushes the last step if decimation skipped it (the simulator calls this at the end).
-    pub fn finish(&mut self) {
-        if let Some(last) = self.pending.take() {
-            self.records.push(last);
-        }
-    }
-}
-
-impl<T: Real> Observer<T> for Trace<T> {
-    fn observe(&mut self, record: &StepRecord<T>) {
-        if record.step % self.decimation == 0 {
-            self.records.push(*record);
-            self.pending = None;
-        } else {
-            self.pending = Some(*record);
-        }
     }
 }

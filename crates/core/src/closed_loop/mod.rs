@@ -1,0 +1,290 @@
+//! The closed loop without allocation (no_std): reference, heading strategy, kinematic
+//! controller, dynamic controller and plant, integrated by fixed-step RK4 with the control held
+//! between ticks (NOTES.md, convention 2), with the metrics accumulated at every sample.
+//!
+//! The simulator (`sim`, behind `std`) wraps it with seeded noise and disturbances; a firmware
+//! runs it as it is, and both compute the same bits.
+//!
+//! ```
+//! use waylay_core::closed_loop::{ClosedLoop, LoopConfig};
+//! use waylay_core::trajectory::Circle;
+//! let mut run = ClosedLoop::new(LoopConfig::<f32>::paper(), Circle::paper());
+//! while run.step(None, waylay_core::Torques::default(), &mut ()).unwrap() {}
+//! assert!(run.metrics().tracking.itse.is_finite());
+//! ```
+
+mod config;
+mod error;
+mod metrics;
+mod record;
+
+pub use config::{CommandBound, Limits, PlantKind, Thresholds};
+pub use error::SimError;
+pub use metrics::{relative_difference, time_reduction, ErrorIntegrals, Metrics, MetricsAccumulator};
+pub use record::{Observer, StepRecord};
+
+use crate::trajectory::Trajectory;
+use crate::{
+    wrap_angle, Controller, DynamicController, DynamicState, HeadingInput, HeadingStrategy, Pose,
+    PostureError, RateSource, Real, RobotParams, Tick, Torques, Tracker, Velocity, VelocityLoop,
+};
+
+/// Everything a closed-loop run needs besides the reference and the noise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopConfig<T> {
+    /// The controller's model of the robot.
+    pub model: RobotParams<T>,
+    /// The plant's parameters.
+    pub plant: RobotParams<T>,
+    /// Which plant.
+    pub plant_kind: PlantKind,
+    /// Velocity-loop gains of the dynamic controller.
+    pub velocity_loop: VelocityLoop<T>,
+    /// Actuator limits.
+    pub limits: Limits<T>,
+    /// Initial state of the robot.
+    pub initial: DynamicState<T>,
+    /// The desired-heading strategy.
+    pub strategy: HeadingStrategy<T>,
+    /// The kinematic controller.
+    pub controller: Controller<T>,
+    /// Which rate the controller is fed as `w_d`.
+    pub rate_source: RateSource,
+    /// Integration step (s).
+    pub dt: T,
+    /// Number of integration steps.
+    pub steps: usize,
+    /// The controller runs every this many steps (0 counts as 1).
+    pub control_every: u32,
+    /// Command bound (a failed run beyond it).
+    pub command_bound: Option<CommandBound<T>>,
+    /// Metric thresholds.
+    pub thresholds: Thresholds<T>,
+}
+
+impl<T: Real> LoopConfig<T> {
+    /// The paper's run: Table 1 robot from `(6, 2, pi)` at rest, interception heading, FOSMC with
+    /// Table 3's gains, dynamic plant with `K = 50`, RK4 at 1 ms for 10,000 steps.
+    pub fn paper() -> Self {
+        Self {
+            model: RobotParams::paper(),
+            plant: RobotParams::paper(),
+            plant_kind: PlantKind::Dynamic,
+            velocity_loop: VelocityLoop::default(),
+            limits: Limits::default(),
+            initial: DynamicState {
+                pose: Pose::new(T::lit(6.0), T::TWO, T::PI),
+                velocity: Velocity::default(),
+            },
+            strategy: HeadingStrategy::intercept(),
+            controller: Controller::sliding_mode(),
+            rate_source: RateSource::Reference,
+            dt: T::lit(1e-3),
+            steps: 10_000,
+            control_every: 1,
+            command_bound: None,
+            thresholds: Thresholds::default(),
+        }
+    }
+}
+
+/// A closed-loop run that is stepped one sample at a time.
+#[derive(Clone, Debug)]
+pub struct ClosedLoop<T: Real, R> {
+    config: LoopConfig<T>,
+    reference: R,
+    tracker: Tracker<T>,
+    state: DynamicState<T>,
+    step: usize,
+    held: Tick<T>,
+    applied: Torques<T>,
+    prev_command: Velocity<T>,
+    metrics: MetricsAccumulator<T>,
+    record: StepRecord<T>,
+    has_record: bool,
+    finished: bool,
+}
+
+impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
+    /// Sets up the run at `t = 0` (the configuration is taken as valid; `sim::Scenario::check`
+    /// validates one).
+    pub fn new(config: LoopConfig<T>, reference: R) -> Self {
+        let dynamic = DynamicController {
+            model: config.model,
+            gains: config.velocity_loop,
+            torque_limit: config.limits.torque,
+            wheel_speed_limit: config.limits.wheel_speed,
+        };
+        let mut tracker = Tracker::new(config.strategy, config.controller, dynamic);
+        tracker.rate_source = config.rate_source;
+        tracker.reset();
+        Self {
+            state: config.initial,
+            metrics: MetricsAccumulator::new(config.thresholds, config.dt),
+            config,
+            reference,
+            tracker,
+            step: 0,
+            held: Tick::default(),
+            applied: Torques::default(),
+            prev_command: Velocity::default(),
+            record: StepRecord::default(),
+            has_record: false,
+            finished: false,
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &LoopConfig<T> {
+        &self.config
+    }
+    /// The reference trajectory.
+    pub fn reference(&self) -> &R {
+        &self.reference
+    }
+    /// The true state of the robot now.
+    pub fn state(&self) -> &DynamicState<T> {
+        &self.state
+    }
+    /// The latest sample, if any.
+    pub fn last_record(&self) -> Option<&StepRecord<T>> {
+        self.has_record.then_some(&self.record)
+    }
+    /// Whether the run reached its horizon.
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+    /// The index of the next sample.
+    pub fn step_index(&self) -> usize {
+        self.step
+    }
+    /// Whether the next sample is a control tick (noise is drawn only for those).
+    pub fn next_is_control_tick(&self) -> bool {
+        let every = (self.config.control_every as usize).max(1);
+        self.step % every == 0 && self.step < self.config.steps
+    }
+    /// The metrics so far.
+    pub fn metrics(&self) -> Metrics<T> {
+        self.metrics.metrics()
+    }
+    /// The dynamic controller in use.
+    pub fn dynamic_controller(&self) -> &DynamicController<T> {
+        &self.tracker.dynamic
+    }
+
+    fn time(&self, k: usize) -> T {
+        self.config.dt * T::lit(k as f64)
+    }
+
+    /// Takes one sample: observes the state at `t_k` and, unless it is the horizon, integrates to
+    /// `t_k+1`. `measured` is the pose the controller sees at a control tick (`None`: the true
+    /// one); `disturbance` is added to the torques the plant receives over the tick. Returns
+    /// `Ok(true)` while the run goes on, `Ok(false)` once the horizon is observed.
+    pub fn step(
+        &mut self,
+        measured: Option<Pose<T>>,
+        disturbance: Torques<T>,
+        observer: &mut impl Observer<T>,
+    ) -> Result<bool, SimError> {
+        if self.finished {
+            return Err(SimError::Finished);
+        }
+        let k = self.step;
+        let t = self.time(k);
+        let cfg = &self.config;
+        let target = self.reference.sample(t);
+        let tick_now = self.next_is_control_tick();
+        let fail = |quantity| SimError::NonFinite { time: t.to_f64(), quantity };
+        if !(target.pose.is_finite() && target.v.is_finite() && target.w.is_finite()) {
+            return Err(fail("reference"));
+        }
+        if tick_now {
+            let seen = measured.unwrap_or(self.state.pose);
+            let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
+            let tick = self.tracker.tick(&seen, self.state.velocity, &target, period);
+            let cmd = tick.torque.command;
+            if !cmd.is_finite() {
+                return Err(fail("command"));
+            }
+            if let Some(b) = &cfg.command_bound {
+                for (quantity, value, bound) in [("v_c", cmd.v, b.v), ("w_c", cmd.w, b.w)] {
+                    if value.abs() > bound {
+                        return Err(SimError::CommandBound {
+                            time: t.to_f64(),
+                            quantity,
+                            value: value.to_f64(),
+                            bound: bound.to_f64(),
+                        });
+                    }
+                }
+            }
+            self.applied = match cfg.plant_kind {
+                PlantKind::Dynamic => tick.torque.torques + disturbance,
+                PlantKind::Kinematic => {
+                    // The ideal plant jumps to the command; report the torques eq. 8 needs for
+                    // that jump over one control period.
+                    let accel = Velocity::new(
+                        (cmd.v - self.prev_command.v) / period,
+                        (cmd.w - self.prev_command.w) / period,
+                    );
+                    self.state.velocity = cmd;
+                    cfg.model.torques_for(cmd, accel)
+                }
+            };
+            if !self.applied.is_finite() {
+                return Err(fail("torque"));
+            }
+            self.prev_command = cmd;
+            self.metrics.add_flags(tick.control.guarded, tick.torque.torque_saturated);
+            self.held = tick;
+        }
+        // The errors on the true pose. When the controller saw the true pose at this tick, its
+        // control error is the one to record.
+        let control_error = if tick_now && measured.is_none() {
+            self.held.error
+        } else {
+            let h = self.tracker.strategy.desired_without_rate(&HeadingInput {
+                robot: self.state.pose,
+                robot_velocity: self.state.velocity,
+                target,
+            });
+            PostureError::new(&self.state.pose, target.pose.x, target.pose.y, h.theta)
+        };
+        let tracking_error =
+            PostureError { theta: wrap_angle(target.pose.theta - self.state.pose.theta), ..control_error };
+        self.record = StepRecord {
+            step: k,
+            time: t,
+            pose: self.state.pose,
+            velocity: self.state.velocity,
+            target,
+            tracking_error,
+            control_error,
+            heading: self.held.heading,
+            command: self.held.torque.command,
+            torques: self.applied,
+            wheels: self.state.velocity.to_wheels(cfg.plant.half_track, cfg.plant.wheel_radius),
+            control_tick: tick_now,
+        };
+        self.has_record = true;
+        self.metrics.add(&self.record);
+        observer.observe(&self.record);
+        if k >= self.config.steps {
+            self.finished = true;
+            return Ok(false);
+        }
+        let cfg = &self.config;
+        match cfg.plant_kind {
+            PlantKind::Dynamic => self.state = self.state.rk4_step(&cfg.plant, self.applied, cfg.dt),
+            PlantKind::Kinematic => self.state.pose = self.state.pose.rk4_step(self.state.velocity, cfg.dt),
+        }
+        if !self.state.pose.is_finite() {
+            return Err(SimError::NonFinite { time: self.time(k + 1).to_f64(), quantity: "pose" });
+        }
+        if !self.state.velocity.is_finite() {
+            return Err(SimError::NonFinite { time: self.time(k + 1).to_f64(), quantity: "velocity" });
+        }
+        self.step = k + 1;
+        Ok(true)
+    }
+}
