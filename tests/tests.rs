@@ -4,4 +4,5 @@ mod core_properties;
 mod firmware;
 mod heading_rates;
 mod simulator;
+mod sweep;
 mod tuner;

@@ -81,13 +81,13 @@ pub fn load_str(path: &Path, source: String) -> CliResult<Loaded> {
     Ok(Loaded { path: path.to_path_buf(), source, file, scenario })
 }
 
-struct Check<'a> {
-    path: &'a Path,
-    src: &'a str,
+pub(crate) struct Check<'a> {
+    pub(crate) path: &'a Path,
+    pub(crate) src: &'a str,
 }
 
 impl Check<'_> {
-    fn fail(&self, key: &str, value: impl std::fmt::Display, accepted: &str) -> InputError {
+    pub(crate) fn fail(&self, key: &str, value: impl std::fmt::Display, accepted: &str) -> InputError {
         error_at(self.path, self.src, key, format!("{value} is not accepted: expected {accepted}"))
     }
     fn positive(&self, key: &str, v: f64) -> Result<(), InputError> {
@@ -210,7 +210,7 @@ pub fn strategy(h: &HeadingSection, name: StrategyName) -> HeadingStrategy<f64> 
     }
 }
 
-fn reference(
+pub(crate) fn reference(
     c: &Check<'_>,
     r: &ReferenceSection,
     horizon: f64,

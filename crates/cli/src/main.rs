@@ -101,6 +101,23 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// A robustness campaign from the scenario's `[sweep]` section: every strategy and controller
+    /// named, over sampled starts, references, speed ratios, plant mismatch, noise and torque limits.
+    ///
+    /// Example: waylay sweep scenarios/sweep-paper-circle.toml --out runs/sweep
+    Sweep {
+        /// The scenario file with a `[sweep]` section.
+        file: PathBuf,
+        /// Write runs.csv, summary.json, box plots and start maps here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Redraws the figures of a saved trace.
     ///
     /// Example: waylay plot runs/circle/trace.csv --out runs/circle/figures
@@ -135,6 +152,7 @@ fn run(cli: Cli) -> CliResult<()> {
         Command::Validate { file } => commands::inspect::validate(&file),
         Command::Example => commands::inspect::example(),
         Command::Reproduce { out, quick, quiet } => commands::reproduce::run(&out, quick, quiet),
+        Command::Sweep { file, out, json, quiet } => commands::sweep::run(&file, out.as_deref(), json, quiet),
         Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref()),
     }
 }

@@ -288,6 +288,49 @@ fn a_run_that_fails_exits_1() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("non-finite at t ="));
 }
 
+#[test]
+fn sweep_writes_every_run_and_a_summary_that_aggregates_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("sweep.toml");
+    std::fs::write(
+        &f,
+        "[simulation]\nhorizon = 2.0\n[sweep]\ncases = 6\nseed = 3\ncontrollers = [\"backstepping\"]\n\
+         start_x = [2.0, 8.0]\nstart_y = [-3.0, 3.0]\nmass_scale = [0.9, 1.1]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let v: Value =
+        serde_json::from_str(&ok(&["sweep", f.to_str().unwrap(), "--json", "--out", out.to_str().unwrap()]))
+            .unwrap();
+    assert_eq!((v["cases"].as_u64(), v["runs"].as_u64()), (Some(6), Some(18)));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 18);
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    // The worst ITSE of the interception heading, by hand from the CSV.
+    let worst = rows
+        .iter()
+        .filter(|r| r[col("strategy")] == "intercept")
+        .map(|r| r[col("itse_tracking")].parse::<f64>().unwrap())
+        .fold(f64::MIN, f64::max);
+    let group = v["groups"].as_array().unwrap().iter().find(|g| g["strategy"] == "intercept").unwrap();
+    assert_eq!(group["itse_tracking"]["worst"].as_f64().unwrap(), worst);
+    for fig in ["convergence-box.svg", "itse-box.svg", "map-backstepping-intercept.svg"] {
+        assert!(std::fs::read_to_string(out.join(fig)).unwrap().starts_with("<svg"), "{fig}");
+    }
+    // Same campaign, one thread: the same summary.
+    let one: Value =
+        serde_json::from_str(&ok(&["--threads", "1", "sweep", f.to_str().unwrap(), "--json"])).unwrap();
+    assert_eq!(one, v);
+    // A bad range names its line and key.
+    std::fs::write(&f, "[sweep]\ncases = 6\nmass_scale = [1.2, 0.9]\n").unwrap();
+    let bad = run(&["sweep", f.to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("sweep.toml:3:") && err.contains("sweep.mass_scale"), "{err}");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
     #[test]

@@ -59,6 +59,8 @@ pub mod trajectory;
 #[cfg(feature = "std")]
 pub mod sim;
 #[cfg(feature = "std")]
+pub mod sweep;
+#[cfg(feature = "std")]
 pub mod tune;
 
 pub use angle::wrap_angle;

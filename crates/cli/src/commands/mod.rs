@@ -5,4 +5,5 @@ pub mod inspect;
 pub mod plot;
 pub mod reproduce;
 pub mod simulate;
+pub mod sweep;
 pub mod tune;

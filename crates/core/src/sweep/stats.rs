@@ -1,0 +1,136 @@
+//! Distributions of a campaign's results.
+
+use super::RunRow;
+use std::string::String;
+use std::vec::Vec;
+
+/// The `q`-quantile (0 to 1) of `values` by linear interpolation between order statistics
+/// (`NaN` values are left out); `None` when nothing is left.
+///
+/// ```
+/// use waylay_core::sweep::quantile;
+/// assert_eq!(quantile(&[3.0, 1.0, 2.0, 4.0], 0.5), Some(2.5));
+/// assert_eq!(quantile(&[5.0], 0.9), Some(5.0));
+/// ```
+pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| !x.is_nan()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let pos = q.clamp(0.0, 1.0) * (v.len() - 1) as f64;
+    let lo = pos.floor() as usize;
+    let hi = pos.ceil() as usize;
+    let (a, b) = (v.get(lo).copied()?, v.get(hi).copied()?);
+    Some(a + (b - a) * (pos - lo as f64))
+}
+
+/// Median, 90th percentile and worst of one quantity.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Distribution {
+    /// Median.
+    pub median: Option<f64>,
+    /// 90th percentile.
+    pub p90: Option<f64>,
+    /// The largest value.
+    pub worst: Option<f64>,
+    /// How many values entered.
+    pub count: usize,
+}
+
+impl Distribution {
+    /// Of `values` (NaN left out).
+    pub fn of(values: &[f64]) -> Self {
+        Self {
+            median: quantile(values, 0.5),
+            p90: quantile(values, 0.9),
+            worst: quantile(values, 1.0),
+            count: values.iter().filter(|x| !x.is_nan()).count(),
+        }
+    }
+}
+
+/// A case where the interception heading did worse than a classical one with the same controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loss {
+    /// The case index.
+    pub case: usize,
+    /// Controller.
+    pub controller: String,
+    /// The classical heading that did better.
+    pub versus: String,
+    /// ITSE (tracking) of the interception heading (`None`: its run failed).
+    pub itse_intercept: Option<f64>,
+    /// ITSE (tracking) of the classical heading.
+    pub itse_versus: f64,
+}
+
+/// The distributions of one (controller, strategy) pair.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupSummary {
+    /// Controller.
+    pub controller: String,
+    /// Strategy.
+    pub strategy: String,
+    /// Runs.
+    pub runs: usize,
+    /// Runs that failed (non-finite state or command bound).
+    pub failed: usize,
+    /// Share of runs whose tracking error converged (0 to 1).
+    pub converged_share: f64,
+    /// Convergence time (s) of the runs that converged.
+    pub convergence: Distribution,
+    /// ITSE on the tracking error.
+    pub itse: Distribution,
+    /// Mechanical energy (J).
+    pub energy: Distribution,
+}
+
+/// The summary of a campaign: one group per (controller, strategy) in first-seen order, and the
+/// cases where the interception heading's ITSE is higher than a classical heading's.
+pub fn summarize(rows: &[RunRow]) -> (Vec<GroupSummary>, Vec<Loss>) {
+    let mut keys: Vec<(&str, &str)> = Vec::new();
+    for r in rows {
+        if !keys.contains(&(r.controller, r.strategy)) {
+            keys.push((r.controller, r.strategy));
+        }
+    }
+    let groups = keys
+        .iter()
+        .map(|(c, s)| {
+            let g: Vec<&RunRow> = rows.iter().filter(|r| r.controller == *c && r.strategy == *s).collect();
+            let conv: Vec<f64> = g.iter().filter_map(|r| r.convergence).collect();
+            let itse: Vec<f64> = g.iter().filter_map(|r| r.itse).collect();
+            let energy: Vec<f64> = g.iter().filter_map(|r| r.energy).collect();
+            GroupSummary {
+                controller: (*c).into(),
+                strategy: (*s).into(),
+                runs: g.len(),
+                failed: g.iter().filter(|r| r.failure.is_some()).count(),
+                converged_share: if g.is_empty() { 0.0 } else { conv.len() as f64 / g.len() as f64 },
+                convergence: Distribution::of(&conv),
+                itse: Distribution::of(&itse),
+                energy: Distribution::of(&energy),
+            }
+        })
+        .collect();
+    let mut losses = Vec::new();
+    for r in rows.iter().filter(|r| r.strategy == "intercept") {
+        for o in rows.iter().filter(|o| {
+            o.case.index == r.case.index && o.controller == r.controller && o.strategy != "intercept"
+        }) {
+            // A failed interception run loses to any finished classical one.
+            let ours = r.itse.unwrap_or(f64::INFINITY);
+            if let Some(theirs) = o.itse.filter(|t| *t < ours) {
+                losses.push(Loss {
+                    case: r.case.index,
+                    controller: r.controller.into(),
+                    versus: o.strategy.into(),
+                    itse_intercept: r.itse,
+                    itse_versus: theirs,
+                });
+            }
+        }
+    }
+    (groups, losses)
+}
