@@ -545,3 +545,40 @@ pub fn aggregate_name(a: Aggregate) -> &'static str {
         Aggregate::Worst => "worst",
     }
 }
+
+/// Sets a named parameter in a `[controller]` section (for the tuned scenario file).
+pub fn set_section_param(section: &mut ControllerSection, name: &str, value: f64) {
+    match section {
+        ControllerSection::SlidingMode {
+            g1, g2, phi, lambda1, lambda2, lambda3, singularity_margin, ..
+        } => match name {
+            "g1" => *g1 = value,
+            "g2" => *g2 = value,
+            "phi" => *phi = value,
+            "lambda1" => *lambda1 = value,
+            "lambda2" => *lambda2 = value,
+            "lambda3" => *lambda3 = value,
+            "singularity_margin" => *singularity_margin = value,
+            _ => {}
+        },
+        ControllerSection::Backstepping { k1, k2, k3, a, b, d } => match name {
+            "k1" => *k1 = value,
+            "k2" => *k2 = value,
+            "k3" => *k3 = value,
+            "a" => *a = value,
+            "b" => *b = value,
+            "d" => *d = Some(value),
+            "bd" => {
+                *b = value;
+                *d = None;
+            }
+            _ => {}
+        },
+        ControllerSection::Kanayama { kx, ky, ktheta } => match name {
+            "kx" => *kx = value,
+            "ky" => *ky = value,
+            "ktheta" => *ktheta = value,
+            _ => {}
+        },
+    }
+}

@@ -1,11 +1,12 @@
 //! `waylay tune FILE`: the PSO of the scenario's `[tune]` section, with a progress bar,
 //! checkpoints, Ctrl-C that saves the state, and exact resumption.
 
+pub use crate::convert::set_section_param;
 use crate::convert::{load, objective, Loaded};
 use crate::error::{CliError, CliResult};
 use crate::output::{ensure_dir, write_atomic, write_json};
 use crate::plots::cost_figure;
-use crate::schema::{ControllerSection, ScenarioFile};
+use crate::schema::ScenarioFile;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
@@ -116,43 +117,6 @@ pub struct TuneReport {
     pub best_history: Vec<f64>,
     /// Mean cost of the swarm after each iteration.
     pub mean_history: Vec<f64>,
-}
-
-/// Sets a named parameter in a `[controller]` section (for the tuned scenario file).
-pub fn set_section_param(section: &mut ControllerSection, name: &str, value: f64) {
-    match section {
-        ControllerSection::SlidingMode {
-            g1, g2, phi, lambda1, lambda2, lambda3, singularity_margin, ..
-        } => match name {
-            "g1" => *g1 = value,
-            "g2" => *g2 = value,
-            "phi" => *phi = value,
-            "lambda1" => *lambda1 = value,
-            "lambda2" => *lambda2 = value,
-            "lambda3" => *lambda3 = value,
-            "singularity_margin" => *singularity_margin = value,
-            _ => {}
-        },
-        ControllerSection::Backstepping { k1, k2, k3, a, b, d } => match name {
-            "k1" => *k1 = value,
-            "k2" => *k2 = value,
-            "k3" => *k3 = value,
-            "a" => *a = value,
-            "b" => *b = value,
-            "d" => *d = Some(value),
-            "bd" => {
-                *b = value;
-                *d = None;
-            }
-            _ => {}
-        },
-        ControllerSection::Kanayama { kx, ky, ktheta } => match name {
-            "kx" => *kx = value,
-            "ky" => *ky = value,
-            "ktheta" => *ktheta = value,
-            _ => {}
-        },
-    }
 }
 
 /// The outcome of one tuning, for `tune`, `compare --tune` and `reproduce`.

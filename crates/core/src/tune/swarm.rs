@@ -4,9 +4,37 @@ use super::{Bounds, InertiaRule, Objective, SwarmOptions, TuneError};
 use core::sync::atomic::{AtomicBool, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+#[cfg(not(target_family = "wasm"))]
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
+
+/// Wall-clock time for `max_time`; the browser's wasm has no clock (`Instant::now` panics there),
+/// so there the elapsed time stays 0 and `max_time` never fires.
+#[derive(Clone, Copy)]
+struct Clock(#[cfg(not(target_family = "wasm"))] std::time::Instant);
+
+impl Clock {
+    fn start() -> Self {
+        #[cfg(not(target_family = "wasm"))]
+        {
+            Self(std::time::Instant::now())
+        }
+        #[cfg(target_family = "wasm")]
+        {
+            Self()
+        }
+    }
+    fn seconds(&self) -> f64 {
+        #[cfg(not(target_family = "wasm"))]
+        {
+            self.0.elapsed().as_secs_f64()
+        }
+        #[cfg(target_family = "wasm")]
+        {
+            0.0
+        }
+    }
+}
 use std::vec::Vec;
 
 /// Why the swarm stopped.
@@ -130,8 +158,17 @@ fn sanitize(c: f64) -> f64 {
     }
 }
 
+/// Every position's cost, in parallel where threads exist (in the browser's wasm, in order on the
+/// one thread there is); the order of the results is the order of `xs` either way.
 fn evaluate(objective: &(impl Objective + ?Sized), xs: &[Vec<f64>]) -> Vec<f64> {
-    xs.par_iter().map(|x| sanitize(objective.cost(x))).collect()
+    #[cfg(not(target_family = "wasm"))]
+    {
+        xs.par_iter().map(|x| sanitize(objective.cost(x))).collect()
+    }
+    #[cfg(target_family = "wasm")]
+    {
+        xs.iter().map(|x| sanitize(objective.cost(x))).collect()
+    }
 }
 
 fn mean_of(costs: &[f64]) -> f64 {
@@ -153,7 +190,7 @@ impl Swarm {
         objective: &(impl Objective + ?Sized),
     ) -> Result<Self, TuneError> {
         options.check()?;
-        let started = Instant::now();
+        let started = Clock::start();
         let nvars = bounds.len();
         let n = options.swarm_size_for(nvars);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -190,7 +227,7 @@ impl Swarm {
             best_history: std::vec![bc],
             mean_history: std::vec![mean],
             evaluations: n as u64,
-            elapsed: started.elapsed().as_secs_f64(),
+            elapsed: started.seconds(),
             rng,
             stopped: None,
         })
@@ -264,7 +301,7 @@ impl Swarm {
         if self.stopped.is_some() {
             return self.stopped;
         }
-        let started = Instant::now();
+        let started = Clock::start();
         let n = self.x.len();
         let opts = &self.options;
         let (lo, hi) = (self.bounds.lower(), self.bounds.upper());
@@ -338,7 +375,7 @@ impl Swarm {
         self.iteration += 1;
         self.best_history.push(self.best_cost);
         self.mean_history.push(mean_of(&f));
-        self.elapsed += started.elapsed().as_secs_f64();
+        self.elapsed += started.seconds();
         self.stopped = self.stop_check();
         self.stopped
     }

@@ -1,0 +1,206 @@
+//! A simulation the page steps and draws.
+
+use wasm_bindgen::prelude::*;
+use waylay_cli::convert::{load_str, Loaded};
+use waylay_cli::summary::RunSummary;
+use waylay_core::sim::{Observer, Simulation, StepRecord};
+
+/// The quantities of a sample, in the order of the state and of each trace row.
+pub const FIELDS: [&str; 24] = [
+    "t",
+    "x",
+    "y",
+    "theta",
+    "v",
+    "w",
+    "x_d",
+    "y_d",
+    "theta_r",
+    "v_d",
+    "w_d",
+    "xe_tracking",
+    "ye_tracking",
+    "thetae_tracking",
+    "xe_control",
+    "ye_control",
+    "thetae_control",
+    "theta_d",
+    "v_c",
+    "w_c",
+    "torque_r",
+    "torque_l",
+    "intercept_x",
+    "intercept_y",
+];
+const N: usize = FIELDS.len();
+
+fn row(r: &StepRecord<f64>) -> [f64; N] {
+    let i = r.heading.intercept.interception();
+    [
+        r.time,
+        r.pose.x,
+        r.pose.y,
+        r.pose.theta,
+        r.velocity.v,
+        r.velocity.w,
+        r.target.pose.x,
+        r.target.pose.y,
+        r.target.pose.theta,
+        r.target.v,
+        r.target.w,
+        r.tracking_error.x,
+        r.tracking_error.y,
+        r.tracking_error.theta,
+        r.control_error.x,
+        r.control_error.y,
+        r.control_error.theta,
+        r.heading.theta,
+        r.command.v,
+        r.command.w,
+        r.torques.right,
+        r.torques.left,
+        i.map_or(f64::NAN, |i| i.x),
+        i.map_or(f64::NAN, |i| i.y),
+    ]
+}
+
+/// Keeps the latest sample and every `decimation`-th one.
+struct Recorder {
+    state: [f64; N],
+    rows: Vec<f64>,
+    decimation: usize,
+    latest_kept: bool,
+}
+
+impl Observer<f64> for Recorder {
+    fn observe(&mut self, r: &StepRecord<f64>) {
+        self.state = row(r);
+        self.latest_kept = r.step % self.decimation == 0;
+        if self.latest_kept {
+            self.rows.extend_from_slice(&self.state);
+        }
+    }
+}
+
+/// A run built from scenario TOML, stepped by the page.
+#[wasm_bindgen]
+pub struct Playground {
+    loaded: Loaded,
+    sim: Simulation<f64>,
+    recorder: Recorder,
+    done: bool,
+}
+
+#[wasm_bindgen]
+impl Playground {
+    /// Builds the run; throws the CLI's message for a bad scenario.
+    #[wasm_bindgen(constructor)]
+    pub fn new(toml: &str) -> Result<Playground, JsError> {
+        let loaded =
+            load_str(std::path::Path::new("scenario.toml"), toml.to_string()).map_err(crate::js_error)?;
+        let sim =
+            Simulation::new(loaded.scenario.clone()).map_err(|e| JsError::new(&format!("error: {e}")))?;
+        let decimation = loaded.file.simulation.trace_decimation.max(1);
+        let capacity = (sim.total_steps() / decimation + 2) * N;
+        Ok(Playground {
+            loaded,
+            sim,
+            recorder: Recorder {
+                state: [f64::NAN; N],
+                rows: Vec::with_capacity(capacity),
+                decimation,
+                latest_kept: false,
+            },
+            done: false,
+        })
+    }
+
+    /// Takes up to `n` samples; returns whether the run goes on. Throws if the run fails.
+    pub fn step(&mut self, n: u32) -> Result<bool, JsError> {
+        for _ in 0..n {
+            if self.done {
+                break;
+            }
+            match self.sim.step(&mut self.recorder) {
+                Ok(true) => {}
+                Ok(false) => {
+                    self.done = true;
+                    // The last sample always enters the trace.
+                    if !self.recorder.latest_kept {
+                        let s = self.recorder.state;
+                        self.recorder.rows.extend_from_slice(&s);
+                    }
+                }
+                Err(e) => {
+                    self.done = true;
+                    return Err(JsError::new(&format!("error: the run failed: {e}")));
+                }
+            }
+        }
+        Ok(!self.done)
+    }
+
+    /// Whether the horizon is reached.
+    pub fn finished(&self) -> bool {
+        self.done
+    }
+
+    /// Address of the latest sample (`FIELDS.len()` f64 values) in wasm memory.
+    pub fn state_ptr(&self) -> usize {
+        self.recorder.state.as_ptr() as usize
+    }
+
+    /// Address of the trace (rows of `FIELDS.len()` f64 values) in wasm memory; it moves when the
+    /// trace grows, so read it again after each `step`.
+    pub fn trace_ptr(&self) -> usize {
+        self.recorder.rows.as_ptr() as usize
+    }
+
+    /// Number of f64 values in the trace.
+    pub fn trace_len(&self) -> usize {
+        self.recorder.rows.len()
+    }
+
+    /// The field names of a sample.
+    pub fn fields() -> Vec<String> {
+        FIELDS.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// The horizon (s).
+    pub fn horizon(&self) -> f64 {
+        self.loaded.scenario.horizon
+    }
+
+    /// The summary so far, as `waylay simulate --json` prints it (equal to it at the horizon).
+    pub fn summary_json(&self) -> String {
+        let s = RunSummary::new(&self.loaded.title(), &self.loaded.scenario, &self.sim.metrics());
+        serde_json::to_string_pretty(&s).unwrap_or_default()
+    }
+
+    /// Convergence time of the tracking error so far (s), if any.
+    pub fn convergence_time(&self) -> Option<f64> {
+        self.sim.metrics().tracking.convergence_time
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = include_str!("../../../scenarios/paper-circle.toml");
+
+    #[test]
+    fn a_whole_run_gives_the_cli_summary() {
+        let mut p = Playground::new(PAPER).unwrap_or_else(|_| panic!("the paper's scenario loads"));
+        while p.step(997).unwrap_or(false) {}
+        assert!(p.finished());
+        let loaded = load_str(std::path::Path::new("scenario.toml"), PAPER.to_string()).unwrap();
+        let r = Simulation::new(loaded.scenario.clone()).unwrap().run(&mut ()).unwrap();
+        let cli = RunSummary::new(&loaded.title(), &loaded.scenario, &r.metrics);
+        assert_eq!(p.summary_json(), serde_json::to_string_pretty(&cli).unwrap());
+        // Every 10th of the 10,001 samples, with the last one, in rows of FIELDS.
+        assert_eq!(p.trace_len(), 1001 * N);
+        assert_eq!(p.recorder.rows[p.trace_len() - N], 10.0);
+        assert_eq!(p.recorder.state[0], 10.0);
+    }
+}
