@@ -13,6 +13,9 @@ struct Cli {
     /// Worker threads for tuning (default: all cores).
     #[arg(long, global = true)]
     threads: Option<usize>,
+    /// Write figures as PNG instead of SVG (not for `reproduce`, whose report links SVGs).
+    #[arg(long, global = true)]
+    png: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -140,6 +143,7 @@ fn run(cli: Cli) -> CliResult<()> {
             .build_global()
             .map_err(|e| waylay_cli::error::CliError::Run(format!("cannot start {n} threads: {e}")))?;
     }
+    waylay_cli::plots::set_png(cli.png && !matches!(cli.command, Command::Reproduce { .. }));
     match cli.command {
         Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json),
         Command::Tune { file, out, seed, checkpoint, resume, quiet, json } => commands::tune::run(

@@ -5,6 +5,7 @@ use crate::error::{CliError, CliResult};
 use crate::output::{write_atomic, TraceTable};
 use plotters::prelude::*;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 const PALETTE: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
@@ -45,7 +46,48 @@ fn draw_err<E: std::fmt::Display>(e: E) -> CliError {
     CliError::Run(format!("drawing a figure failed: {e}"))
 }
 
-/// Renders into an SVG string with `draw`, then writes it atomically.
+static PNG: AtomicBool = AtomicBool::new(false);
+
+/// Makes every figure of this process a PNG (rasterized from the SVG) instead of an SVG.
+pub fn set_png(on: bool) {
+    PNG.store(on, Ordering::Relaxed);
+}
+
+/// The file a figure named `name` (`xy.svg`) is written to: `.png` under `--png`.
+pub fn figure_file(name: &str) -> String {
+    if PNG.load(Ordering::Relaxed) {
+        name.strip_suffix(".svg").map_or_else(|| name.to_string(), |stem| format!("{stem}.png"))
+    } else {
+        name.to_string()
+    }
+}
+
+/// Rasterizes SVG text to PNG bytes (resvg, with the system's fonts for the text).
+fn svg_to_png(svg: &str) -> CliResult<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    let mut options = usvg::Options::default();
+    let db = options.fontdb_mut();
+    db.load_system_fonts();
+    // The figures ask for "sans-serif"; point it at a family this system has.
+    let families: Vec<String> = db.faces().flat_map(|f| f.families.iter().map(|(n, _)| n.clone())).collect();
+    let preferred = ["DejaVu Sans", "Liberation Sans", "Noto Sans", "FreeSans"];
+    if let Some(family) = preferred
+        .iter()
+        .map(|p| p.to_string())
+        .find(|p| families.contains(p))
+        .or_else(|| families.first().cloned())
+    {
+        db.set_sans_serif_family(family);
+    }
+    let tree = usvg::Tree::from_str(svg, &options).map_err(draw_err)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| CliError::Run("drawing a figure failed: no pixmap of that size".into()))?;
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    pixmap.encode_png().map_err(draw_err)
+}
+
+/// Renders into an SVG string with `draw`, then writes it (or its PNG, under `--png`) atomically.
 fn render(
     path: &Path,
     size: (u32, u32),
@@ -58,7 +100,12 @@ fn render(
         draw(root.clone())?;
         root.present().map_err(draw_err)?;
     }
-    write_atomic(path, svg.as_bytes())
+    if PNG.load(Ordering::Relaxed) {
+        let name = path.file_name().map(|n| figure_file(&n.to_string_lossy())).unwrap_or_default();
+        write_atomic(&path.with_file_name(name), &svg_to_png(&svg)?)
+    } else {
+        write_atomic(path, svg.as_bytes())
+    }
 }
 
 /// One panel of lines against time.
@@ -294,7 +341,7 @@ pub fn run_figures(dir: &Path, stem: &str, title: &str, runs: &[Run<'_>]) -> Cli
     xy_figure(&dir.join(&names[0]), title, runs)?;
     errors_figure(&dir.join(&names[1]), title, runs, false)?;
     controls_figure(&dir.join(&names[2]), title, runs)?;
-    Ok(names.to_vec())
+    Ok(names.iter().map(|n| figure_file(n)).collect())
 }
 
 /// Box plots of one quantity per configuration: median, quartiles, and whiskers at the Tukey

@@ -99,6 +99,24 @@ fn simulate_writes_trace_summary_and_figures() {
     assert!(names.iter().all(|n| !n.starts_with(".tmp")), "{names:?}");
 }
 
+#[test]
+fn png_figures_on_request() {
+    let dir = tempfile::tempdir().unwrap();
+    ok(&[
+        "--png",
+        "simulate",
+        scenario("paper-circle.toml").to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    for f in ["xy.png", "errors.png", "controls.png"] {
+        let bytes = std::fs::read(dir.path().join(f)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f} is a PNG");
+        assert!(bytes.len() > 10_000, "{f} has content");
+    }
+    assert!(!dir.path().join("xy.svg").exists());
+}
+
 fn small_tune_file(dir: &Path, iterations: usize) -> PathBuf {
     tune_file(dir, iterations, 3.0)
 }

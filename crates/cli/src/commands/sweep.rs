@@ -328,7 +328,7 @@ pub fn run(file: &Path, out: Option<&Path>, json: bool, quiet: bool) -> CliResul
                         s.symbol()
                     );
                     start_map_figure(&dir.join(&name), &title, &pts, loaded.scenario.horizon)?;
-                    written.push(name);
+                    written.push(crate::plots::figure_file(&name));
                 }
             }
         }

@@ -336,7 +336,11 @@ pub fn run(file: &Path, args: &TuneArgs) -> CliResult<()> {
         );
         write_atomic(&dir.join("tuned.toml"), format!("{header}{toml_text}").as_bytes())?;
         if !args.json {
-            for f in ["result.json", "convergence.svg", "tuned.toml"] {
+            for f in [
+                "result.json".to_string(),
+                crate::plots::figure_file("convergence.svg"),
+                "tuned.toml".to_string(),
+            ] {
                 println!("wrote {}", dir.join(f).display());
             }
         }
