@@ -2,12 +2,12 @@
 //! so an interrupted run leaves no half-written file.
 
 use crate::error::{CliError, CliResult};
-pub use crate::summary::RunSummary;
+pub use crate::summary::{trace_row as row, RunSummary, TRACE_COLUMNS};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use waylay_core::sim::{StepRecord, Trace};
+use waylay_core::sim::Trace;
 
 /// Writes `bytes` to `path` atomically (temporary file, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
@@ -33,71 +33,6 @@ pub fn write_json(path: &Path, value: &impl Serialize) -> CliResult<()> {
 /// Creates the output folder.
 pub fn ensure_dir(dir: &Path) -> CliResult<()> {
     std::fs::create_dir_all(dir).map_err(|e| CliError::io(dir, e))
-}
-
-/// The columns of a trace CSV, in order.
-pub const TRACE_COLUMNS: [&str; 27] = [
-    "t",
-    "x",
-    "y",
-    "theta",
-    "v",
-    "w",
-    "x_d",
-    "y_d",
-    "theta_r",
-    "v_d",
-    "w_d",
-    "xe_tracking",
-    "ye_tracking",
-    "thetae_tracking",
-    "xe_control",
-    "ye_control",
-    "thetae_control",
-    "theta_d",
-    "v_c",
-    "w_c",
-    "torque_r",
-    "torque_l",
-    "omega_r",
-    "omega_l",
-    "intercept_dt",
-    "intercept_x",
-    "intercept_y",
-];
-
-fn row(r: &StepRecord<f64>) -> [f64; 27] {
-    let i = r.heading.intercept.interception();
-    let nan = f64::NAN;
-    [
-        r.time,
-        r.pose.x,
-        r.pose.y,
-        r.pose.theta,
-        r.velocity.v,
-        r.velocity.w,
-        r.target.pose.x,
-        r.target.pose.y,
-        r.target.pose.theta,
-        r.target.v,
-        r.target.w,
-        r.tracking_error.x,
-        r.tracking_error.y,
-        r.tracking_error.theta,
-        r.control_error.x,
-        r.control_error.y,
-        r.control_error.theta,
-        r.heading.theta,
-        r.command.v,
-        r.command.w,
-        r.torques.right,
-        r.torques.left,
-        r.wheels.right,
-        r.wheels.left,
-        i.map_or(nan, |i| i.time),
-        i.map_or(nan, |i| i.x),
-        i.map_or(nan, |i| i.y),
-    ]
 }
 
 /// The trace as CSV text (an absent interception is an empty cell).

@@ -280,57 +280,40 @@ pub fn controls_figure(path: &Path, title: &str, runs: &[Run<'_>]) -> CliResult<
     })
 }
 
-/// The PSO's best cost per iteration (log scale when all costs are positive).
+/// The PSO's best cost per iteration, on a log scale (costs below 1e-12, and the failed-run
+/// penalty of 1e300 and above, are left out).
 pub fn cost_figure(path: &Path, title: &str, histories: &[(String, Vec<f64>)]) -> CliResult<()> {
     render(path, (900, 600), |root| {
         let n = histories.iter().map(|h| h.1.len()).max().unwrap_or(1).max(2) as f64;
-        let all =
-            || histories.iter().flat_map(|h| h.1.iter().copied()).filter(|v| v.is_finite() && *v < 1e300);
-        let positive = all().all(|v| v > 0.0);
-        let (lo, hi) = range(all());
-        let mut builder = ChartBuilder::on(&root);
-        let chart =
-            builder.caption(title, ("sans-serif", 20)).margin(12).x_label_area_size(36).y_label_area_size(70);
-        let lines = |h: &(String, Vec<f64>)| -> Vec<(f64, f64)> {
-            h.1.iter()
-                .enumerate()
-                .map(|(i, v)| (i as f64, *v))
-                .filter(|p| p.1.is_finite() && p.1 < 1e300)
-                .collect()
-        };
-        if positive {
-            let lo = all().fold(f64::INFINITY, f64::min) * 0.9;
-            let hi = all().fold(0.0, f64::max) * 1.1;
-            let mut c = chart.build_cartesian_2d(0.0..n - 1.0, (lo..hi).log_scale()).map_err(draw_err)?;
-            c.configure_mesh().x_desc("iteration").y_desc("best cost").draw().map_err(draw_err)?;
-            for (i, h) in histories.iter().enumerate() {
-                let col = PALETTE[i % PALETTE.len()];
-                c.draw_series(LineSeries::new(lines(h), col.stroke_width(2)))
-                    .map_err(draw_err)?
-                    .label(h.0.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
-            }
-            c.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.3))
-                .draw()
-                .map_err(draw_err)?;
-        } else {
-            let mut c = chart.build_cartesian_2d(0.0..n - 1.0, lo..hi).map_err(draw_err)?;
-            c.configure_mesh().x_desc("iteration").y_desc("best cost").draw().map_err(draw_err)?;
-            for (i, h) in histories.iter().enumerate() {
-                let col = PALETTE[i % PALETTE.len()];
-                c.draw_series(LineSeries::new(lines(h), col.stroke_width(2)))
-                    .map_err(draw_err)?
-                    .label(h.0.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
-            }
-            c.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.3))
-                .draw()
-                .map_err(draw_err)?;
+        let shown = |v: &f64| v.is_finite() && *v > 1e-12 && *v < 1e300;
+        let all = || histories.iter().flat_map(|h| h.1.iter().copied()).filter(shown);
+        let lo = all().fold(f64::INFINITY, f64::min);
+        let hi = all().fold(0.0, f64::max);
+        let (lo, hi) = if lo.is_finite() { (lo * 0.9, hi * 1.1) } else { (1e-3, 1.0) };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..n - 1.0, (lo..hi).log_scale())
+            .map_err(draw_err)?;
+        chart.configure_mesh().x_desc("iteration").y_desc("best cost").draw().map_err(draw_err)?;
+        for (i, (label, h)) in histories.iter().enumerate() {
+            let col = PALETTE[i % PALETTE.len()];
+            let pts: Vec<(f64, f64)> =
+                h.iter().enumerate().filter(|p| shown(p.1)).map(|(i, v)| (i as f64, *v)).collect();
+            chart
+                .draw_series(LineSeries::new(pts, col.stroke_width(2)))
+                .map_err(draw_err)?
+                .label(label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
         }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(draw_err)?;
         Ok(())
     })
 }

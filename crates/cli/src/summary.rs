@@ -1,8 +1,8 @@
-//! The summary of one run, shared by `simulate --json` and the browser.
+//! The summary of one run and the columns of a trace, shared by the CLI and the browser.
 
 use serde::Serialize;
 use std::collections::BTreeMap;
-use waylay_core::sim::Metrics;
+use waylay_core::sim::{Metrics, StepRecord};
 use waylay_core::KinematicController;
 
 /// The summary of one run, with stable keys (units in the names).
@@ -101,4 +101,70 @@ impl RunSummary {
             steps: m.steps,
         }
     }
+}
+
+/// The columns of a trace CSV, in order.
+pub const TRACE_COLUMNS: [&str; 27] = [
+    "t",
+    "x",
+    "y",
+    "theta",
+    "v",
+    "w",
+    "x_d",
+    "y_d",
+    "theta_r",
+    "v_d",
+    "w_d",
+    "xe_tracking",
+    "ye_tracking",
+    "thetae_tracking",
+    "xe_control",
+    "ye_control",
+    "thetae_control",
+    "theta_d",
+    "v_c",
+    "w_c",
+    "torque_r",
+    "torque_l",
+    "omega_r",
+    "omega_l",
+    "intercept_dt",
+    "intercept_x",
+    "intercept_y",
+];
+
+/// One sample as the values of [`TRACE_COLUMNS`] (NaN where there is no interception).
+pub fn trace_row(r: &StepRecord<f64>) -> [f64; 27] {
+    let i = r.heading.intercept.interception();
+    let nan = f64::NAN;
+    [
+        r.time,
+        r.pose.x,
+        r.pose.y,
+        r.pose.theta,
+        r.velocity.v,
+        r.velocity.w,
+        r.target.pose.x,
+        r.target.pose.y,
+        r.target.pose.theta,
+        r.target.v,
+        r.target.w,
+        r.tracking_error.x,
+        r.tracking_error.y,
+        r.tracking_error.theta,
+        r.control_error.x,
+        r.control_error.y,
+        r.control_error.theta,
+        r.heading.theta,
+        r.command.v,
+        r.command.w,
+        r.torques.right,
+        r.torques.left,
+        r.wheels.right,
+        r.wheels.left,
+        i.map_or(nan, |i| i.time),
+        i.map_or(nan, |i| i.x),
+        i.map_or(nan, |i| i.y),
+    ]
 }

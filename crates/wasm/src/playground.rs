@@ -2,67 +2,13 @@
 
 use wasm_bindgen::prelude::*;
 use waylay_cli::convert::{load_str, Loaded};
-use waylay_cli::summary::RunSummary;
+use waylay_cli::summary::{trace_row, RunSummary, TRACE_COLUMNS};
 use waylay_core::sim::{Observer, Simulation, StepRecord};
 
-/// The quantities of a sample, in the order of the state and of each trace row.
-pub const FIELDS: [&str; 24] = [
-    "t",
-    "x",
-    "y",
-    "theta",
-    "v",
-    "w",
-    "x_d",
-    "y_d",
-    "theta_r",
-    "v_d",
-    "w_d",
-    "xe_tracking",
-    "ye_tracking",
-    "thetae_tracking",
-    "xe_control",
-    "ye_control",
-    "thetae_control",
-    "theta_d",
-    "v_c",
-    "w_c",
-    "torque_r",
-    "torque_l",
-    "intercept_x",
-    "intercept_y",
-];
+/// The quantities of a sample, in the order of the state and of each trace row: the columns of
+/// the CLI's `trace.csv`.
+pub const FIELDS: [&str; 27] = TRACE_COLUMNS;
 const N: usize = FIELDS.len();
-
-fn row(r: &StepRecord<f64>) -> [f64; N] {
-    let i = r.heading.intercept.interception();
-    [
-        r.time,
-        r.pose.x,
-        r.pose.y,
-        r.pose.theta,
-        r.velocity.v,
-        r.velocity.w,
-        r.target.pose.x,
-        r.target.pose.y,
-        r.target.pose.theta,
-        r.target.v,
-        r.target.w,
-        r.tracking_error.x,
-        r.tracking_error.y,
-        r.tracking_error.theta,
-        r.control_error.x,
-        r.control_error.y,
-        r.control_error.theta,
-        r.heading.theta,
-        r.command.v,
-        r.command.w,
-        r.torques.right,
-        r.torques.left,
-        i.map_or(f64::NAN, |i| i.x),
-        i.map_or(f64::NAN, |i| i.y),
-    ]
-}
 
 /// Keeps the latest sample and every `decimation`-th one.
 struct Recorder {
@@ -74,7 +20,7 @@ struct Recorder {
 
 impl Observer<f64> for Recorder {
     fn observe(&mut self, r: &StepRecord<f64>) {
-        self.state = row(r);
+        self.state = trace_row(r);
         self.latest_kept = r.step % self.decimation == 0;
         if self.latest_kept {
             self.rows.extend_from_slice(&self.state);
