@@ -14,10 +14,12 @@ mod gains;
 mod metric;
 mod objective;
 mod options;
+mod report;
 mod swarm;
 
 pub use gains::{Aggregate, GainObjective, TunedParam};
 pub use metric::Metric;
 pub use objective::Objective;
 pub use options::{Bounds, InertiaRule, SwarmOptions, TuneError};
-pub use swarm::{IterationInfo, StopReason, Swarm, SwarmObserver, SwarmResult};
+pub use report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
+pub use swarm::Swarm;
