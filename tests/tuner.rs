@@ -196,3 +196,16 @@ fn unknown_parameters_and_bad_bounds_are_rejected() {
         .unwrap_err();
     assert!(err.to_string().contains("min <= max"), "{err}");
 }
+
+#[test]
+fn time_limit_stops_the_run() {
+    // Each evaluation sleeps 1 ms; a 1 ms budget is spent by the initial swarm.
+    let slow = |x: &[f64]| {
+        std::thread::sleep(std::time::Duration::from_millis(1));
+        sphere(x)
+    };
+    let bounds = Bounds::new(vec![(-5.0, 5.0); 2]).unwrap();
+    let options = SwarmOptions { max_time: Some(1e-3), ..SwarmOptions::default() };
+    let r = Swarm::new(options, bounds, 1, &slow).unwrap().run(&slow, &mut ());
+    assert_eq!((r.stop_reason, r.iterations), (StopReason::TimeLimit, 1));
+}
