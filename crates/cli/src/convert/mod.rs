@@ -10,6 +10,7 @@ mod trajectory;
 mod tune;
 
 pub use control::{controller, strategy};
+#[cfg(feature = "app")]
 pub(crate) use trajectory::reference;
 pub use tune::{aggregate_name, objective, set_section_param, tuned_params};
 
