@@ -108,6 +108,25 @@ fn render(
     }
 }
 
+/// The legend box every figure uses, at `position`.
+fn legend<'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    position: SeriesLabelPosition,
+) -> CliResult<()> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .position(position)
+        .draw()
+        .map_err(draw_err)
+}
+
+/// A legend entry: a short line in `color`.
+fn legend_line(color: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+}
+
 /// One panel of lines against time.
 fn time_panel(
     area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
@@ -132,7 +151,7 @@ fn time_panel(
             .draw_series(LineSeries::new(pts.iter().copied().filter(|p| p.1.is_finite()), c.stroke_width(2)))
             .map_err(draw_err)?
             .label(label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+            .legend(legend_line(c));
     }
     for &(t, color) in marks {
         chart
@@ -140,13 +159,7 @@ fn time_panel(
             .map_err(draw_err)?;
     }
     if lines.len() > 1 {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(())
 }
@@ -187,7 +200,7 @@ pub fn xy_figure(path: &Path, title: &str, runs: &[Run<'_>]) -> CliResult<()> {
                 .draw_series(LineSeries::new(reference, BLACK.mix(0.7).stroke_width(2)))
                 .map_err(draw_err)?
                 .label("reference")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+                .legend(legend_line(BLACK));
         }
         for (i, r) in runs.iter().enumerate() {
             let c = PALETTE[i % PALETTE.len()];
@@ -200,7 +213,7 @@ pub fn xy_figure(path: &Path, title: &str, runs: &[Run<'_>]) -> CliResult<()> {
                 .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                 .map_err(draw_err)?
                 .label(r.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+                .legend(legend_line(c));
             let ix = r.table.col("intercept_x");
             let iy = r.table.col("intercept_y");
             let hits: Vec<(f64, f64)> = ix
@@ -214,13 +227,7 @@ pub fn xy_figure(path: &Path, title: &str, runs: &[Run<'_>]) -> CliResult<()> {
                 .draw_series(hits.into_iter().map(|p| Cross::new(p, 3, c.mix(0.5).stroke_width(1))))
                 .map_err(draw_err)?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     })
 }
@@ -306,14 +313,9 @@ pub fn cost_figure(path: &Path, title: &str, histories: &[(String, Vec<f64>)]) -
                 .draw_series(LineSeries::new(pts, col.stroke_width(2)))
                 .map_err(draw_err)?
                 .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+                .legend(legend_line(col));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
         Ok(())
     })
 }
@@ -398,12 +400,7 @@ pub fn start_map_figure(
             .map_err(draw_err)?
             .label(format!("not converged within {horizon} s"))
             .legend(|(x, y)| Cross::new((x + 8, y), 4, BLACK.stroke_width(1)));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .draw()
-            .map_err(draw_err)?;
+        legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
         Ok(())
     })
 }
