@@ -2,7 +2,7 @@
 //! not depend on the number of threads.
 
 use waylay_core::sim::{Reference, Scenario};
-use waylay_core::sweep::{quantile, run_campaign, summarize, Range, RunRow, SweepMode, SweepSpec};
+use waylay_core::sweep::{quantile, run_campaign, summarize, Dimension, Range, RunRow, SweepMode, SweepSpec};
 use waylay_core::trajectory::{AnalyticTrajectory, Line};
 use waylay_core::{Controller, HeadingStrategy};
 
@@ -11,15 +11,11 @@ type Campaign = (SweepSpec, Scenario<f64>, Vec<Reference<f64>>, Vec<(HeadingStra
 
 fn small() -> Campaign {
     let base = Scenario { horizon: 3.0, ..Scenario::<f64>::paper() };
-    let spec = SweepSpec {
-        cases: 12,
-        seed: 5,
-        start_x: Some(Range::new(-6.0, 6.0)),
-        start_y: Some(Range::new(-6.0, 6.0)),
-        mass_scale: Some(Range::new(0.9, 1.2)),
-        noise_position: Some(Range::new(0.0, 0.01)),
-        ..SweepSpec::default()
-    };
+    let spec = SweepSpec { cases: 12, seed: 5, ..SweepSpec::default() }
+        .with(Dimension::StartX, Range::new(-6.0, 6.0))
+        .with(Dimension::StartY, Range::new(-6.0, 6.0))
+        .with(Dimension::MassScale, Range::new(0.9, 1.2))
+        .with(Dimension::NoisePosition, Range::new(0.0, 0.01));
     let line = Line { x0: -3.0, y0: -3.0, heading: 0.5, speed: 2.0 };
     let refs = vec![base.reference.clone(), Reference::Analytic(AnalyticTrajectory::Line(line))];
     let mut configs = Vec::new();
@@ -100,13 +96,9 @@ fn summary_is_the_rows_aggregated_by_hand() {
 
 #[test]
 fn grid_covers_every_combination() {
-    let spec = SweepSpec {
-        mode: SweepMode::Grid,
-        grid_points: 3,
-        start_x: Some(Range::new(0.0, 2.0)),
-        torque_limit: Some(Range::new(1.0, 5.0)),
-        ..SweepSpec::default()
-    };
+    let spec = SweepSpec { mode: SweepMode::Grid, grid_points: 3, ..SweepSpec::default() }
+        .with(Dimension::StartX, Range::new(0.0, 2.0))
+        .with(Dimension::TorqueLimit, Range::new(1.0, 5.0));
     let cases = spec.cases(2);
     assert_eq!(cases.len(), 2 * 9);
     let mut pairs: Vec<(Option<f64>, Option<f64>, usize)> =

@@ -1,35 +1,10 @@
-//! Errors of the command line, with their exit codes: 2 for bad input, 1 for a failure while
-//! running.
+//! Errors of the command line, with their exit codes: 2 for bad input (a scenario value, an
+//! argument, an output folder that cannot be used), 1 for a failure while running, and a closed
+//! standard output, which ends the command quietly.
 
 use std::fmt;
 use std::path::Path;
-
-/// A value in a scenario that is not accepted, located in its file where possible.
-#[derive(Clone, Debug, PartialEq)]
-pub struct InputError {
-    /// The file.
-    pub file: String,
-    /// 1-based line and column of the offending key, if found.
-    pub position: Option<(usize, usize)>,
-    /// The key path (`robot.mass`).
-    pub path: String,
-    /// The message: the value and what is accepted.
-    pub message: String,
-}
-
-impl fmt::Display for InputError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.position {
-            Some((l, c)) => write!(f, "{}:{l}:{c}: ", self.file)?,
-            None => write!(f, "{}: ", self.file)?,
-        }
-        if self.path.is_empty() {
-            write!(f, "{}", self.message)
-        } else {
-            write!(f, "{}: {}", self.path, self.message)
-        }
-    }
-}
+pub use waylay_scenario::InputError;
 
 /// What a command can fail with.
 #[derive(Debug)]
@@ -38,6 +13,8 @@ pub enum CliError {
     Input(String),
     /// A failure while running (exit code 1).
     Run(String),
+    /// Standard output was closed (`| head`): stop quietly.
+    BrokenPipe,
 }
 
 impl CliError {
@@ -46,6 +23,7 @@ impl CliError {
         match self {
             Self::Input(_) => 2,
             Self::Run(_) => 1,
+            Self::BrokenPipe => 0,
         }
     }
     /// A run failure from anything displayable.
@@ -62,6 +40,7 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Input(m) | Self::Run(m) => f.write_str(m),
+            Self::BrokenPipe => f.write_str("standard output closed"),
         }
     }
 }

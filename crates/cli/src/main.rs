@@ -2,10 +2,11 @@
 //! differential-drive robot, from TOML scenarios.
 
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use waylay_cli::commands;
-use waylay_cli::error::CliResult;
+use waylay_cli::error::{CliError, CliResult};
 
 #[derive(Parser)]
 #[command(name = "waylay", version, about = "Interception and trajectory tracking of differential-drive robots", long_about = None)]
@@ -94,7 +95,7 @@ enum Command {
     ///
     /// Example: waylay reproduce --out reproduction/
     Reproduce {
-        /// Where to write REPORT.md, results.json and figures/.
+        /// Where to write REPORT.md, results.json and figures/ (a new folder, or an earlier output).
         #[arg(long, default_value = "reproduction")]
         out: PathBuf,
         /// A smaller swarm and a 4 s horizon (for tests).
@@ -133,16 +134,34 @@ enum Command {
     },
 }
 
+/// The most worker threads `--threads` accepts.
+const MAX_THREADS: usize = 256;
+
+/// Starts the worker pool of the commands that run in parallel, with `--threads` when given.
+fn start_pool(threads: Option<usize>, command: &Command) -> CliResult<()> {
+    let parallel = matches!(
+        command,
+        Command::Tune { .. }
+            | Command::Compare { tune: true, .. }
+            | Command::Reproduce { .. }
+            | Command::Sweep { .. }
+    );
+    let Some(n) = threads.filter(|_| parallel) else { return Ok(()) };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .map_err(|e| CliError::Run(format!("cannot start {n} threads: {e}")))
+}
+
 fn run(cli: Cli) -> CliResult<()> {
     if let Some(n) = cli.threads {
-        if n == 0 {
-            return Err(waylay_cli::error::CliError::Input("--threads 0: expected at least 1 thread".into()));
+        if !(1..=MAX_THREADS).contains(&n) {
+            return Err(CliError::Input(format!(
+                "--threads {n} is not accepted: expected 1 to {MAX_THREADS}"
+            )));
         }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| waylay_cli::error::CliError::Run(format!("cannot start {n} threads: {e}")))?;
     }
+    start_pool(cli.threads, &cli.command)?;
     waylay_cli::plots::set_png(cli.png && !matches!(cli.command, Command::Reproduce { .. }));
     match cli.command {
         Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json),
@@ -163,9 +182,10 @@ fn run(cli: Cli) -> CliResult<()> {
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) | Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // A closed standard error must not turn the error into a panic.
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             ExitCode::from(e.exit_code())
         }
     }

@@ -100,6 +100,8 @@ fn render(
         draw(root.clone())?;
         root.present().map_err(draw_err)?;
     }
+    // XML 1.0 has no control characters but tab and newlines; a title made of a file's name may.
+    svg.retain(|c| !c.is_control() || matches!(c, '\n' | '\t' | '\r'));
     if PNG.load(Ordering::Relaxed) {
         let name = path.file_name().map(|n| figure_file(&n.to_string_lossy())).unwrap_or_default();
         write_atomic(&path.with_file_name(name), &svg_to_png(&svg)?)

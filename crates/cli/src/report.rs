@@ -317,7 +317,7 @@ pub fn render(r: &Results) -> String {
     let _ = writeln!(s, "# Reproduction of Ben Hadj Mohamed et al. (2026)\n");
     let _ = writeln!(
         s,
-        "Produced by `{}`{}. Every number below is in `results.json` beside this file. The paper's values are those of its Tables 3-6 (Table 4 and Table 6 titles swapped, as NOTES.md says).\n",
+        "Produced by `{}`{}. Every number below is in `results.json` beside this file. The paper's values are those of its Tables 3-6 (Table 4 and Table 6 titles swapped, as docs/CONVENTIONS.md says).\n",
         r.command,
         if r.quick { " (quick: shorter horizon and smaller swarm; for tests, not for conclusions)" } else { "" }
     );

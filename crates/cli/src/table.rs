@@ -35,10 +35,12 @@ pub fn markdown(headers: &[&str], rows: &[Vec<String>]) -> String {
     out
 }
 
-/// A number with `digits` significant decimals, or `-` for none.
+/// A number with `digits` decimals; `-` for none (a convergence that did not happen), and a
+/// non-finite number as itself (`NaN`, `inf`), never as `-`.
 pub fn num(v: Option<f64>, digits: usize) -> String {
     match v {
         Some(v) if v.is_finite() => format!("{v:.digits$}"),
-        _ => "-".into(),
+        Some(v) => format!("{v}"),
+        None => "-".into(),
     }
 }

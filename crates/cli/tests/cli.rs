@@ -247,12 +247,13 @@ fn compare_covers_every_strategy_and_controller() {
 fn validate_fills_in_defaults_and_example_is_valid() {
     let dir = tempfile::tempdir().unwrap();
     let filled = ok(&["validate", scenario("lemniscate.toml").to_str().unwrap()]);
-    assert!(filled.contains("half_track = 0.15") && filled.contains("platform_mass = 4.5"));
+    assert!(filled.contains("half_track = 0.15") && filled.contains("lemniscate of Bernoulli"), "{filled}");
     assert!(filled.contains("name = \"a\"") || filled.contains("[[tune.params]]"), "{filled}");
     let f = dir.path().join("filled.toml");
     std::fs::write(&f, &filled).unwrap();
+    // Filling is idempotent; the first validation's header is a comment the second keeps.
     assert_eq!(
-        ok(&["validate", f.to_str().unwrap()]).lines().skip(1).collect::<Vec<_>>(),
+        ok(&["validate", f.to_str().unwrap()]).lines().skip(2).collect::<Vec<_>>(),
         filled.lines().skip(1).collect::<Vec<_>>()
     );
     let e = dir.path().join("example.toml");
@@ -271,8 +272,8 @@ fn bad_input_exits_2_naming_line_and_key() {
         ("[simulation]\ndt = 20.0\nhorizon = 10.0\n", "simulation.dt", ":2:"),
         ("[simulation]\ndt = 1e-9\nhorizon = 1e4\n", "simulation.horizon", ":3:"),
         ("[tune]\nparams = [{ name = \"g1\", min = 5.0, max = 1.0 }]\n", "tune.params[0]", ":2:"),
-        ("[reference]\nkind = \"spiral\"\n", "reference.kind: unknown variant `spiral`", ":2:"),
-        ("[robot]\nmas = 4.5\n", "robot.mas: unknown field `mas`", ":2:"),
+        ("[reference]\nkind = \"spiral\"\n", "reference.kind: \"spiral\" is not accepted", ":2:8:"),
+        ("[robot]\nmas = 4.5\n", "robot.mas: unknown key \"mas\" in [robot]", ":2:"),
         ("[heading]\nstrategy = \"line_of_sight\"\nrate = \"heading\"\n", "heading.rate", ":3:"),
         ("[tune]\nparams = [{ name = \"k1\", min = 0.1, max = 1.0 }]\n", "tune.params[0]", ":2:"),
         ("[controller]\nkind = \"sliding_mode\"\nphi = -0.5\n", "controller.phi", ":3:"),

@@ -3,7 +3,7 @@
 //! Interception and trajectory tracking of a differential-drive robot, after Ben Hadj Mohamed et
 //! al., "A novel interception and trajectory tracking control approach for a mobile robot",
 //! *Electrical Engineering & Electromechanics*, 2026, no. 4, pp. 3-10 (equation numbers below are
-//! the paper's; its errata and the conventions fixed where it is silent are in `NOTES.md`).
+//! the paper's; its errata and the conventions fixed where it is silent are in the repository's `docs/CONVENTIONS.md`).
 //!
 //! Without features the crate is `no_std`, allocation-free and panic-free on finite input, and
 //! generic over `f32` and `f64` ([`Real`]): the robot model ([`Pose`], eq. 1; [`RobotParams`],
@@ -51,8 +51,10 @@ pub mod closed_loop;
 pub mod control;
 pub mod heading;
 pub mod model;
+pub mod paper;
 mod posture_error;
 mod real;
+pub mod spec;
 mod tracker;
 pub mod trajectory;
 
@@ -65,12 +67,12 @@ pub mod tune;
 
 pub use angle::wrap_angle;
 pub use control::{
-    saturate, Backstepping, ControlInput, ControlOutput, Controller, Kanayama, KinematicController, Lambda2,
-    ParamError, ShuntingModel, SlidingMode, SlidingModeTerms,
+    saturate, Backstepping, ControlInput, ControlOutput, Controller, ControllerKind, Kanayama,
+    KinematicController, Lambda2, ParamError, ShuntingModel, SlidingMode, SlidingModeTerms,
 };
 pub use heading::{
-    smoothstep_blend, solve_interception, Bearing, DesiredHeading, HeadingInput, HeadingStrategy,
-    InterceptHeading, InterceptStatus, Interception, LineOfSight, RateSource, TargetState,
+    smoothstep_blend, solve_interception, Bearing, DesiredHeading, HeadingInput, HeadingKind,
+    HeadingStrategy, InterceptHeading, InterceptStatus, Interception, LineOfSight, RateSource, TargetState,
 };
 pub use model::{
     DynamicController, DynamicState, Pose, RobotParams, TorqueCommand, Torques, Velocity, VelocityLoop,
@@ -78,4 +80,5 @@ pub use model::{
 };
 pub use posture_error::PostureError;
 pub use real::Real;
+pub use spec::{Accepted, ParamSpec};
 pub use tracker::{Tick, Tracker};

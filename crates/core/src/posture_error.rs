@@ -5,7 +5,7 @@ use crate::{wrap_angle, Pose, Real, Velocity};
 /// Posture error `q_e = (x_e, y_e, theta_e)` in the robot's local frame (eqs. 3-5):
 ///
 /// ```text
-/// x_e =  cos(theta) (x_d - x) + sin(theta) (y_d - y)      (eq. 4, corrected: NOTES.md)
+/// x_e =  cos(theta) (x_d - x) + sin(theta) (y_d - y)      (eq. 4, corrected: docs/CONVENTIONS.md)
 /// y_e = -sin(theta) (x_d - x) + cos(theta) (y_d - y)
 /// theta_e = wrap(theta_d - theta)                         (eqs. 17-18)
 /// ```

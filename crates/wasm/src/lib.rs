@@ -10,19 +10,21 @@ mod edit;
 mod playground;
 mod tuner;
 
-pub use edit::{get_value, remove_value, scenario_json, set_controller, set_reference, set_value};
+pub use edit::{
+    get_value, remove_value, scenario_json, set_controller, set_reference, set_value, specs_json,
+};
 pub use playground::{Playground, FIELDS};
 pub use tuner::Tuner;
 
 use wasm_bindgen::JsError;
-use waylay_cli::error::CliError;
+use waylay_scenario::InputError;
 
-/// The CLI's error as a JavaScript exception, with the message the CLI prints.
-pub(crate) fn js_error(e: CliError) -> JsError {
+/// The scenario's error as a JavaScript exception, with the message the command line prints.
+pub(crate) fn js_error(e: InputError) -> JsError {
     JsError::new(&message(&e))
 }
 
-/// The message the CLI prints for `e` (`error: ...`).
-pub fn message(e: &CliError) -> String {
+/// The message the command line prints for `e` (`error: ...`).
+pub fn message(e: &InputError) -> String {
     format!("error: {e}")
 }

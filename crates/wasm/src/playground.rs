@@ -1,9 +1,8 @@
 //! A simulation the page steps and draws.
 
 use wasm_bindgen::prelude::*;
-use waylay_cli::convert::{load_str, Loaded};
-use waylay_cli::summary::{trace_row, RunSummary, TRACE_COLUMNS};
-use waylay_core::sim::{Observer, Simulation, StepRecord};
+use waylay_core::sim::{trace_row, Observer, RunSummary, Simulation, StepRecord, TRACE_COLUMNS};
+use waylay_scenario::{load_str, ScenarioFile};
 
 /// The quantities of a sample, in the order of the state and of each trace row: the columns of
 /// the CLI's `trace.csv`.
@@ -21,7 +20,7 @@ struct Recorder {
 impl Observer<f64> for Recorder {
     fn observe(&mut self, r: &StepRecord<f64>) {
         self.state = trace_row(r);
-        self.latest_kept = r.step % self.decimation == 0;
+        self.latest_kept = r.step.is_multiple_of(self.decimation);
         if self.latest_kept {
             self.rows.extend_from_slice(&self.state);
         }
@@ -31,7 +30,7 @@ impl Observer<f64> for Recorder {
 /// A run built from scenario TOML, stepped by the page.
 #[wasm_bindgen]
 pub struct Playground {
-    loaded: Loaded,
+    loaded: ScenarioFile,
     sim: Simulation<f64>,
     recorder: Recorder,
     done: bool,
@@ -42,11 +41,10 @@ impl Playground {
     /// Builds the run; throws the CLI's message for a bad scenario.
     #[wasm_bindgen(constructor)]
     pub fn new(toml: &str) -> Result<Playground, JsError> {
-        let loaded =
-            load_str(std::path::Path::new("scenario.toml"), toml.to_string()).map_err(crate::js_error)?;
+        let loaded = load_str("scenario.toml", toml).map_err(crate::js_error)?;
         let sim =
             Simulation::new(loaded.scenario.clone()).map_err(|e| JsError::new(&format!("error: {e}")))?;
-        let decimation = loaded.file.simulation.trace_decimation.max(1);
+        let decimation = loaded.trace_decimation.max(1);
         let capacity = (sim.total_steps() / decimation + 2) * N;
         Ok(Playground {
             loaded,
@@ -140,7 +138,7 @@ mod tests {
         let mut p = Playground::new(PAPER).unwrap_or_else(|_| panic!("the paper's scenario loads"));
         while p.step(997).unwrap_or(false) {}
         assert!(p.finished());
-        let loaded = load_str(std::path::Path::new("scenario.toml"), PAPER.to_string()).unwrap();
+        let loaded = load_str("scenario.toml", PAPER).unwrap();
         let r = Simulation::new(loaded.scenario.clone()).unwrap().run(&mut ()).unwrap();
         let cli = RunSummary::new(&loaded.title(), &loaded.scenario, &r.metrics);
         assert_eq!(p.summary_json(), serde_json::to_string_pretty(&cli).unwrap());

@@ -1,8 +1,8 @@
 //! The PSO of a scenario's `[tune]` section, one iteration per call, for a Web Worker.
 
 use wasm_bindgen::prelude::*;
-use waylay_cli::convert::{load_str, objective};
 use waylay_core::tune::{GainObjective, Swarm};
+use waylay_scenario::load_str;
 
 /// A tuning the worker steps; it posts progress between calls and stops calling to cancel.
 #[wasm_bindgen]
@@ -17,12 +17,10 @@ impl Tuner {
     /// message for a bad scenario.
     #[wasm_bindgen(constructor)]
     pub fn new(toml: &str) -> Result<Tuner, JsError> {
-        let loaded =
-            load_str(std::path::Path::new("scenario.toml"), toml.to_string()).map_err(crate::js_error)?;
-        let objective = objective(&loaded, &loaded.scenario).map_err(crate::js_error)?;
-        let swarm =
-            Swarm::new(loaded.file.tune.swarm.clone(), objective.bounds(), loaded.file.tune.seed, &objective)
-                .map_err(|e| JsError::new(&format!("error: scenario.toml: tune.swarm: {e}")))?;
+        let loaded = load_str("scenario.toml", toml).map_err(crate::js_error)?;
+        let objective = loaded.objective(&loaded.scenario).map_err(crate::js_error)?;
+        let swarm = Swarm::new(loaded.tune.swarm.clone(), objective.bounds(), loaded.tune.seed, &objective)
+            .map_err(|e| JsError::new(&format!("error: scenario.toml: tune.swarm: {e}")))?;
         Ok(Tuner { objective, swarm })
     }
 
@@ -79,14 +77,7 @@ impl Tuner {
 
     /// The scenario text with the best gains written into its `[controller]` section.
     pub fn tuned_toml(&self, toml: &str) -> Result<String, JsError> {
-        let mut text = toml.to_string();
-        for (name, v) in self.param_names().iter().zip(self.best_position()) {
-            let names: Vec<&str> = if name == "bd" { vec!["b", "d"] } else { vec![name.as_str()] };
-            for n in names {
-                text = crate::edit::set_value_str(&text, &format!("controller.{n}"), &format!("{v:?}"))
-                    .map_err(|e| JsError::new(&e))?;
-            }
-        }
-        Ok(text)
+        let params: Vec<(String, f64)> = self.param_names().into_iter().zip(self.best_position()).collect();
+        waylay_scenario::edit::set_params(toml, &params).map_err(|e| JsError::new(&format!("error: {e}")))
     }
 }

@@ -2,17 +2,18 @@
 //! Tables 3-6 (gains, ITSE, convergence, time reductions, energy, total variation).
 
 use crate::commands::simulate::{run_traced, summary_table};
-use crate::commands::tune::{progress_bar, tune_scenario};
-use crate::convert::{controller, load, objective, strategy};
+use crate::commands::tune::{progress_bar, tune_scenario, Start};
 use crate::error::{CliError, CliResult};
-use crate::output::{ensure_dir, write_json, RunSummary, TraceTable};
+use crate::output::{write_json, OutDir, RunSummary, TraceTable};
 use crate::plots::{run_figures, Run};
-use crate::schema::{ControllerSection, StrategyName};
+use crate::say;
 use crate::table::{markdown, num};
 use serde::Serialize;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use waylay_core::sim::time_reduction;
+use waylay_core::{ControllerKind, HeadingKind};
+use waylay_scenario::{load, ScenarioFile};
 
 /// The time reduction of the interception heading against a classical one (Table 4).
 #[derive(Clone, Debug, Serialize)]
@@ -40,103 +41,133 @@ pub struct Comparison {
     pub reductions: Vec<Reduction>,
 }
 
-/// The command.
-pub fn run(file: &Path, tune: bool, out: Option<&Path>, json: bool, quiet: bool) -> CliResult<()> {
-    let loaded = load(file)?;
-    let mut runs = Vec::new();
-    let mut tables = Vec::new();
-    for kind in ["sliding_mode", "backstepping", "kanayama"] {
-        let section = if loaded.file.controller.kind() == kind {
-            loaded.file.controller.clone()
-        } else {
-            ControllerSection::defaults_of(kind)
-                .ok_or_else(|| CliError::Run(format!("no controller {kind}")))?
-        };
-        let ctrl = controller(&loaded.path, &loaded.source, &section)?;
-        for s in StrategyName::ALL {
-            let mut scenario = loaded.scenario.clone();
-            scenario.controller = ctrl;
-            scenario.strategy = strategy(&loaded.file.heading, s);
-            if tune {
-                let obj = objective(&loaded, &scenario)?;
-                let bar = progress_bar(0, quiet, &format!("{kind} {}", s.symbol()));
-                let cancel = AtomicBool::new(false);
-                scenario = tune_scenario(
-                    &loaded,
-                    &scenario,
-                    &obj,
-                    loaded.file.tune.seed,
-                    None,
-                    None,
-                    None,
-                    &cancel,
-                    &bar,
-                )?
-                .scenario;
-            }
-            let (result, trace) = run_traced(&scenario, loaded.file.simulation.trace_decimation)?;
-            runs.push(RunSummary::new(&loaded.title(), &scenario, &result.metrics));
-            tables.push((kind, s, TraceTable::from_trace(&trace)));
-        }
+/// One configuration's run and trace.
+struct Config {
+    controller: ControllerKind,
+    heading: HeadingKind,
+    summary: RunSummary,
+    table: TraceTable,
+}
+
+fn run_one(
+    file: &ScenarioFile,
+    c: ControllerKind,
+    h: HeadingKind,
+    tune: bool,
+    quiet: bool,
+) -> CliResult<Config> {
+    let mut scenario = file.scenario.clone();
+    scenario.controller = file.controller(c);
+    scenario.strategy = file.strategy(h);
+    if tune {
+        // Each controller over its own parameters: the file's tune.params for its own kind.
+        let obj = file.objective(&scenario)?;
+        let bar = progress_bar(0, quiet, &format!("{} {}", c.name(), h.symbol()));
+        let cancel = AtomicBool::new(false);
+        scenario = tune_scenario(
+            file,
+            &scenario,
+            &obj,
+            Start::Seed(file.tune.seed),
+            &cancel,
+            &bar,
+            &mut |_, _, _, _| Ok(()),
+        )?
+        .scenario;
     }
-    let find = |runs: &[RunSummary], c: &str, s: StrategyName| {
-        runs.iter().find(|r| r.controller == c && r.strategy == s.name()).cloned()
-    };
-    let mut reductions = Vec::new();
-    for kind in ["sliding_mode", "backstepping", "kanayama"] {
-        for versus in [StrategyName::Reference, StrategyName::LineOfSight] {
-            if let (Some(ours), Some(theirs)) =
-                (find(&runs, kind, StrategyName::Intercept), find(&runs, kind, versus))
-            {
-                reductions.push(Reduction {
-                    controller: kind.into(),
+    let (result, trace) = run_traced(&scenario, file.trace_decimation)?;
+    Ok(Config {
+        controller: c,
+        heading: h,
+        summary: RunSummary::new(&file.title(), &scenario, &result.metrics),
+        table: TraceTable::from_trace(&trace),
+    })
+}
+
+fn reductions(configs: &[Config]) -> Vec<Reduction> {
+    let find =
+        |c: ControllerKind, h: HeadingKind| configs.iter().find(|r| r.controller == c && r.heading == h);
+    let mut out = Vec::new();
+    for c in ControllerKind::ALL {
+        for versus in [HeadingKind::Reference, HeadingKind::LineOfSight] {
+            if let (Some(ours), Some(theirs)) = (find(c, HeadingKind::Intercept), find(c, versus)) {
+                out.push(Reduction {
+                    controller: c.name().into(),
                     versus: versus.symbol().into(),
-                    tracking_pct: time_reduction(ours.convergence_tracking_s, theirs.convergence_tracking_s),
-                    control_pct: time_reduction(ours.convergence_control_s, theirs.convergence_control_s),
+                    tracking_pct: time_reduction(
+                        ours.summary.convergence_tracking_s,
+                        theirs.summary.convergence_tracking_s,
+                    ),
+                    control_pct: time_reduction(
+                        ours.summary.convergence_control_s,
+                        theirs.summary.convergence_control_s,
+                    ),
                 });
             }
         }
     }
-    let comparison = Comparison { scenario: loaded.title(), tuned: tune, runs, reductions };
-    if json {
-        println!("{}", serde_json::to_string_pretty(&comparison).map_err(CliError::run)?);
-    } else {
-        println!("{}{}\n", comparison.scenario, if tune { " (each configuration tuned first)" } else { "" });
-        print!("{}", summary_table(&comparison.runs));
-        println!("\ngains:");
-        for r in &comparison.runs {
-            let g: Vec<String> = r.gains.iter().map(|(k, v)| format!("{k} = {v:.4}")).collect();
-            println!("  {} {}: {}", r.controller, r.strategy, g.join(", "));
+    out
+}
+
+fn print_comparison(c: &Comparison) -> CliResult<()> {
+    say!("{}{}\n", c.scenario, if c.tuned { " (each configuration tuned first)" } else { "" });
+    crate::output::say(&summary_table(&c.runs))?;
+    say!("\ngains:");
+    for r in &c.runs {
+        let g: Vec<String> = r.gains.iter().map(|(k, v)| format!("{k} = {v:.4}")).collect();
+        say!("  {} {}: {}", r.controller, r.strategy, g.join(", "));
+    }
+    say!("\ntime reduction of theta_TVR (Table 4):");
+    let rows: Vec<Vec<String>> = c
+        .reductions
+        .iter()
+        .map(|r| vec![r.controller.clone(), r.versus.clone(), num(r.tracking_pct, 1), num(r.control_pct, 1)])
+        .collect();
+    crate::output::say(&markdown(&["controller", "versus", "tracking error (%)", "control error (%)"], &rows))
+}
+
+/// The command.
+pub fn run(path: &Path, tune: bool, out: Option<&Path>, json: bool, quiet: bool) -> CliResult<()> {
+    let file = load(path)?;
+    let dir = out.map(OutDir::prepare).transpose()?;
+    let mut configs = Vec::new();
+    for c in ControllerKind::ALL {
+        for h in HeadingKind::ALL {
+            configs.push(run_one(&file, c, h, tune, quiet)?);
         }
-        println!("\ntime reduction of theta_TVR (Table 4):");
-        let rows: Vec<Vec<String>> = comparison
-            .reductions
+    }
+    let comparison = Comparison {
+        scenario: file.title(),
+        tuned: tune,
+        runs: configs.iter().map(|c| c.summary.clone()).collect(),
+        reductions: reductions(&configs),
+    };
+    if json {
+        say!("{}", serde_json::to_string_pretty(&comparison).map_err(CliError::run)?);
+    } else {
+        print_comparison(&comparison)?;
+    }
+    let Some(dir) = dir else { return Ok(()) };
+    write_json(&dir.path("compare.json"), &comparison)?;
+    let mut written = vec!["compare.json".to_string()];
+    for c in ControllerKind::ALL {
+        let set: Vec<Run<'_>> = configs
             .iter()
-            .map(|r| {
-                vec![r.controller.clone(), r.versus.clone(), num(r.tracking_pct, 1), num(r.control_pct, 1)]
+            .filter(|r| r.controller == c)
+            .map(|r| Run {
+                label: r.heading.symbol().into(),
+                table: &r.table,
+                convergence: r.summary.convergence_control_s,
             })
             .collect();
-        print!("{}", markdown(&["controller", "versus", "tracking error (%)", "control error (%)"], &rows));
+        let title = format!("{}: {}", comparison.scenario, c.name());
+        written.extend(run_figures(&dir.path(""), &format!("{}-", c.name()), &title, &set)?);
     }
-    if let Some(dir) = out {
-        ensure_dir(dir)?;
-        write_json(&dir.join("compare.json"), &comparison)?;
-        for kind in ["sliding_mode", "backstepping", "kanayama"] {
-            let set: Vec<Run<'_>> = tables
-                .iter()
-                .filter(|t| t.0 == kind)
-                .map(|t| Run {
-                    label: t.1.symbol().into(),
-                    table: &t.2,
-                    convergence: find(&comparison.runs, kind, t.1).and_then(|r| r.convergence_control_s),
-                })
-                .collect();
-            let title = format!("{}: {kind}", comparison.scenario);
-            for f in run_figures(dir, &format!("{kind}-"), &title, &set)? {
-                if !json {
-                    println!("wrote {}", dir.join(f).display());
-                }
-            }
+    let target = dir.target().to_path_buf();
+    dir.commit()?;
+    if !json {
+        for f in written {
+            say!("wrote {}", target.join(f).display());
         }
     }
     Ok(())

@@ -3,19 +3,21 @@
 //! written as a report side by side with the paper's Tables 3-6, with the figures of Figs. 7-14.
 
 use crate::commands::simulate::run_traced;
-use crate::commands::tune::{progress_bar, tune_scenario};
-use crate::convert::{load_str, objective, Loaded};
+use crate::commands::tune::{progress_bar, tune_scenario, Start};
 use crate::error::{CliError, CliResult};
-use crate::output::{ensure_dir, write_atomic, write_json, RunSummary, TraceTable};
+use crate::output::{write_atomic, write_json, OutDir, RunSummary, TraceTable};
 use crate::plots::{controls_figure, cost_figure, errors_figure, xy_figure, Run};
 use crate::report;
-use crate::schema::{ControllerSection, PlantModel, ScenarioFile, StrategyName};
+use crate::say;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
+use waylay_core::closed_loop::PlantKind;
+use waylay_core::paper::{self, TunedRow};
 use waylay_core::sim::{relative_difference, time_reduction, Scenario};
-use waylay_core::KinematicController;
+use waylay_core::{Controller, ControllerKind, HeadingKind, KinematicController};
+use waylay_scenario::{load_str, ScenarioFile};
 
 /// The paper's scenario file, shipped in `scenarios/`.
 const PAPER: &str = include_str!("../../../../scenarios/paper-circle.toml");
@@ -31,26 +33,30 @@ pub struct PaperRow {
     pub convergence_s: f64,
 }
 
-/// The paper's published numbers for a controller and heading.
-pub fn paper_row(controller: &str, heading: StrategyName) -> PaperRow {
-    let r = |g1, g2, j, c| PaperRow { gains: [g1, g2], j_itse: j, convergence_s: c };
-    match (controller, heading) {
-        ("sliding_mode", StrategyName::Reference) => r(32.5166, 44.9584, 0.1152, 1.0),
-        ("sliding_mode", StrategyName::LineOfSight) => r(0.9444, 82.9444, 0.4175, 4.0),
-        ("sliding_mode", StrategyName::Intercept) => r(13.1741, 32.7398, 0.0588, 0.7),
-        (_, StrategyName::Reference) => r(37.2667, 100.0, 0.1099, 1.2),
-        (_, StrategyName::LineOfSight) => r(94.2135, 18.2315, 0.4476, 6.0),
-        (_, StrategyName::Intercept) => r(55.1726, 100.0, 0.0418, 1.1),
+impl From<TunedRow> for PaperRow {
+    fn from(r: TunedRow) -> Self {
+        Self { gains: r.gains, j_itse: r.j_itse, convergence_s: r.convergence_s }
+    }
+}
+
+/// The paper's published numbers for a controller and heading (`waylay_core::paper`).
+pub fn paper_row(controller: ControllerKind, heading: HeadingKind) -> PaperRow {
+    match controller {
+        ControllerKind::SlidingMode => paper::SLIDING_MODE_GAINS.get(heading).into(),
+        _ => paper::BACKSTEPPING_GAINS.get(heading).into(),
     }
 }
 
 /// The paper's Table 4 (time reductions of theta_TVR, %).
-pub fn paper_reduction(controller: &str, versus: StrategyName) -> f64 {
-    match (controller, versus) {
-        ("sliding_mode", StrategyName::Reference) => 30.0,
-        ("sliding_mode", _) => 82.5,
-        (_, StrategyName::Reference) => 8.33,
-        _ => 81.66,
+pub fn paper_reduction(controller: ControllerKind, versus: HeadingKind) -> f64 {
+    let row = match controller {
+        ControllerKind::SlidingMode => paper::TIME_REDUCTION_PCT.sliding_mode,
+        _ => paper::TIME_REDUCTION_PCT.backstepping,
+    };
+    if versus == HeadingKind::Reference {
+        row[0]
+    } else {
+        row[1]
     }
 }
 
@@ -128,7 +134,7 @@ pub struct Results {
     pub swarm_size: usize,
     /// Seed of every tuning.
     pub seed: u64,
-    /// The conventions used (NOTES.md).
+    /// The conventions used (docs/CONVENTIONS.md).
     pub conventions: Vec<String>,
     /// The twelve configurations.
     pub configs: Vec<ConfigResult>,
@@ -137,178 +143,195 @@ pub struct Results {
 }
 
 fn base_file(quick: bool) -> CliResult<ScenarioFile> {
-    let mut f: ScenarioFile =
-        toml::from_str(PAPER).map_err(|e| CliError::Run(format!("the shipped paper scenario: {e}")))?;
+    let mut f = load_str("scenarios/paper-circle.toml", PAPER)
+        .map_err(|e| CliError::Run(format!("the shipped paper scenario: {e}")))?;
     // Each controller's own defaults: (g1, g2) or (A, B = D), both in [0.1, 100].
     f.tune.params.clear();
     if quick {
-        f.simulation.horizon = 4.0;
+        f.scenario.horizon = 4.0;
         f.tune.swarm.swarm_size = Some(8);
         f.tune.swarm.max_iterations = Some(10);
     }
     Ok(f)
 }
 
-fn loaded_for(f: &ScenarioFile) -> CliResult<Loaded> {
-    let text = toml::to_string(f).map_err(CliError::run)?;
-    load_str(Path::new("scenarios/paper-circle.toml"), text)
-}
-
-/// The conventions this reproduction uses, in words.
+/// The conventions this reproduction uses, in words (docs/CONVENTIONS.md).
 pub fn conventions(f: &ScenarioFile) -> Vec<String> {
+    let t = &f.tune;
     vec![
-        "Errata of NOTES.md applied (eq. 1 S(q), eq. 4, eq. 8 with v', eq. 20 B_0sigma and sigma*, sat, eq. 15's second branch, eq. 27 circle of radius 4 m).".into(),
-        "Dynamic controller: computed torque on eq. 8 with a first-order velocity loop, K_v = K_w = 50 1/s (NOTES.md 1); the kinematic plant is ideal (v = v_c, w = w_c).".into(),
-        format!("Integration: RK4, dt = {} s, horizon {} s; commands and torques held over each step (NOTES.md 2).", f.simulation.dt, f.simulation.horizon),
-        "Eq. 15 uses v_i = max(|v|, 0.1 m/s); asin argument outside [-1, 1] falls back to the line of sight; a target faster along the bearing gives the constant-bearing course (NOTES.md 3).".into(),
-        "theta_TVR blends to theta_r within 0.05 m of the target; theta_TR has no blend (NOTES.md 4).".into(),
+        "Errata of docs/CONVENTIONS.md applied (eq. 1 S(q), eq. 4, eq. 8 with v', eq. 20 B_0sigma and sigma*, sat, eq. 15's second branch, eq. 27 circle of radius 4 m).".into(),
+        "Dynamic controller: computed torque on eq. 8 with a first-order velocity loop, K_v = K_w = 50 1/s (convention 1); the kinematic plant is ideal (v = v_c, w = w_c).".into(),
+        format!("Integration: RK4, dt = {} s, horizon {} s; commands and torques held over each step (convention 2).", f.scenario.dt, f.scenario.horizon),
+        "Eq. 15 uses v_i = max(|v|, 0.1 m/s); asin argument outside [-1, 1] falls back to the line of sight; a target faster along the bearing gives the constant-bearing course (convention 3).".into(),
+        "theta_TVR blends to theta_r within 0.05 m of the target; theta_TR has no blend (convention 4).".into(),
         "Controllers are fed the reference's w_d, as the paper.".into(),
-        "J = integral of t (x_e^2 + y_e^2 + theta_e^2) dt by the trapezoidal rule; tuned on the control error (each heading's own theta_e), as the paper's J; the tracking error (theta_e = theta_r - theta) is reported beside it (NOTES.md 5).".into(),
-        "Convergence: the first time after which |x_e|, |y_e| <= 0.05 m and |theta_e| <= 0.05 rad hold to the horizon (NOTES.md 6); reported on both errors.".into(),
-        "Energy: integral (T_R^2 + T_L^2) dt and integral (|T_R w_R| + |T_L w_L|) dt; oscillation: total variation of v_c and w_c (NOTES.md 7). On the ideal plant the torques are those eq. 8 needs for each command step.".into(),
+        "J = integral of t (x_e^2 + y_e^2 + theta_e^2) dt by the trapezoidal rule; tuned on the control error (each heading's own theta_e), as the paper's J; the tracking error (theta_e = theta_r - theta) is reported beside it (convention 5).".into(),
+        "Convergence: the first time after which |x_e|, |y_e| <= 0.05 m and |theta_e| <= 0.05 rad hold to the horizon (convention 6); reported on both errors.".into(),
+        "Energy: integral (T_R^2 + T_L^2) dt and integral (|T_R w_R| + |T_L w_L|) dt; oscillation: total variation of v_c and w_c (convention 7). On the ideal plant the torques are those eq. 8 needs for each command step.".into(),
         format!(
-            "PSO: MATLAB particleswarm semantics (NOTES.md 8), swarm {}, stall window {} at tolerance {:e}, at most {} iterations, bounds [0.1, 100], seed {}; the inertia rule runs after every iteration (see the tune module); a run with |v_c| > {} m/s or |w_c| > {} rad/s, or a non-finite state, costs {:e}.",
-            f.tune.swarm.swarm_size.unwrap_or(20),
-            f.tune.swarm.max_stall_iterations,
-            f.tune.swarm.function_tolerance,
-            f.tune.swarm.max_iterations.unwrap_or(400),
-            f.tune.seed,
-            f.tune.command_bound_v,
-            f.tune.command_bound_w,
-            f.tune.penalty
+            "PSO: MATLAB particleswarm semantics (convention 8), swarm {}, stall window {} at tolerance {:e}, at most {} iterations, bounds [{}, {}], seed {}; the inertia rule runs after every iteration (see the tune module); a run with |v_c| > {} m/s or |w_c| > {} rad/s, or a non-finite state, costs {:e}.",
+            t.swarm.swarm_size_for(2),
+            t.swarm.max_stall_iterations,
+            t.swarm.function_tolerance,
+            t.swarm.max_iterations_for(2),
+            paper::GAIN_BOUNDS[0],
+            paper::GAIN_BOUNDS[1],
+            t.seed,
+            t.command_bound.v,
+            t.command_bound.w,
+            t.penalty
         ),
         "FOSMC: Table 2 (phi = 0.5, lambda = (1, 6, 1)) with the singularity guard |lambda_2 x_e + lambda_3| >= 0.05; backstepping: Table 2 (k = (2, 6, 6)), V_x advanced exactly over each step.".into(),
     ]
 }
 
-fn section_with(controller: &str, gains: [f64; 2]) -> ControllerSection {
-    let mut s = ControllerSection::defaults_of(controller).unwrap_or_default();
-    let names = if controller == "sliding_mode" { ["g1", "g2"] } else { ["a", "bd"] };
-    for (n, v) in names.iter().zip(gains) {
-        crate::commands::tune::set_section_param(&mut s, n, v);
+/// The controller of `kind` with the paper's tuned `gains` for a heading.
+fn controller_with(kind: ControllerKind, gains: [f64; 2]) -> Controller<f64> {
+    let mut c = Controller::of_kind(kind);
+    for (n, v) in c.default_tuned().iter().zip(gains) {
+        let _ = c.set_param(n, v);
     }
-    s
+    c
+}
+
+/// One configuration: tuned, then run with our gains and with the paper's.
+fn reproduce_one(
+    file: &ScenarioFile,
+    plant: PlantKind,
+    kind: ControllerKind,
+    heading: HeadingKind,
+) -> CliResult<(ConfigResult, TraceTable)> {
+    let paper = paper_row(kind, heading);
+    let mut at_paper: Scenario<f64> = file.scenario.clone();
+    at_paper.plant_kind = plant;
+    at_paper.controller = controller_with(kind, paper.gains);
+    at_paper.strategy = file.strategy(heading);
+    let obj = file.objective(&at_paper)?;
+    let hidden = indicatif::ProgressBar::hidden();
+    let cancel = AtomicBool::new(false);
+    let tuned = tune_scenario(
+        file,
+        &at_paper,
+        &obj,
+        Start::Seed(file.tune.seed),
+        &cancel,
+        &hidden,
+        &mut |_, _, _, _| Ok(()),
+    )?;
+    let (ours, trace) = run_traced(&tuned.scenario, file.trace_decimation)?;
+    let (theirs, _) = run_traced(&at_paper, file.trace_decimation)?;
+    let with_our_gains = RunSummary::new(&file.title(), &tuned.scenario, &ours.metrics);
+    let with_paper_gains = RunSummary::new(&file.title(), &at_paper, &theirs.metrics);
+    let c = &tuned.scenario.controller;
+    let result = ConfigResult {
+        plant: plant_name(plant).into(),
+        controller: kind.name().into(),
+        heading: heading.symbol().into(),
+        paper,
+        tuned: TuneOutcome {
+            gains: c
+                .default_tuned()
+                .iter()
+                .filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v)))
+                .collect(),
+            best_cost: tuned.report.best_cost,
+            iterations: tuned.report.iterations,
+            evaluations: tuned.report.evaluations,
+            stop_reason: tuned.report.stop_reason.describe().into(),
+            failed_runs: tuned.report.failed_runs,
+            best_history: tuned.report.best_history.clone(),
+        },
+        j_difference_pct: relative_difference(with_our_gains.itse_control, paper.j_itse),
+        convergence_difference_pct: with_our_gains
+            .convergence_control_s
+            .and_then(|t| relative_difference(t, paper.convergence_s)),
+        with_our_gains,
+        with_paper_gains,
+    };
+    Ok((result, TraceTable::from_trace(&trace)))
+}
+
+fn plant_name(p: PlantKind) -> &'static str {
+    match p {
+        PlantKind::Dynamic => "dynamic",
+        PlantKind::Kinematic => "kinematic",
+    }
+}
+
+fn reductions(configs: &[ConfigResult]) -> Vec<ReductionRow> {
+    let find = |p: &str, c: ControllerKind, h: HeadingKind| {
+        configs.iter().find(|r| r.plant == p && r.controller == c.name() && r.heading == h.symbol())
+    };
+    let mut out = Vec::new();
+    for plant in ["dynamic", "kinematic"] {
+        for c in [ControllerKind::SlidingMode, ControllerKind::Backstepping] {
+            for versus in [HeadingKind::Reference, HeadingKind::LineOfSight] {
+                let (Some(o), Some(t)) = (find(plant, c, HeadingKind::Intercept), find(plant, c, versus))
+                else {
+                    continue;
+                };
+                out.push(ReductionRow {
+                    plant: plant.into(),
+                    controller: c.name().into(),
+                    versus: versus.symbol().into(),
+                    paper_pct: paper_reduction(c, versus),
+                    control_pct: time_reduction(
+                        o.with_our_gains.convergence_control_s,
+                        t.with_our_gains.convergence_control_s,
+                    ),
+                    tracking_pct: time_reduction(
+                        o.with_our_gains.convergence_tracking_s,
+                        t.with_our_gains.convergence_tracking_s,
+                    ),
+                    control_pct_paper_gains: time_reduction(
+                        o.with_paper_gains.convergence_control_s,
+                        t.with_paper_gains.convergence_control_s,
+                    ),
+                });
+            }
+        }
+    }
+    out
 }
 
 /// The command.
 pub fn run(out: &Path, quick: bool, quiet: bool) -> CliResult<()> {
-    let mut file = base_file(quick)?;
-    ensure_dir(&out.join("figures"))?;
+    let file = base_file(quick)?;
+    let dir = OutDir::prepare(out)?;
+    std::fs::create_dir_all(dir.path("figures")).map_err(|e| CliError::io(out, e))?;
     let mut configs = Vec::new();
     let mut traces: Traces = BTreeMap::new();
     let bar = progress_bar(12, quiet, "reproducing");
-    let cancel = AtomicBool::new(false);
-    for plant in [PlantModel::Dynamic, PlantModel::Kinematic] {
-        file.plant.model = plant;
-        let plant_name = if plant == PlantModel::Dynamic { "dynamic" } else { "kinematic" };
-        for controller in ["sliding_mode", "backstepping"] {
-            for heading in StrategyName::ALL {
-                let paper = paper_row(controller, heading);
-                file.controller = section_with(controller, paper.gains);
-                file.heading.strategy = heading;
-                let loaded = loaded_for(&file)?;
-                let at_paper: Scenario<f64> = loaded.scenario.clone();
-                let obj = objective(&loaded, &at_paper)?;
-                let hidden = indicatif::ProgressBar::hidden();
-                let tuned = tune_scenario(
-                    &loaded,
-                    &at_paper,
-                    &obj,
-                    file.tune.seed,
-                    None,
-                    None,
-                    None,
-                    &cancel,
-                    &hidden,
-                )?;
-                let (ours, trace) = run_traced(&tuned.scenario, file.simulation.trace_decimation)?;
-                let (theirs, _) = run_traced(&at_paper, file.simulation.trace_decimation)?;
-                let with_our_gains = RunSummary::new(&loaded.title(), &tuned.scenario, &ours.metrics);
-                let with_paper_gains = RunSummary::new(&loaded.title(), &at_paper, &theirs.metrics);
-                traces.insert(
-                    (plant_name.into(), controller.into(), heading.symbol().into()),
-                    TraceTable::from_trace(&trace),
-                );
-                let c = &tuned.scenario.controller;
-                let names = if controller == "sliding_mode" { ["g1", "g2"] } else { ["a", "bd"] };
-                configs.push(ConfigResult {
-                    plant: plant_name.into(),
-                    controller: controller.into(),
-                    heading: heading.symbol().into(),
-                    paper,
-                    tuned: TuneOutcome {
-                        gains: names
-                            .iter()
-                            .filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v)))
-                            .collect(),
-                        best_cost: tuned.report.best_cost,
-                        iterations: tuned.report.iterations,
-                        evaluations: tuned.report.evaluations,
-                        stop_reason: tuned.report.stop_reason.describe().into(),
-                        failed_runs: tuned.report.failed_runs,
-                        best_history: tuned.report.best_history.clone(),
-                    },
-                    j_difference_pct: relative_difference(with_our_gains.itse_control, paper.j_itse),
-                    convergence_difference_pct: with_our_gains
-                        .convergence_control_s
-                        .and_then(|t| relative_difference(t, paper.convergence_s)),
-                    with_our_gains,
-                    with_paper_gains,
-                });
+    for plant in [PlantKind::Dynamic, PlantKind::Kinematic] {
+        for kind in [ControllerKind::SlidingMode, ControllerKind::Backstepping] {
+            for heading in HeadingKind::ALL {
+                let (config, table) = reproduce_one(&file, plant, kind, heading)?;
+                traces.insert((plant_name(plant).into(), kind.name().into(), heading.symbol().into()), table);
+                configs.push(config);
                 bar.inc(1);
             }
         }
     }
     bar.finish_and_clear();
-    let find = |p: &str, c: &str, h: StrategyName| {
-        configs.iter().find(|r| r.plant == p && r.controller == c && r.heading == h.symbol())
-    };
-    let mut reductions = Vec::new();
-    for plant in ["dynamic", "kinematic"] {
-        for controller in ["sliding_mode", "backstepping"] {
-            for versus in [StrategyName::Reference, StrategyName::LineOfSight] {
-                if let (Some(o), Some(t)) =
-                    (find(plant, controller, StrategyName::Intercept), find(plant, controller, versus))
-                {
-                    reductions.push(ReductionRow {
-                        plant: plant.into(),
-                        controller: controller.into(),
-                        versus: versus.symbol().into(),
-                        paper_pct: paper_reduction(controller, versus),
-                        control_pct: time_reduction(
-                            o.with_our_gains.convergence_control_s,
-                            t.with_our_gains.convergence_control_s,
-                        ),
-                        tracking_pct: time_reduction(
-                            o.with_our_gains.convergence_tracking_s,
-                            t.with_our_gains.convergence_tracking_s,
-                        ),
-                        control_pct_paper_gains: time_reduction(
-                            o.with_paper_gains.convergence_control_s,
-                            t.with_paper_gains.convergence_control_s,
-                        ),
-                    });
-                }
-            }
-        }
-    }
+    let reductions = reductions(&configs);
     let results = Results {
         command: format!("waylay reproduce{} --out {}", if quick { " --quick" } else { "" }, out.display()),
         quick,
-        horizon_s: file.simulation.horizon,
-        swarm_size: file.tune.swarm.swarm_size.unwrap_or(20),
+        horizon_s: file.scenario.horizon,
+        swarm_size: file.tune.swarm.swarm_size_for(2),
         seed: file.tune.seed,
         conventions: conventions(&file),
         configs,
         reductions,
     };
-    write_figures(out, &results, &traces)?;
-    write_json(&out.join("results.json"), &results)?;
-    write_atomic(&out.join("REPORT.md"), report::render(&results).as_bytes())?;
+    write_figures(&dir.path(""), &results, &traces)?;
+    write_json(&dir.path("results.json"), &results)?;
+    write_atomic(&dir.path("REPORT.md"), report::render(&results).as_bytes())?;
+    dir.commit()?;
     if !quiet {
-        println!("wrote {}", out.join("REPORT.md").display());
-        println!("wrote {}", out.join("results.json").display());
-        println!("wrote {} figures in {}", 10, out.join("figures").display());
+        say!("wrote {}", out.join("REPORT.md").display());
+        say!("wrote {}", out.join("results.json").display());
+        say!("wrote {} figures in {}", 10, out.join("figures").display());
     }
     Ok(())
 }
@@ -364,7 +387,7 @@ type Traces = BTreeMap<(String, String, String), TraceTable>;
 
 /// The three headings of `controller` on the dynamic plant, for overlaid figures.
 fn runs_of<'a>(r: &Results, controller: &str, set: &'a Traces) -> Vec<Run<'a>> {
-    StrategyName::ALL
+    HeadingKind::ALL
         .iter()
         .filter_map(|h| {
             let key = ("dynamic".to_string(), controller.to_string(), h.symbol().to_string());

@@ -1,12 +1,13 @@
 //! `waylay simulate FILE`: one run, a summary table, and on request the trace, summary and figures.
 
-use crate::convert::{load, Loaded};
 use crate::error::{CliError, CliResult};
-use crate::output::{ensure_dir, trace_csv, write_atomic, write_json, RunSummary, TraceTable};
+use crate::output::{trace_csv, write_atomic, write_json, OutDir, RunSummary, TraceTable};
 use crate::plots::{run_figures, Run};
+use crate::say;
 use crate::table::{markdown, num};
 use std::path::{Path, PathBuf};
 use waylay_core::sim::{Scenario, Simulation, Trace};
+use waylay_scenario::{load, ScenarioFile};
 
 /// Runs `scenario` with a trace.
 pub fn run_traced(
@@ -57,43 +58,44 @@ pub fn summary_table(rows: &[RunSummary]) -> String {
     )
 }
 
-/// Writes the trace, summary and figures of one run into `dir`.
+/// Writes the trace, summary and figures of one run into `dir`; returns the final paths.
 pub fn write_run(
-    dir: &Path,
-    loaded: &Loaded,
+    dir: &OutDir,
+    file: &ScenarioFile,
     summary: &RunSummary,
     trace: &Trace<f64>,
 ) -> CliResult<Vec<PathBuf>> {
-    ensure_dir(dir)?;
-    write_atomic(&dir.join("trace.csv"), trace_csv(trace).as_bytes())?;
-    write_json(&dir.join("summary.json"), summary)?;
+    write_atomic(&dir.path("trace.csv"), trace_csv(trace).as_bytes())?;
+    write_json(&dir.path("summary.json"), summary)?;
     let table = TraceTable::from_trace(trace);
-    let title = format!("{}: {}, {}", loaded.title(), summary.controller, summary.strategy);
+    let title = format!("{}: {}, {}", file.title(), summary.controller, summary.strategy);
     let run =
         Run { label: summary.strategy.clone(), table: &table, convergence: summary.convergence_control_s };
-    let figs = run_figures(dir, "", &title, &[run])?;
-    let mut written = vec![dir.join("trace.csv"), dir.join("summary.json")];
-    written.extend(figs.iter().map(|f| dir.join(f)));
+    let figs = run_figures(&dir.path(""), "", &title, &[run])?;
+    let mut written = vec![dir.target().join("trace.csv"), dir.target().join("summary.json")];
+    written.extend(figs.iter().map(|f| dir.target().join(f)));
     Ok(written)
 }
 
 /// The command.
 pub fn run(file: &Path, out: Option<&Path>, json: bool) -> CliResult<()> {
-    let loaded = load(file)?;
-    let (result, trace) = run_traced(&loaded.scenario, loaded.file.simulation.trace_decimation)?;
-    let summary = RunSummary::new(&loaded.title(), &loaded.scenario, &result.metrics);
+    let f = load(file)?;
+    let dir = out.map(OutDir::prepare).transpose()?;
+    let (result, trace) = run_traced(&f.scenario, f.trace_decimation)?;
+    let summary = RunSummary::new(&f.title(), &f.scenario, &result.metrics);
     if json {
-        println!("{}", serde_json::to_string_pretty(&summary).map_err(CliError::run)?);
+        say!("{}", serde_json::to_string_pretty(&summary).map_err(CliError::run)?);
     } else {
-        println!("{}\n", loaded.title());
-        print!("{}", summary_table(std::slice::from_ref(&summary)));
+        say!("{}\n", f.title());
+        crate::output::say(&summary_table(std::slice::from_ref(&summary)))?;
     }
-    if let Some(dir) = out {
-        let written = write_run(dir, &loaded, &summary, &trace)?;
+    if let Some(dir) = dir {
+        let written = write_run(&dir, &f, &summary, &trace)?;
+        dir.commit()?;
         if !json {
-            println!();
+            say!();
             for w in written {
-                println!("wrote {}", w.display());
+                say!("wrote {}", w.display());
             }
         }
     }

@@ -1,57 +1,18 @@
-//! `waylay sweep FILE`: a robustness campaign from the scenario's `[sweep]` section.
+//! `waylay sweep FILE`: a robustness campaign from the scenario's `[sweep]` section (read and
+//! validated with the rest of the file by `waylay-scenario`).
 
 use crate::commands::tune::progress_bar;
-use crate::convert::{controller, load, reference, strategy, Check};
 use crate::error::{CliError, CliResult};
-use crate::output::{ensure_dir, write_atomic, write_json};
+use crate::output::{write_atomic, write_json, OutDir};
 use crate::plots::{box_figure, start_map_figure};
-use crate::schema::{ControllerSection, SweepModeName, SweepSection};
+use crate::say;
 use crate::table::{markdown, num};
 use serde::Serialize;
 use std::path::Path;
 use waylay_core::sweep::{
-    run_campaign_with_progress, summarize, Distribution, Range, RunRow, SweepMode, SweepSpec, DIMENSIONS,
+    run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, Loss, RunRow,
 };
-
-/// The most runs a campaign may ask for.
-pub const MAX_RUNS: usize = 1_000_000;
-
-fn range(c: &Check<'_>, key: &str, r: Option<[f64; 2]>, positive: bool) -> CliResult<Option<Range>> {
-    let Some([lo, hi]) = r else { return Ok(None) };
-    let path = format!("sweep.{key}");
-    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-        return Err(c.fail(&path, format!("[{lo}, {hi}]"), "[min, max] with finite min <= max").into());
-    }
-    if positive && lo <= 0.0 {
-        return Err(c.fail(&path, format!("[{lo}, {hi}]"), "values > 0").into());
-    }
-    if !positive && key.starts_with("noise") && lo < 0.0 {
-        return Err(c.fail(&path, format!("[{lo}, {hi}]"), "standard deviations >= 0").into());
-    }
-    Ok(Some(Range::new(lo, hi)))
-}
-
-fn spec_of(c: &Check<'_>, s: &SweepSection) -> CliResult<SweepSpec> {
-    Ok(SweepSpec {
-        mode: match s.mode {
-            SweepModeName::MonteCarlo => SweepMode::MonteCarlo,
-            SweepModeName::Grid => SweepMode::Grid,
-        },
-        cases: s.cases,
-        grid_points: s.grid_points,
-        seed: s.seed,
-        start_x: range(c, "start_x", s.start_x, false)?,
-        start_y: range(c, "start_y", s.start_y, false)?,
-        start_heading: range(c, "start_heading", s.start_heading, false)?,
-        speed_ratio: range(c, "speed_ratio", s.speed_ratio, true)?,
-        mass_scale: range(c, "mass_scale", s.mass_scale, true)?,
-        inertia_scale: range(c, "inertia_scale", s.inertia_scale, true)?,
-        wheel_radius_scale: range(c, "wheel_radius_scale", s.wheel_radius_scale, true)?,
-        noise_position: range(c, "noise_position_std", s.noise_position_std, false)?,
-        noise_heading: range(c, "noise_heading_std", s.noise_heading_std, false)?,
-        torque_limit: range(c, "torque_limit", s.torque_limit, true)?,
-    })
-}
+use waylay_scenario::{load, ScenarioFile, SweepSettings};
 
 #[derive(Serialize)]
 struct DistributionJson {
@@ -98,101 +59,36 @@ struct SummaryJson {
     losses: Vec<LossJson>,
 }
 
-fn csv(rows: &[RunRow]) -> String {
-    let mut s = format!(
-        "case,reference,controller,strategy,{},itse_tracking,convergence_s,energy_j,failure\n",
-        DIMENSIONS.join(",")
-    );
+fn csv(rows: &[RunRow]) -> CliResult<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["case", "reference", "controller", "strategy"];
+    header.extend(Dimension::ALL.map(Dimension::key));
+    header.extend(["itse_tracking", "convergence_s", "energy_j", "failure"]);
+    w.write_record(&header).map_err(CliError::run)?;
+    let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     for r in rows {
-        let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
-        let dims: Vec<String> = r.case.values.iter().map(|v| f(*v)).collect();
-        s.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{}\n",
-            r.case.index,
-            r.case.reference,
-            r.controller,
-            r.strategy,
-            dims.join(","),
-            f(r.itse),
-            f(r.convergence),
-            f(r.energy),
-            r.failure.as_deref().unwrap_or("").replace(',', ";")
-        ));
+        let mut rec = vec![
+            r.case.index.to_string(),
+            r.case.reference.to_string(),
+            r.controller.into(),
+            r.strategy.into(),
+        ];
+        rec.extend(r.case.values.iter().map(|v| f(*v)));
+        rec.extend([f(r.itse), f(r.convergence), f(r.energy), r.failure.clone().unwrap_or_default()]);
+        w.write_record(&rec).map_err(CliError::run)?;
     }
-    s
+    w.into_inner().map_err(CliError::run)
 }
 
-/// The command.
-pub fn run(file: &Path, out: Option<&Path>, json: bool, quiet: bool) -> CliResult<()> {
-    let loaded = load(file)?;
-    let c = Check { path: &loaded.path, src: &loaded.source };
-    let Some(section) = loaded.file.sweep.clone() else {
-        return Err(loaded
-            .error("sweep", "the scenario has no [sweep] section; see scenarios/sweep-paper-circle.toml"));
-    };
-    let spec = spec_of(&c, &section)?;
-    let mut refs = Vec::new();
-    for (i, r) in section.references.iter().enumerate() {
-        let path = format!("sweep.references[{i}]");
-        let built = reference(&c, r, loaded.scenario.horizon, loaded.scenario.dt)
-            .map_err(|e| loaded.error(&path, e.message))?;
-        refs.push(built);
-    }
-    if section.strategies.is_empty() {
-        return Err(loaded.error("sweep.strategies", "[] is not accepted: expected at least one strategy"));
-    }
-    let mut configs = Vec::new();
-    for (i, kind) in section.controllers.iter().enumerate() {
-        let sec = if loaded.file.controller.kind() == kind {
-            loaded.file.controller.clone()
-        } else {
-            ControllerSection::defaults_of(kind).ok_or_else(|| {
-                loaded.error(
-                    &format!("sweep.controllers[{i}]"),
-                    format!("\"{kind}\" is not accepted: expected sliding_mode, backstepping or kanayama"),
-                )
-            })?
-        };
-        let ctrl = controller(&loaded.path, &loaded.source, &sec)?;
-        for s in &section.strategies {
-            configs.push((strategy(&loaded.file.heading, *s), ctrl));
-        }
-    }
-    if configs.is_empty() {
-        return Err(loaded.error("sweep.controllers", "[] is not accepted: expected at least one controller"));
-    }
-    let cases = match spec.mode {
-        SweepMode::MonteCarlo => spec.cases,
-        SweepMode::Grid => {
-            let varied = [
-                spec.start_x,
-                spec.start_y,
-                spec.start_heading,
-                spec.speed_ratio,
-                spec.mass_scale,
-                spec.inertia_scale,
-                spec.wheel_radius_scale,
-                spec.noise_position,
-                spec.noise_heading,
-                spec.torque_limit,
-            ]
-            .iter()
-            .filter(|r| r.is_some())
-            .count();
-            spec.grid_points.max(1).saturating_pow(varied as u32).saturating_mul(refs.len().max(1))
-        }
-    };
-    let runs = cases.saturating_mul(configs.len());
-    if cases == 0 || runs > MAX_RUNS {
-        let key = if spec.mode == SweepMode::Grid { "sweep.grid_points" } else { "sweep.cases" };
-        return Err(loaded.error(key, format!("{cases} cases x {} configurations = {runs} runs is not accepted: expected 1 to {MAX_RUNS} runs", configs.len())));
-    }
-    let bar = progress_bar(cases as u64, quiet, "sweep");
-    let rows = run_campaign_with_progress(&spec, &loaded.scenario, &refs, &configs, &|| bar.inc(1));
-    bar.finish_and_clear();
-    let (groups, losses) = summarize(&rows);
-    let summary = SummaryJson {
-        scenario: loaded.title(),
+fn summary_of(
+    file: &ScenarioFile,
+    cases: usize,
+    rows: &[RunRow],
+    groups: &[GroupSummary],
+    losses: &[Loss],
+) -> SummaryJson {
+    SummaryJson {
+        scenario: file.title(),
         cases,
         runs: rows.len(),
         groups: groups
@@ -219,122 +115,154 @@ pub fn run(file: &Path, out: Option<&Path>, json: bool, quiet: bool) -> CliResul
                 itse_versus: l.itse_versus,
             })
             .collect(),
-    };
-    if json {
-        println!("{}", serde_json::to_string_pretty(&summary).map_err(CliError::run)?);
-    } else {
-        println!("{}: {} cases, {} runs (tracking error)\n", summary.scenario, cases, rows.len());
-        let body: Vec<Vec<String>> = groups
-            .iter()
-            .map(|g| {
-                vec![
-                    g.controller.clone(),
-                    g.strategy.clone(),
-                    format!("{:.1} %", 100.0 * g.converged_share),
-                    g.failed.to_string(),
-                    num(g.convergence.median, 3),
-                    num(g.convergence.p90, 3),
-                    num(g.convergence.worst, 3),
-                    num(g.itse.median, 4),
-                    num(g.itse.p90, 4),
-                    num(g.itse.worst, 4),
-                    num(g.energy.median, 0),
-                    num(g.energy.p90, 0),
-                    num(g.energy.worst, 0),
-                ]
-            })
-            .collect();
-        print!(
-            "{}",
-            markdown(
-                &[
-                    "controller",
-                    "heading",
-                    "converged",
-                    "failed",
-                    "conv. median (s)",
-                    "conv. p90",
-                    "conv. worst",
-                    "ITSE median",
-                    "ITSE p90",
-                    "ITSE worst",
-                    "energy median (J)",
-                    "energy p90",
-                    "energy worst"
-                ],
-                &body
-            )
-        );
-        println!(
-            "\ncases where the interception heading has a higher ITSE than a classical one: {}",
-            losses.len()
-        );
-        for c in &section.controllers {
-            for v in ["reference", "line_of_sight"] {
-                let n = losses.iter().filter(|l| &l.controller == c && l.versus == v).count();
-                println!("  {c}: worse than {v} in {n} of {cases} cases");
-            }
+    }
+}
+
+fn print_table(
+    s: &SummaryJson,
+    sweep: &SweepSettings,
+    groups: &[GroupSummary],
+    losses: &[Loss],
+) -> CliResult<()> {
+    say!("{}: {} cases, {} runs (tracking error)\n", s.scenario, s.cases, s.runs);
+    let body: Vec<Vec<String>> = groups
+        .iter()
+        .map(|g| {
+            vec![
+                g.controller.clone(),
+                g.strategy.clone(),
+                format!("{:.1} %", 100.0 * g.converged_share),
+                g.failed.to_string(),
+                num(g.convergence.median, 3),
+                num(g.convergence.p90, 3),
+                num(g.convergence.worst, 3),
+                num(g.itse.median, 4),
+                num(g.itse.p90, 4),
+                num(g.itse.worst, 4),
+                num(g.energy.median, 0),
+                num(g.energy.p90, 0),
+                num(g.energy.worst, 0),
+            ]
+        })
+        .collect();
+    let headers = [
+        "controller",
+        "heading",
+        "converged",
+        "failed",
+        "conv. median (s)",
+        "conv. p90",
+        "conv. worst",
+        "ITSE median",
+        "ITSE p90",
+        "ITSE worst",
+        "energy median (J)",
+        "energy p90",
+        "energy worst",
+    ];
+    crate::output::say(&markdown(&headers, &body))?;
+    say!("\ncases where the interception heading has a higher ITSE than a classical one: {}", losses.len());
+    let mut controllers: Vec<&str> = sweep.configs.iter().map(|c| c.1.name()).collect();
+    controllers.dedup();
+    for c in controllers {
+        for v in ["reference", "line_of_sight"] {
+            let n = losses.iter().filter(|l| l.controller == c && l.versus == v).count();
+            say!("  {c}: worse than {v} in {n} of {} cases", s.cases);
         }
     }
-    if let Some(dir) = out {
-        ensure_dir(dir)?;
-        write_atomic(&dir.join("runs.csv"), csv(&rows).as_bytes())?;
-        write_json(&dir.join("summary.json"), &summary)?;
-        let label = |r: &RunRow| format!("{} {}", r.controller, r.strategy);
-        let mut labels: Vec<String> = Vec::new();
-        for r in &rows {
-            if !labels.contains(&label(r)) {
-                labels.push(label(r));
-            }
+    Ok(())
+}
+
+fn write_all(
+    dir: &OutDir,
+    file: &ScenarioFile,
+    sweep: &SweepSettings,
+    rows: &[RunRow],
+    s: &SummaryJson,
+) -> CliResult<Vec<String>> {
+    write_atomic(&dir.path("runs.csv"), &csv(rows)?)?;
+    write_json(&dir.path("summary.json"), s)?;
+    let label = |r: &RunRow| format!("{} {}", r.controller, r.strategy);
+    let mut labels: Vec<String> = Vec::new();
+    for r in rows {
+        if !labels.contains(&label(r)) {
+            labels.push(label(r));
         }
-        let series = |f: &dyn Fn(&RunRow) -> Option<f64>| -> Vec<(String, Vec<f64>)> {
-            labels
+    }
+    let series = |f: &dyn Fn(&RunRow) -> Option<f64>| -> Vec<(String, Vec<f64>)> {
+        labels
+            .iter()
+            .map(|l| (l.clone(), rows.iter().filter(|r| &label(r) == l).filter_map(f).collect()))
+            .collect()
+    };
+    box_figure(
+        &dir.path("convergence-box.svg"),
+        &format!("{}: convergence time (s), converged runs", s.scenario),
+        &series(&|r| r.convergence),
+    )?;
+    box_figure(&dir.path("itse-box.svg"), &format!("{}: ITSE (tracking)", s.scenario), &series(&|r| r.itse))?;
+    box_figure(
+        &dir.path("energy-box.svg"),
+        &format!("{}: mechanical energy (J)", s.scenario),
+        &series(&|r| r.energy),
+    )?;
+    let mut written: Vec<String> =
+        ["runs.csv", "summary.json", "convergence-box.svg", "itse-box.svg", "energy-box.svg"]
+            .into_iter()
+            .map(|n| if n.ends_with(".svg") { crate::plots::figure_file(n) } else { n.to_string() })
+            .collect();
+    let varied = |d: Dimension| sweep.spec.ranges.get(d.index()).copied().flatten().is_some();
+    if varied(Dimension::StartX) || varied(Dimension::StartY) {
+        for (strategy, controller) in &sweep.configs {
+            let pts: Vec<(f64, f64, Option<f64>)> = rows
                 .iter()
-                .map(|l| (l.clone(), rows.iter().filter(|r| &label(r) == l).filter_map(f).collect()))
-                .collect()
-        };
-        box_figure(
-            &dir.join("convergence-box.svg"),
-            &format!("{}: convergence time (s), converged runs", summary.scenario),
-            &series(&|r| r.convergence),
-        )?;
-        box_figure(
-            &dir.join("itse-box.svg"),
-            &format!("{}: ITSE (tracking)", summary.scenario),
-            &series(&|r| r.itse),
-        )?;
-        box_figure(
-            &dir.join("energy-box.svg"),
-            &format!("{}: mechanical energy (J)", summary.scenario),
-            &series(&|r| r.energy),
-        )?;
-        let mut written =
-            vec!["runs.csv", "summary.json", "convergence-box.svg", "itse-box.svg", "energy-box.svg"]
-                .into_iter()
-                .map(String::from)
-                .collect::<Vec<_>>();
-        if spec.start_x.is_some() || spec.start_y.is_some() {
-            for ctrl in &section.controllers {
-                for s in &section.strategies {
-                    let pts: Vec<(f64, f64, Option<f64>)> = rows
-                        .iter()
-                        .filter(|r| r.controller == ctrl && r.strategy == s.name())
-                        .map(|r| (r.start.x, r.start.y, r.convergence))
-                        .collect();
-                    let name = format!("map-{ctrl}-{}.svg", s.name());
-                    let title = format!(
-                        "{}: convergence time over the start, {ctrl}, {}",
-                        summary.scenario,
-                        s.symbol()
-                    );
-                    start_map_figure(&dir.join(&name), &title, &pts, loaded.scenario.horizon)?;
-                    written.push(crate::plots::figure_file(&name));
-                }
-            }
+                .filter(|r| r.controller == controller.name() && r.strategy == strategy.name())
+                .map(|r| (r.start.x, r.start.y, r.convergence))
+                .collect();
+            let name = format!("map-{}-{}.svg", controller.name(), strategy.name());
+            let title = format!(
+                "{}: convergence time over the start, {}, {}",
+                s.scenario,
+                controller.name(),
+                strategy.symbol()
+            );
+            start_map_figure(&dir.path(&name), &title, &pts, file.scenario.horizon)?;
+            written.push(crate::plots::figure_file(&name));
         }
+    }
+    Ok(written)
+}
+
+/// The command.
+pub fn run(path: &Path, out: Option<&Path>, json: bool, quiet: bool) -> CliResult<()> {
+    let file = load(path)?;
+    let Some(sweep) = file.sweep.clone() else {
+        return Err(file
+            .error("sweep", "the scenario has no [sweep] section; see scenarios/sweep-paper-circle.toml")
+            .into());
+    };
+    let dir = out.map(OutDir::prepare).transpose()?;
+    let cases = sweep.spec.case_count(sweep.references.len());
+    let bar = progress_bar(cases as u64, quiet, "sweep");
+    let rows =
+        run_campaign_with_progress(&sweep.spec, &file.scenario, &sweep.references, &sweep.configs, &|| {
+            bar.inc(1)
+        });
+    bar.finish_and_clear();
+    let (groups, losses) = summarize(&rows);
+    let summary = summary_of(&file, cases, &rows, &groups, &losses);
+    if json {
+        say!("{}", serde_json::to_string_pretty(&summary).map_err(CliError::run)?);
+    } else {
+        print_table(&summary, &sweep, &groups, &losses)?;
+    }
+    if let Some(dir) = dir {
+        let written = write_all(&dir, &file, &sweep, &rows, &summary)?;
+        let target = dir.target().to_path_buf();
+        dir.commit()?;
         if !json {
             for w in written {
-                println!("wrote {}", dir.join(w).display());
+                say!("wrote {}", target.join(w).display());
             }
         }
     }

@@ -31,7 +31,7 @@ pub struct CommandBound<T> {
     pub w: T,
 }
 
-/// Thresholds of the convergence and reach metrics (NOTES.md, convention 6).
+/// Thresholds of the convergence and reach metrics (docs/CONVENTIONS.md, convention 6).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Thresholds<T> {
     /// `abs(x_e), abs(y_e) <=` this (m). Default 0.05.
@@ -42,8 +42,19 @@ pub struct Thresholds<T> {
     pub reach_radius: T,
 }
 
+impl<T> Thresholds<T> {
+    /// The default thresholds: 0.05 m, 0.05 rad and a reach radius of 0.05 m
+    /// (docs/CONVENTIONS.md, convention 6).
+    pub const DEFAULT: Thresholds<f64> = Thresholds { position: 0.05, heading: 0.05, reach_radius: 0.05 };
+}
+
 impl<T: Real> Default for Thresholds<T> {
     fn default() -> Self {
-        Self { position: T::lit(0.05), heading: T::lit(0.05), reach_radius: T::lit(0.05) }
+        let d = Self::DEFAULT;
+        Self {
+            position: T::lit(d.position),
+            heading: T::lit(d.heading),
+            reach_radius: T::lit(d.reach_radius),
+        }
     }
 }

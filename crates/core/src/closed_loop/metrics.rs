@@ -1,4 +1,4 @@
-//! Metrics of a run (NOTES.md, conventions 5-7), accumulated step by step without allocation.
+//! Metrics of a run (docs/CONVENTIONS.md, conventions 5-7), accumulated step by step without allocation.
 
 use super::{StepRecord, Thresholds};
 use crate::{InterceptStatus, PostureError, Real, Torques, WheelSpeeds};

@@ -1,6 +1,6 @@
 //! The closed loop without allocation (no_std): reference, heading strategy, kinematic
 //! controller, dynamic controller and plant, integrated by fixed-step RK4 with the control held
-//! between ticks (NOTES.md, convention 2), with the metrics accumulated at every sample.
+//! between ticks (docs/CONVENTIONS.md, convention 2), with the metrics accumulated at every sample.
 //!
 //! The simulator (`sim`, behind `std`) wraps it with seeded noise and disturbances; a firmware
 //! runs it as it is, and both compute the same bits.
@@ -161,7 +161,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     /// Whether the next sample is a control tick (noise is drawn only for those).
     pub fn next_is_control_tick(&self) -> bool {
         let every = (self.config.control_every as usize).max(1);
-        self.step % every == 0 && self.step < self.config.steps
+        self.step.is_multiple_of(every) && self.step < self.config.steps
     }
     /// The metrics so far.
     pub fn metrics(&self) -> Metrics<T> {

@@ -1,7 +1,9 @@
 //! Backstepping with the biologically-inspired shunting model (eqs. 22-23).
 
-use super::params::{non_negative, positive};
+use super::params::check_specs;
 use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use crate::paper;
+use crate::spec::{spec, Accepted, ParamSpec};
 use crate::{Real, Velocity};
 
 /// Grossberg's shunting model of eq. 23:
@@ -90,17 +92,74 @@ impl<T: Real> Default for Backstepping<T> {
     /// Table 2 (`k = (2, 6, 6)`), Table 6's gains for `theta_TVR` (`A = 55.1726`,
     /// `B = D = 100`), `V_x = 0`.
     fn default() -> Self {
+        let [k1, k2, k3] = crate::paper::BACKSTEPPING_K;
+        let [a, bd] = crate::paper::BACKSTEPPING_GAINS.intercept.gains;
         Self {
-            k1: T::TWO,
-            k2: T::lit(6.0),
-            k3: T::lit(6.0),
-            shunting: ShuntingModel { a: T::lit(55.1726), b: T::lit(100.0), d: T::lit(100.0) },
+            k1: T::lit(k1),
+            k2: T::lit(k2),
+            k3: T::lit(k3),
+            shunting: ShuntingModel { a: T::lit(a), b: T::lit(bd), d: T::lit(bd) },
             v_x: T::ZERO,
         }
     }
 }
 
 const NAMES: &[&str] = &["a", "bd", "b", "d", "k1", "k2", "k3"];
+
+impl<T> Backstepping<T> {
+    /// The parameters of eqs. 22-23: name, unit, default (Tables 2 and 6), accepted range. `bd`
+    /// (tuning only) sets `b` and `d` together, as the paper's `B = D`.
+    pub const SPECS: &'static [ParamSpec] = &[
+        spec(
+            "k1",
+            "1/s",
+            Some(paper::BACKSTEPPING_K[0]),
+            Accepted::NonNegative,
+            [0.0, 20.0],
+            "k_1 of v_c = k_1 V_x + v_d cos(theta_e), eq. 22 (Table 2)",
+        ),
+        spec(
+            "k2",
+            "1/m^2",
+            Some(paper::BACKSTEPPING_K[1]),
+            Accepted::NonNegative,
+            [0.0, 20.0],
+            "k_2 of w_c = w_d + k_2 v_d y_e + k_3 v_d sin(theta_e), eq. 22 (Table 2)",
+        ),
+        spec(
+            "k3",
+            "1/m",
+            Some(paper::BACKSTEPPING_K[2]),
+            Accepted::NonNegative,
+            [0.0, 20.0],
+            "k_3 of eq. 22 (Table 2)",
+        ),
+        spec(
+            "a",
+            "1/s",
+            Some(paper::BACKSTEPPING_GAINS.intercept.gains[0]),
+            Accepted::NonNegative,
+            paper::GAIN_BOUNDS,
+            "decay A of the shunting model, eq. 23 (Table 6, theta_TVR)",
+        ),
+        spec(
+            "b",
+            "m",
+            Some(paper::BACKSTEPPING_GAINS.intercept.gains[1]),
+            Accepted::Positive,
+            paper::GAIN_BOUNDS,
+            "upper bound B of V_x in the shunting model, eq. 23 (Table 6, B = D)",
+        ),
+        spec(
+            "d",
+            "m",
+            None,
+            Accepted::Positive,
+            paper::GAIN_BOUNDS,
+            "lower bound D of V_x, eq. 23; equal to B unless given",
+        ),
+    ];
+}
 
 impl<T: Real> KinematicController<T> for Backstepping<T> {
     #[inline]
@@ -153,20 +212,20 @@ impl<T: Real> KinematicController<T> for Backstepping<T> {
         Ok(())
     }
     fn check(&self) -> Result<(), ParamError> {
-        non_negative("a", self.shunting.a)?;
-        positive("b", self.shunting.b)?;
-        positive("d", self.shunting.d)?;
-        non_negative("k1", self.k1)?;
-        non_negative("k2", self.k2)?;
-        non_negative("k3", self.k3)?;
-        if !(self.v_x >= -self.shunting.d && self.v_x <= self.shunting.b) {
+        check_specs(Self::SPECS, |n| self.param(n).map(Real::to_f64))?;
+        let (b, d) = (self.shunting.b.to_f64(), self.shunting.d.to_f64());
+        let v_x = self.v_x.to_f64();
+        if !(v_x >= -d && v_x <= b) {
             return Err(ParamError::OutOfRange {
                 name: "v_x",
-                value: self.v_x.to_f64(),
-                accepted: "[-D, B]",
+                value: v_x,
+                accepted: Accepted::Between(-d, b),
             });
         }
         Ok(())
+    }
+    fn specs(&self) -> &'static [ParamSpec] {
+        Self::SPECS
     }
 }
 

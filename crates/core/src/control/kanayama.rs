@@ -1,8 +1,10 @@
 //! The classical tracking law of Kanayama, Kimura, Miyazaki and Noguchi (1990), a baseline that
 //! none of the paper's tables has.
 
-use super::params::non_negative;
+use super::params::check_specs;
 use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use crate::paper;
+use crate::spec::{spec, Accepted, ParamSpec};
 use crate::{Real, Velocity};
 
 /// Kanayama's law: `v_c = v_d cos theta_e + K_x x_e`,
@@ -31,11 +33,42 @@ pub struct Kanayama<T> {
 impl<T: Real> Default for Kanayama<T> {
     /// `K_x = 2, K_y = 6, K_theta = 6` (Table 2's `k`).
     fn default() -> Self {
-        Self { kx: T::TWO, ky: T::lit(6.0), ktheta: T::lit(6.0) }
+        let [kx, ky, ktheta] = crate::paper::BACKSTEPPING_K;
+        Self { kx: T::lit(kx), ky: T::lit(ky), ktheta: T::lit(ktheta) }
     }
 }
 
 const NAMES: &[&str] = &["kx", "ky", "ktheta"];
+
+impl<T> Kanayama<T> {
+    /// The parameters of Kanayama's law; the defaults are Table 2's backstepping `k`.
+    pub const SPECS: &'static [ParamSpec] = &[
+        spec(
+            "kx",
+            "1/s",
+            Some(paper::BACKSTEPPING_K[0]),
+            Accepted::NonNegative,
+            [0.0, 20.0],
+            "K_x of v_c = v_d cos(theta_e) + K_x x_e",
+        ),
+        spec(
+            "ky",
+            "1/m^2",
+            Some(paper::BACKSTEPPING_K[1]),
+            Accepted::NonNegative,
+            [0.0, 80.0],
+            "K_y of w_c = w_d + v_d (K_y y_e + K_theta sin(theta_e))",
+        ),
+        spec(
+            "ktheta",
+            "1/m",
+            Some(paper::BACKSTEPPING_K[2]),
+            Accepted::NonNegative,
+            [0.0, 40.0],
+            "K_theta of w_c",
+        ),
+    ];
+}
 
 impl<T: Real> KinematicController<T> for Kanayama<T> {
     #[inline]
@@ -73,8 +106,9 @@ impl<T: Real> KinematicController<T> for Kanayama<T> {
         Ok(())
     }
     fn check(&self) -> Result<(), ParamError> {
-        non_negative("kx", self.kx)?;
-        non_negative("ky", self.ky)?;
-        non_negative("ktheta", self.ktheta)
+        check_specs(Self::SPECS, |n| self.param(n).map(Real::to_f64))
+    }
+    fn specs(&self) -> &'static [ParamSpec] {
+        Self::SPECS
     }
 }

@@ -17,6 +17,7 @@ pub use kanayama::Kanayama;
 pub use params::ParamError;
 pub use sliding_mode::{saturate, Lambda2, SlidingMode, SlidingModeTerms};
 
+use crate::spec::ParamSpec;
 use crate::{PostureError, Real, Velocity};
 
 /// What a kinematic controller sees at one control tick.
@@ -63,6 +64,8 @@ pub trait KinematicController<T: Real> {
     fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError>;
     /// Checks the parameters; the error names the offending one and the accepted range.
     fn check(&self) -> Result<(), ParamError>;
+    /// The specs of the parameters (name, unit, default, accepted range).
+    fn specs(&self) -> &'static [ParamSpec];
 }
 
 impl<T: Real, C: KinematicController<T> + ?Sized> KinematicController<T> for &mut C {
@@ -83,6 +86,50 @@ impl<T: Real, C: KinematicController<T> + ?Sized> KinematicController<T> for &mu
     }
     fn check(&self) -> Result<(), ParamError> {
         (**self).check()
+    }
+    fn specs(&self) -> &'static [ParamSpec] {
+        (**self).specs()
+    }
+}
+
+/// The kinds of kinematic controller, without their parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ControllerKind {
+    /// First-order sliding mode (eqs. 19-21).
+    SlidingMode,
+    /// Backstepping with the shunting model (eqs. 22-23).
+    Backstepping,
+    /// Kanayama's law.
+    Kanayama,
+}
+
+impl ControllerKind {
+    /// Every kind.
+    pub const ALL: [ControllerKind; 3] = [Self::SlidingMode, Self::Backstepping, Self::Kanayama];
+    /// Their names, in the order of [`ControllerKind::ALL`].
+    pub const NAMES: [&'static str; 3] = ["sliding_mode", "backstepping", "kanayama"];
+
+    /// The name in scenario files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::SlidingMode => "sliding_mode",
+            Self::Backstepping => "backstepping",
+            Self::Kanayama => "kanayama",
+        }
+    }
+
+    /// The kind named `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The specs of this kind's parameters.
+    pub fn specs(self) -> &'static [ParamSpec] {
+        match self {
+            Self::SlidingMode => SlidingMode::<f64>::SPECS,
+            Self::Backstepping => Backstepping::<f64>::SPECS,
+            Self::Kanayama => Kanayama::<f64>::SPECS,
+        }
     }
 }
 
@@ -117,13 +164,37 @@ impl<T: Real> Controller<T> {
     pub fn kanayama() -> Self {
         Self::Kanayama(Kanayama::default())
     }
+    /// The controller of `kind` with its defaults.
+    pub fn of_kind(kind: ControllerKind) -> Self {
+        match kind {
+            ControllerKind::SlidingMode => Self::sliding_mode(),
+            ControllerKind::Backstepping => Self::backstepping(),
+            ControllerKind::Kanayama => Self::kanayama(),
+        }
+    }
+
+    /// The kind of controller.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Self::SlidingMode(_) => ControllerKind::SlidingMode,
+            Self::Backstepping(_) => ControllerKind::Backstepping,
+            Self::Kanayama(_) => ControllerKind::Kanayama,
+        }
+    }
+
+    /// The parameters the paper's PSO tunes (`g1, g2`; `a, bd` for `A, B = D`; Kanayama's three),
+    /// each searched in [`crate::paper::GAIN_BOUNDS`].
+    pub fn default_tuned(&self) -> &'static [&'static str] {
+        match self {
+            Self::SlidingMode(_) => &["g1", "g2"],
+            Self::Backstepping(_) => &["a", "bd"],
+            Self::Kanayama(_) => &["kx", "ky", "ktheta"],
+        }
+    }
+
     /// A short name: `sliding_mode`, `backstepping` or `kanayama`.
     pub fn name(&self) -> &'static str {
-        match self {
-            Self::SlidingMode(_) => "sliding_mode",
-            Self::Backstepping(_) => "backstepping",
-            Self::Kanayama(_) => "kanayama",
-        }
+        self.kind().name()
     }
     fn inner(&self) -> &dyn KinematicController<T> {
         match self {
@@ -164,5 +235,8 @@ impl<T: Real> KinematicController<T> for Controller<T> {
     }
     fn check(&self) -> Result<(), ParamError> {
         self.inner().check()
+    }
+    fn specs(&self) -> &'static [ParamSpec] {
+        self.inner().specs()
     }
 }

@@ -1,5 +1,6 @@
-//! Errors about controller parameters.
+//! Errors about controller parameters, and the check of a controller against its specs.
 
+use crate::spec::{Accepted, ParamSpec};
 use core::fmt;
 
 /// A controller parameter that is unknown or out of range.
@@ -19,8 +20,8 @@ pub enum ParamError {
         name: &'static str,
         /// The value given.
         value: f64,
-        /// The accepted range, in words.
-        accepted: &'static str,
+        /// The accepted range.
+        accepted: Accepted,
     },
 }
 
@@ -38,26 +39,22 @@ impl fmt::Display for ParamError {
                 Ok(())
             }
             Self::OutOfRange { name, value, accepted } => {
-                write!(f, "{name} = {value} is out of range; accepted: {accepted}")
+                write!(f, "{name} = {value} is not accepted: expected {accepted}")
             }
         }
     }
 }
 
-/// Checks that `value` is finite and `> 0`.
-pub(crate) fn positive<T: crate::Real>(name: &'static str, value: T) -> Result<(), ParamError> {
-    if value.is_finite() && value > T::ZERO {
-        Ok(())
-    } else {
-        Err(ParamError::OutOfRange { name, value: value.to_f64(), accepted: "finite and > 0" })
+/// Checks every parameter of `specs` that `value` reports (those it returns `None` for are not in
+/// use with the controller's current mode).
+pub(crate) fn check_specs(
+    specs: &'static [ParamSpec],
+    value: impl Fn(&str) -> Option<f64>,
+) -> Result<(), ParamError> {
+    for s in specs {
+        if let Some(v) = value(s.name) {
+            s.check(v)?;
+        }
     }
-}
-
-/// Checks that `value` is finite and `>= 0`.
-pub(crate) fn non_negative<T: crate::Real>(name: &'static str, value: T) -> Result<(), ParamError> {
-    if value.is_finite() && value >= T::ZERO {
-        Ok(())
-    } else {
-        Err(ParamError::OutOfRange { name, value: value.to_f64(), accepted: "finite and >= 0" })
-    }
+    Ok(())
 }

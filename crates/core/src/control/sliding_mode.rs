@@ -1,7 +1,10 @@
-//! The first-order sliding-mode controller (FOSMC) of eqs. 19-21, made explicit in NOTES.md.
+//! The first-order sliding-mode controller (FOSMC) of eqs. 19-21, made explicit in docs/CONVENTIONS.md.
 
-use super::params::{non_negative, positive};
+use super::params::check_specs;
 use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use crate::paper;
+use crate::spec::spec;
+use crate::spec::{Accepted, ParamSpec};
 use crate::{Real, Velocity};
 
 /// How `lambda_2` is chosen.
@@ -19,7 +22,7 @@ pub enum Lambda2<T> {
     },
 }
 
-/// Saturation of eq. 21 (with the third case corrected, NOTES.md): `s` clipped to `[-phi, phi]`.
+/// Saturation of eq. 21 (with the third case corrected, docs/CONVENTIONS.md): `s` clipped to `[-phi, phi]`.
 ///
 /// ```
 /// use waylay_core::saturate;
@@ -81,7 +84,7 @@ pub struct SlidingMode<T> {
     pub g1: T,
     /// Gain `g_2` (Table 3).
     pub g2: T,
-    /// Smallest `abs(lambda_2 x_e + lambda_3)` the inversion uses (NOTES.md's guard).
+    /// Smallest `abs(lambda_2 x_e + lambda_3)` the inversion uses (the guard of docs/CONVENTIONS.md).
     pub singularity_margin: T,
 }
 
@@ -89,19 +92,46 @@ impl<T: Real> Default for SlidingMode<T> {
     /// Table 2 (`phi = 0.5`, `lambda = (1, 6, 1)`), Table 3's gains for `theta_TVR`
     /// (`g = (13.1741, 32.7398)`), guard margin 0.05.
     fn default() -> Self {
+        let c = crate::paper::SLIDING_MODE_CONSTANTS;
+        let [g1, g2] = crate::paper::SLIDING_MODE_GAINS.intercept.gains;
         Self {
-            phi: T::lit(0.5),
-            lambda1: T::ONE,
-            lambda2: Lambda2::Fixed(T::lit(6.0)),
-            lambda3: T::ONE,
-            g1: T::lit(13.1741),
-            g2: T::lit(32.7398),
-            singularity_margin: T::lit(0.05),
+            phi: T::lit(c.phi),
+            lambda1: T::lit(c.lambda1),
+            lambda2: Lambda2::Fixed(T::lit(c.lambda2)),
+            lambda3: T::lit(c.lambda3),
+            g1: T::lit(g1),
+            g2: T::lit(g2),
+            singularity_margin: T::lit(SINGULARITY_MARGIN),
         }
     }
 }
 
-const NAMES: &[&str] = &["g1", "g2", "phi", "lambda1", "lambda2", "lambda3", "singularity_margin"];
+const NAMES: &[&str] = &["g1", "g2", "phi", "lambda1", "lambda2", "lambda3", "kappa", "singularity_margin"];
+
+/// The guard's default margin (docs/CONVENTIONS.md, the sliding-mode controller made explicit).
+const SINGULARITY_MARGIN: f64 = 0.05;
+
+impl<T> SlidingMode<T> {
+    /// The parameters of eqs. 19-21: name, unit, default (Tables 2 and 3), accepted range.
+    pub const SPECS: &'static [ParamSpec] = &[
+        spec("g1", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[0]), Accepted::NonNegative, paper::GAIN_BOUNDS,
+            "switching gain g_1 of G = diag(g_1, g_2), eq. 21 (Table 3, theta_TVR)"),
+        spec("g2", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[1]), Accepted::NonNegative, paper::GAIN_BOUNDS,
+            "switching gain g_2 of eq. 21 (Table 3, theta_TVR)"),
+        spec("phi", "", Some(paper::SLIDING_MODE_CONSTANTS.phi), Accepted::Positive, [0.05, 2.0],
+            "boundary layer phi of sat(sigma*), eq. 21 (Table 2)"),
+        spec("lambda1", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda1), Accepted::Positive, [0.1, 10.0],
+            "lambda_1 of sigma_1 = lambda_1 x_e, eq. 20 (Table 2)"),
+        spec("lambda2", "1/m", Some(paper::SLIDING_MODE_CONSTANTS.lambda2), Accepted::NonNegative, [0.0, 10.0],
+            "fixed lambda_2 of sigma_2 = lambda_2 y_e + lambda_3 theta_e, eq. 20 (Table 2)"),
+        spec("lambda3", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda3), Accepted::Positive, [0.1, 10.0],
+            "lambda_3 of sigma_2, eq. 20 (Table 2)"),
+        spec("kappa", "", Some(1.0), Accepted::Between(0.0, 1.0), [0.0, 1.0],
+            "k of the state-dependent lambda_2 = lambda_3 k / (|x_e| + 1) (the paper's condition)"),
+        spec("singularity_margin", "m", Some(SINGULARITY_MARGIN), Accepted::Positive, [0.01, 0.5],
+            "smallest |lambda_2 x_e + lambda_3| the inversion of B_0sigma uses (det B_0sigma = lambda_1 times it)"),
+    ];
+}
 
 impl<T: Real> SlidingMode<T> {
     /// Every term of the law for this input (no state; see [`SlidingModeTerms`]).
@@ -165,6 +195,10 @@ impl<T: Real> KinematicController<T> for SlidingMode<T> {
                 Lambda2::StateDependent { .. } => return None,
             },
             "lambda3" => self.lambda3,
+            "kappa" => match self.lambda2 {
+                Lambda2::StateDependent { kappa } => kappa,
+                Lambda2::Fixed(_) => return None,
+            },
             "singularity_margin" => self.singularity_margin,
             _ => return None,
         })
@@ -177,30 +211,17 @@ impl<T: Real> KinematicController<T> for SlidingMode<T> {
             "lambda1" => self.lambda1 = value,
             "lambda2" => self.lambda2 = Lambda2::Fixed(value),
             "lambda3" => self.lambda3 = value,
+            "kappa" => self.lambda2 = Lambda2::StateDependent { kappa: value },
             "singularity_margin" => self.singularity_margin = value,
             _ => return Err(ParamError::Unknown { controller: "sliding_mode", accepted: NAMES }),
         }
         Ok(())
     }
     fn check(&self) -> Result<(), ParamError> {
-        non_negative("g1", self.g1)?;
-        non_negative("g2", self.g2)?;
-        positive("phi", self.phi)?;
-        positive("lambda1", self.lambda1)?;
-        match self.lambda2 {
-            Lambda2::Fixed(l) => non_negative("lambda2", l)?,
-            Lambda2::StateDependent { kappa } => {
-                if !(kappa >= T::ZERO && kappa <= T::ONE) {
-                    return Err(ParamError::OutOfRange {
-                        name: "kappa",
-                        value: kappa.to_f64(),
-                        accepted: "[0, 1]",
-                    });
-                }
-            }
-        }
-        positive("lambda3", self.lambda3)?;
-        positive("singularity_margin", self.singularity_margin)
+        check_specs(Self::SPECS, |n| self.param(n).map(Real::to_f64))
+    }
+    fn specs(&self) -> &'static [ParamSpec] {
+        Self::SPECS
     }
 }
 

@@ -15,7 +15,7 @@ pub struct Interception<T> {
     pub y: T,
     /// The lead angle `theta_p` (rad, eq. 15), relative to the line of sight.
     pub theta_p: T,
-    /// Whether the solution is asin's other branch `pi - theta_p` (NOTES.md erratum to eq. 15).
+    /// Whether the solution is asin's other branch `pi - theta_p` (docs/CONVENTIONS.md, errata to eq. 15).
     pub second_branch: bool,
 }
 
@@ -129,7 +129,7 @@ fn solve_on_bearing<T: Real>(
 /// The interception heading `theta_d = theta_TVR = theta_TR + theta_p` (eqs. 14-16).
 ///
 /// The interceptor's speed in eq. 15 is `nominal_speed` when given, else
-/// `max(abs(v), min_speed)` (NOTES.md, convention 3). Within `blend_radius` of the target the
+/// `max(abs(v), min_speed)` (docs/CONVENTIONS.md, convention 3). Within `blend_radius` of the target the
 /// heading blends to `theta_r` (convention 4). When no interception exists it falls back:
 /// to the line of sight if the asin argument leaves [-1, 1], to the constant-bearing course of
 /// eq. 15 if the target is faster along the bearing ([`InterceptStatus`]).
@@ -160,10 +160,45 @@ pub struct InterceptHeading<T> {
 }
 
 impl<T: Real> Default for InterceptHeading<T> {
-    /// `v_min = 0.1 m/s`, measured speed, `eps = 0.05 m` (NOTES.md, conventions 3-4).
+    /// `v_min = 0.1 m/s`, measured speed, `eps = 0.05 m` (docs/CONVENTIONS.md, conventions 3-4).
     fn default() -> Self {
-        Self { min_speed: T::lit(0.1), nominal_speed: None, blend_radius: Some(T::lit(0.05)) }
+        Self { min_speed: T::lit(MIN_SPEED), nominal_speed: None, blend_radius: Some(T::lit(BLEND_RADIUS)) }
     }
+}
+
+/// `v_min` of eq. 15 (m/s), docs/CONVENTIONS.md, convention 3.
+const MIN_SPEED: f64 = 0.1;
+/// `eps` of the close-range blend (m), docs/CONVENTIONS.md, convention 4.
+const BLEND_RADIUS: f64 = 0.05;
+
+impl<T> InterceptHeading<T> {
+    /// The parameters of eq. 15 and of the close-range blend (docs/CONVENTIONS.md, conventions 3-4).
+    pub const SPECS: &'static [crate::ParamSpec] = &[
+        crate::spec::spec(
+            "min_speed",
+            "m/s",
+            Some(MIN_SPEED),
+            crate::Accepted::Positive,
+            [0.01, 2.0],
+            "v_min: eq. 15 divides by max(|v|, v_min), the robot's measured speed floored",
+        ),
+        crate::spec::spec(
+            "nominal_speed",
+            "m/s",
+            None,
+            crate::Accepted::Positive,
+            [0.1, 20.0],
+            "a fixed interceptor speed for eq. 15 instead of the measured one",
+        ),
+        crate::spec::spec(
+            "blend_radius",
+            "m",
+            Some(BLEND_RADIUS),
+            crate::Accepted::NonNegative,
+            [0.0, 1.0],
+            "radius eps of the blend to theta_r as the target is reached; 0 for none",
+        ),
+    ];
 }
 
 impl<T: Real> InterceptHeading<T> {

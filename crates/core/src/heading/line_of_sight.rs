@@ -1,4 +1,4 @@
-//! The line of sight `theta_TR` (eq. 12) and the close-range blend of NOTES.md, convention 4.
+//! The line of sight `theta_TR` (eq. 12) and the close-range blend of docs/CONVENTIONS.md, convention 4.
 
 use super::{Bearing, DesiredHeading, HeadingInput, InterceptStatus};
 use crate::{wrap_angle, Real};
@@ -10,6 +10,19 @@ use crate::{wrap_angle, Real};
 pub struct LineOfSight<T> {
     /// Radius `eps` (m) within which the heading blends to `theta_r`; `None` for none.
     pub blend_radius: Option<T>,
+}
+
+impl<T> LineOfSight<T> {
+    /// The line of sight's one parameter: the close-range blend, off by default as in the paper
+    /// (docs/CONVENTIONS.md, convention 4).
+    pub const SPECS: &'static [crate::ParamSpec] = &[crate::spec::spec(
+        "blend_radius",
+        "m",
+        None,
+        crate::Accepted::NonNegative,
+        [0.0, 1.0],
+        "radius eps of the blend to theta_r as the target is reached; none unless given",
+    )];
 }
 
 impl<T: Real> LineOfSight<T> {
@@ -31,7 +44,7 @@ impl<T: Real> LineOfSight<T> {
     }
 }
 
-/// The close-range blend of NOTES.md, convention 4: within `d_2 < eps` (m),
+/// The close-range blend of docs/CONVENTIONS.md, convention 4: within `d_2 < eps` (m),
 /// `theta_d = theta_r + s(d_2 / eps) wrap(theta_raw - theta_r)` with `s(a) = a^2 (3 - 2a)`,
 /// continuous with its slope at `d_2 = eps` and equal to `theta_r` at `d_2 = 0`.
 ///

@@ -49,8 +49,49 @@ pub struct DesiredHeading<T> {
     pub rate: Option<T>,
     /// The interception prediction (only the interception heading makes one).
     pub intercept: InterceptStatus<T>,
-    /// Whether the close-range blend towards `theta_r` was active (NOTES.md, convention 4).
+    /// Whether the close-range blend towards `theta_r` was active (docs/CONVENTIONS.md, convention 4).
     pub blended: bool,
+}
+
+/// The kinds of desired heading, without their parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum HeadingKind {
+    /// `theta_r` (eq. 9).
+    Reference,
+    /// `theta_TR` (eq. 12).
+    LineOfSight,
+    /// `theta_TVR` (eqs. 14-16).
+    Intercept,
+}
+
+impl HeadingKind {
+    /// Every kind, in the paper's order.
+    pub const ALL: [HeadingKind; 3] = [Self::Reference, Self::LineOfSight, Self::Intercept];
+    /// Their names, in the order of [`HeadingKind::ALL`].
+    pub const NAMES: [&'static str; 3] = ["reference", "line_of_sight", "intercept"];
+
+    /// The name in scenario files: `reference`, `line_of_sight` or `intercept`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Reference => "reference",
+            Self::LineOfSight => "line_of_sight",
+            Self::Intercept => "intercept",
+        }
+    }
+
+    /// The paper's symbol: `theta_r`, `theta_TR` or `theta_TVR`.
+    pub const fn symbol(self) -> &'static str {
+        match self {
+            Self::Reference => "theta_r",
+            Self::LineOfSight => "theta_TR",
+            Self::Intercept => "theta_TVR",
+        }
+    }
+
+    /// The kind named `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
 }
 
 /// A desired-heading strategy: one type, so that any strategy composes with any controller.
@@ -84,7 +125,7 @@ impl<T: Real> HeadingStrategy<T> {
         Self::LineOfSight(LineOfSight::default())
     }
 
-    /// The interception heading with its defaults (NOTES.md, conventions 3-4).
+    /// The interception heading with its defaults (docs/CONVENTIONS.md, conventions 3-4).
     pub fn intercept() -> Self {
         Self::Intercept(InterceptHeading::default())
     }
@@ -117,12 +158,31 @@ impl<T: Real> HeadingStrategy<T> {
         }
     }
 
+    /// The kind of strategy.
+    pub fn kind(&self) -> HeadingKind {
+        match self {
+            Self::Reference => HeadingKind::Reference,
+            Self::LineOfSight(_) => HeadingKind::LineOfSight,
+            Self::Intercept(_) => HeadingKind::Intercept,
+        }
+    }
+
+    /// The paper's symbol: `theta_r`, `theta_TR` or `theta_TVR`.
+    pub fn symbol(&self) -> &'static str {
+        self.kind().symbol()
+    }
+
+    /// The specs of the strategy's parameters.
+    pub fn specs(&self) -> &'static [crate::ParamSpec] {
+        match self {
+            Self::Reference => &[],
+            Self::LineOfSight(_) => LineOfSight::<T>::SPECS,
+            Self::Intercept(_) => InterceptHeading::<T>::SPECS,
+        }
+    }
+
     /// A short name: `reference`, `line_of_sight` or `intercept`.
     pub fn name(&self) -> &'static str {
-        match self {
-            Self::Reference => "reference",
-            Self::LineOfSight(_) => "line_of_sight",
-            Self::Intercept(_) => "intercept",
-        }
+        self.kind().name()
     }
 }

@@ -1,4 +1,4 @@
-//! The dynamic controller of Fig. 1b, which the paper draws but does not give (NOTES.md,
+//! The dynamic controller of Fig. 1b, which the paper draws but does not give (docs/CONVENTIONS.md,
 //! convention 1): computed torque on the model of eq. 8 with a first-order velocity loop
 //! `v' = K_v (v_c - v)`, `w' = K_w (w_c - w)`.
 
@@ -14,10 +14,15 @@ pub struct VelocityLoop<T> {
     pub k_w: T,
 }
 
+impl<T> VelocityLoop<T> {
+    /// The default gain of both loops, 50 1/s (docs/CONVENTIONS.md, convention 1).
+    pub const DEFAULT_GAIN: f64 = 50.0;
+}
+
 impl<T: Real> Default for VelocityLoop<T> {
-    /// `K_v = K_w = 50 1/s` (NOTES.md, convention 1).
+    /// `K_v = K_w = 50 1/s` (docs/CONVENTIONS.md, convention 1).
     fn default() -> Self {
-        Self { k_v: T::lit(50.0), k_w: T::lit(50.0) }
+        Self { k_v: T::lit(Self::DEFAULT_GAIN), k_w: T::lit(Self::DEFAULT_GAIN) }
     }
 }
 
@@ -35,7 +40,7 @@ pub struct TorqueCommand<T> {
 }
 
 /// Computed-torque dynamic controller: turns commanded `(v_c, w_c)` into wheel torques
-/// `(T_R, T_L)` through the model of eq. 8 (NOTES.md, convention 1).
+/// `(T_R, T_L)` through the model of eq. 8 (docs/CONVENTIONS.md, convention 1).
 ///
 /// ```
 /// use waylay_core::{DynamicController, RobotParams, Velocity};

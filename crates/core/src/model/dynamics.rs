@@ -1,5 +1,5 @@
 //! The dynamic model with wheel torques (eq. 8, with the acceleration term the paper's first line
-//! drops; NOTES.md erratum):
+//! drops; docs/CONVENTIONS.md, errata):
 //!
 //! ```text
 //! (m + 2 I_w / R^2) v' - m_c d w^2   = (T_R + T_L) / R
@@ -126,7 +126,7 @@ impl<T: Real> DynamicState<T> {
     }
 
     /// One classical fourth-order Runge-Kutta step of `h` seconds with the torques held
-    /// (zero-order hold, NOTES.md convention 2).
+    /// (zero-order hold, docs/CONVENTIONS.md, convention 2).
     ///
     /// ```
     /// use waylay_core::{DynamicState, RobotParams, Torques};

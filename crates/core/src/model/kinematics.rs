@@ -27,7 +27,7 @@ impl<T: Real> Pose<T> {
 
     /// The time derivative of the pose under the unicycle kinematics of eq. 1,
     /// `q' = S(q) u` with `S(q) = [[cos theta, 0], [sin theta, 0], [0, 1]]` (the paper prints the
-    /// last row as `1 1`; NOTES.md erratum): returns `(x', y', theta')` in m/s, m/s, rad/s.
+    /// last row as `1 1`; docs/CONVENTIONS.md, errata): returns `(x', y', theta')` in m/s, m/s, rad/s.
     ///
     /// ```
     /// use waylay_core::{Pose, Velocity};

@@ -33,12 +33,13 @@ impl<T: Real> RobotParams<T> {
     /// assert_eq!((p.half_track, p.wheel_radius, p.mass, p.inertia), (0.15, 0.03, 4.5, 3.0));
     /// ```
     pub fn paper() -> Self {
+        let p = crate::paper::ROBOT;
         Self {
-            half_track: T::lit(0.15),
-            wheel_radius: T::lit(0.03),
-            mass: T::lit(4.5),
-            platform_mass: T::lit(4.5),
-            inertia: T::lit(3.0),
+            half_track: T::lit(p.half_track),
+            wheel_radius: T::lit(p.wheel_radius),
+            mass: T::lit(p.mass),
+            platform_mass: T::lit(p.mass),
+            inertia: T::lit(p.inertia),
             wheel_inertia: T::ZERO,
             com_offset: T::ZERO,
         }

@@ -6,7 +6,7 @@ use std::string::{String, ToString};
 /// A scenario value outside its accepted range, found before anything runs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScenarioError {
-    /// The field's path, as in the TOML scenario (`robot.mass`, `simulation.dt`, ...).
+    /// The struct field's path (`model.mass`, `dt`, `controller.g1`, `reference.knots`, ...).
     pub field: String,
     /// The value given, in words.
     pub value: String,

@@ -1,5 +1,5 @@
 //! The closed-loop simulator (behind `std`): reference trajectories that need allocation, the
-//! scenario, the fixed-step RK4 loop with zero-order-held control (NOTES.md, convention 2),
+//! scenario, the fixed-step RK4 loop with zero-order-held control (docs/CONVENTIONS.md, convention 2),
 //! observation without allocation, the trace recorder and the metrics (conventions 5-7).
 //!
 //! ```
@@ -16,6 +16,7 @@ mod profile;
 mod reference;
 mod scenario;
 mod spline;
+mod summary;
 mod trace;
 
 pub use crate::closed_loop::{
@@ -26,6 +27,7 @@ pub use engine::{RunResult, Simulation};
 pub use error::ScenarioError;
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
-pub use scenario::{Disturbance, Noise, Scenario};
+pub use scenario::{Disturbance, Noise, Scenario, MAX_STEPS};
 pub use spline::SplinePath;
+pub use summary::{trace_row, RunSummary, TRACE_COLUMNS};
 pub use trace::Trace;

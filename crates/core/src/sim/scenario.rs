@@ -97,14 +97,18 @@ impl<T: Real> Scenario<T> {
             plant_kind: PlantKind::Dynamic,
             velocity_loop: VelocityLoop::default(),
             limits: Limits::default(),
-            initial_pose: Pose::new(T::lit(6.0), T::TWO, T::PI),
+            initial_pose: Pose::new(
+                T::lit(crate::paper::INITIAL_POSE[0]),
+                T::lit(crate::paper::INITIAL_POSE[1]),
+                T::PI,
+            ),
             initial_velocity: Velocity::default(),
             reference: Reference::Analytic(AnalyticTrajectory::Circle(Circle::paper())),
             strategy: HeadingStrategy::intercept(),
             controller: Controller::sliding_mode(),
             rate_source: RateSource::Reference,
-            dt: T::lit(1e-3),
-            horizon: T::lit(10.0),
+            dt: T::lit(crate::paper::STEP_S),
+            horizon: T::lit(crate::paper::HORIZON_S),
             control_every: 1,
             noise: None,
             disturbance: Disturbance::None,
@@ -123,35 +127,31 @@ impl<T: Real> Scenario<T> {
         }
     }
 
-    /// Checks every value; the error names the field (as in the TOML file), the value and what is
-    /// accepted.
+    /// Checks every value; the error names the struct field (`model.mass`, `dt`,
+    /// `controller.g1`), the value and what is accepted.
     pub fn check(&self) -> Result<(), ScenarioError> {
         let dt = self.dt.to_f64();
         let horizon = self.horizon.to_f64();
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(ScenarioError::new("simulation.dt", dt, "a finite time step > 0 s"));
+            return Err(ScenarioError::new("dt", dt, "a finite time step > 0 s"));
         }
         if !(horizon > 0.0 && horizon.is_finite()) {
-            return Err(ScenarioError::new("simulation.horizon", horizon, "a finite horizon > 0 s"));
+            return Err(ScenarioError::new("horizon", horizon, "a finite horizon > 0 s"));
         }
         if dt > horizon {
-            return Err(ScenarioError::new(
-                "simulation.dt",
-                dt,
-                format!("at most the horizon ({horizon} s)"),
-            ));
+            return Err(ScenarioError::new("dt", dt, format!("at most the horizon ({horizon} s)")));
         }
         if horizon / dt > MAX_STEPS {
             return Err(ScenarioError::new(
-                "simulation.horizon",
+                "horizon",
                 horizon,
                 format!("at most {MAX_STEPS:e} steps of dt = {dt} s (here {:.3e})", horizon / dt),
             ));
         }
         if self.control_every == 0 {
-            return Err(ScenarioError::new("simulation.control_every", 0, "an integer >= 1"));
+            return Err(ScenarioError::new("control_every", 0, "an integer >= 1"));
         }
-        for (prefix, p) in [("robot", &self.model), ("plant", &self.plant)] {
+        for (prefix, p) in [("model", &self.model), ("plant", &self.plant)] {
             if let Err(field) = p.check() {
                 let value = match field {
                     "half_track" => p.half_track,
@@ -178,35 +178,38 @@ impl<T: Real> Scenario<T> {
                 Err(ScenarioError::new(field, x, format!("finite and > 0 ({unit})")))
             }
         };
-        pos("plant.velocity_gain_v", self.velocity_loop.k_v, "1/s")?;
-        pos("plant.velocity_gain_w", self.velocity_loop.k_w, "1/s")?;
+        pos("velocity_loop.k_v", self.velocity_loop.k_v, "1/s")?;
+        pos("velocity_loop.k_w", self.velocity_loop.k_w, "1/s")?;
         if let Some(t) = self.limits.torque {
-            pos("robot.torque_limit", t, "N m")?;
+            pos("limits.torque", t, "N m")?;
         }
         if let Some(w) = self.limits.wheel_speed {
-            pos("robot.wheel_speed_limit", w, "rad/s")?;
+            pos("limits.wheel_speed", w, "rad/s")?;
         }
         if !self.initial_pose.is_finite() {
             return Err(ScenarioError::new(
-                "robot.initial_pose",
+                "initial_pose",
                 format!("{:?}", self.initial_pose),
                 "finite numbers",
             ));
         }
         if !self.initial_velocity.is_finite() {
             return Err(ScenarioError::new(
-                "robot.initial_velocity",
+                "initial_velocity",
                 format!("{:?}", self.initial_velocity),
                 "finite",
             ));
         }
-        self.controller.check().map_err(|e| {
-            ScenarioError::new(format!("controller.{}", self.controller.name()), e, "valid parameters")
+        self.controller.check().map_err(|e| match e {
+            crate::ParamError::OutOfRange { name, value, accepted } => {
+                ScenarioError::new(format!("controller.{name}"), value, format!("{accepted}"))
+            }
+            other => ScenarioError::new("controller", other, "valid parameters"),
         })?;
         if let HeadingStrategy::Intercept(h) = &self.strategy {
-            pos("heading.min_speed", h.min_speed, "m/s")?;
+            pos("strategy.min_speed", h.min_speed, "m/s")?;
             if let Some(v) = h.nominal_speed {
-                pos("heading.nominal_speed", v, "m/s")?;
+                pos("strategy.nominal_speed", v, "m/s")?;
             }
         }
         if let Some(n) = &self.noise {
@@ -219,7 +222,7 @@ impl<T: Real> Scenario<T> {
         match self.disturbance {
             Disturbance::Constant { right, left } if !(right.is_finite() && left.is_finite()) => {
                 return Err(ScenarioError::new(
-                    "disturbance.torque",
+                    "disturbance.right",
                     format!("({right}, {left})"),
                     "finite (N m)",
                 ));
@@ -230,12 +233,12 @@ impl<T: Real> Scenario<T> {
             _ => {}
         }
         if let Some(b) = &self.command_bound {
-            pos("simulation.command_bound_v", b.v, "m/s")?;
-            pos("simulation.command_bound_w", b.w, "rad/s")?;
+            pos("command_bound.v", b.v, "m/s")?;
+            pos("command_bound.w", b.w, "rad/s")?;
         }
-        pos("metrics.position_threshold", self.thresholds.position, "m")?;
-        pos("metrics.heading_threshold", self.thresholds.heading, "rad")?;
-        pos("metrics.reach_radius", self.thresholds.reach_radius, "m")?;
+        pos("thresholds.position", self.thresholds.position, "m")?;
+        pos("thresholds.heading", self.thresholds.heading, "rad")?;
+        pos("thresholds.reach_radius", self.thresholds.reach_radius, "m")?;
         self.reference.check()
     }
 }

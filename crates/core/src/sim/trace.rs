@@ -39,7 +39,7 @@ impl<T: Real> Trace<T> {
 
 impl<T: Real> Observer<T> for Trace<T> {
     fn observe(&mut self, record: &StepRecord<T>) {
-        if record.step % self.decimation == 0 {
+        if record.step.is_multiple_of(self.decimation) {
             self.records.push(*record);
             self.pending = None;
         } else {

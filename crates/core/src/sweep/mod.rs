@@ -4,10 +4,10 @@
 //!
 //! ```
 //! use waylay_core::sim::Scenario;
-//! use waylay_core::sweep::{run_campaign, Range, SweepSpec};
+//! use waylay_core::sweep::{run_campaign, Dimension, Range, SweepSpec};
 //! let mut base = Scenario::<f64>::paper();
 //! base.horizon = 2.0;
-//! let spec = SweepSpec { cases: 4, start_x: Some(Range::new(4.0, 8.0)), ..SweepSpec::default() };
+//! let spec = SweepSpec { cases: 4, ..SweepSpec::default() }.with(Dimension::StartX, Range::new(4.0, 8.0));
 //! let configs = [(base.strategy, base.controller)];
 //! let rows = run_campaign(&spec, &base, &[], &configs);
 //! assert_eq!(rows.len(), 4);
@@ -54,6 +54,92 @@ pub enum SweepMode {
     Grid,
 }
 
+/// A dimension a campaign (or a robust tuning) varies: the one list of them, with each one's key
+/// in the scenario file, its unit and the values it accepts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Dimension {
+    /// Initial x (m).
+    StartX,
+    /// Initial y (m).
+    StartY,
+    /// Initial heading (rad).
+    StartHeading,
+    /// Target speed over the robot's top speed; the robot's wheel-speed limit is set to
+    /// `|v_d(0)| / ratio / R` (needs a moving target).
+    SpeedRatio,
+    /// Plant mass (and platform mass) over the model's.
+    MassScale,
+    /// Plant inertia over the model's.
+    InertiaScale,
+    /// Plant wheel radius over the model's.
+    WheelRadiusScale,
+    /// Standard deviation of the measured position (m).
+    NoisePosition,
+    /// Standard deviation of the measured heading (rad).
+    NoiseHeading,
+    /// Wheel torque limit (N m).
+    TorqueLimit,
+}
+
+/// The number of dimensions.
+pub const DIMENSION_COUNT: usize = 10;
+
+impl Dimension {
+    /// Every dimension, in the order of [`Case::values`].
+    pub const ALL: [Dimension; DIMENSION_COUNT] = [
+        Self::StartX,
+        Self::StartY,
+        Self::StartHeading,
+        Self::SpeedRatio,
+        Self::MassScale,
+        Self::InertiaScale,
+        Self::WheelRadiusScale,
+        Self::NoisePosition,
+        Self::NoiseHeading,
+        Self::TorqueLimit,
+    ];
+
+    /// The key in a scenario's `[sweep]` section (and a column of `runs.csv`).
+    pub const fn key(self) -> &'static str {
+        match self {
+            Self::StartX => "start_x",
+            Self::StartY => "start_y",
+            Self::StartHeading => "start_heading",
+            Self::SpeedRatio => "speed_ratio",
+            Self::MassScale => "mass_scale",
+            Self::InertiaScale => "inertia_scale",
+            Self::WheelRadiusScale => "wheel_radius_scale",
+            Self::NoisePosition => "noise_position_std",
+            Self::NoiseHeading => "noise_heading_std",
+            Self::TorqueLimit => "torque_limit",
+        }
+    }
+
+    /// The unit of its values.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Self::StartX | Self::StartY | Self::NoisePosition => "m",
+            Self::StartHeading | Self::NoiseHeading => "rad",
+            Self::TorqueLimit => "N m",
+            _ => "",
+        }
+    }
+
+    /// The values each end of its range accepts.
+    pub const fn accepted(self) -> crate::Accepted {
+        match self {
+            Self::StartX | Self::StartY | Self::StartHeading => crate::Accepted::Finite,
+            Self::NoisePosition | Self::NoiseHeading => crate::Accepted::NonNegative,
+            _ => crate::Accepted::Positive,
+        }
+    }
+
+    /// Its position in [`Dimension::ALL`].
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// What a campaign varies. A dimension left `None` keeps the base scenario's value.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {
@@ -65,27 +151,8 @@ pub struct SweepSpec {
     pub grid_points: usize,
     /// Seed of the Monte-Carlo draws.
     pub seed: u64,
-    /// Initial x (m).
-    pub start_x: Option<Range>,
-    /// Initial y (m).
-    pub start_y: Option<Range>,
-    /// Initial heading (rad).
-    pub start_heading: Option<Range>,
-    /// Target speed over the robot's top speed; the robot's wheel-speed limit is set to
-    /// `|v_d(0)| / ratio / R` (needs a moving target).
-    pub speed_ratio: Option<Range>,
-    /// Plant mass over the model's.
-    pub mass_scale: Option<Range>,
-    /// Plant inertia over the model's.
-    pub inertia_scale: Option<Range>,
-    /// Plant wheel radius over the model's.
-    pub wheel_radius_scale: Option<Range>,
-    /// Standard deviation of the measured position (m).
-    pub noise_position: Option<Range>,
-    /// Standard deviation of the measured heading (rad).
-    pub noise_heading: Option<Range>,
-    /// Wheel torque limit (N m).
-    pub torque_limit: Option<Range>,
+    /// The range of each dimension, in the order of [`Dimension::ALL`]; `None` where not varied.
+    pub ranges: [Option<Range>; DIMENSION_COUNT],
 }
 
 impl Default for SweepSpec {
@@ -95,16 +162,7 @@ impl Default for SweepSpec {
             cases: 100,
             grid_points: 5,
             seed: 1,
-            start_x: None,
-            start_y: None,
-            start_heading: None,
-            speed_ratio: None,
-            mass_scale: None,
-            inertia_scale: None,
-            wheel_radius_scale: None,
-            noise_position: None,
-            noise_heading: None,
-            torque_limit: None,
+            ranges: [None; DIMENSION_COUNT],
         }
     }
 }
@@ -116,38 +174,36 @@ pub struct Case {
     pub index: usize,
     /// Index into the list of references (0 for the base scenario's).
     pub reference: usize,
-    /// The sampled values in the order of [`DIMENSIONS`], `None` where not varied.
-    pub values: [Option<f64>; 10],
+    /// The sampled values in the order of [`Dimension::ALL`], `None` where not varied.
+    pub values: [Option<f64>; DIMENSION_COUNT],
 }
 
-/// The names of the dimensions, in the order of [`Case::values`].
-pub const DIMENSIONS: [&str; 10] = [
-    "start_x",
-    "start_y",
-    "start_heading",
-    "speed_ratio",
-    "mass_scale",
-    "inertia_scale",
-    "wheel_radius_scale",
-    "noise_position",
-    "noise_heading",
-    "torque_limit",
-];
+impl Case {
+    /// The value of dimension `d`, if varied.
+    pub fn value(&self, d: Dimension) -> Option<f64> {
+        self.values.get(d.index()).copied().flatten()
+    }
+}
 
 impl SweepSpec {
-    fn ranges(&self) -> [Option<Range>; 10] {
-        [
-            self.start_x,
-            self.start_y,
-            self.start_heading,
-            self.speed_ratio,
-            self.mass_scale,
-            self.inertia_scale,
-            self.wheel_radius_scale,
-            self.noise_position,
-            self.noise_heading,
-            self.torque_limit,
-        ]
+    /// `self` with dimension `d` varied over `range`.
+    pub fn with(mut self, d: Dimension, range: Range) -> Self {
+        if let Some(r) = self.ranges.get_mut(d.index()) {
+            *r = Some(range);
+        }
+        self
+    }
+
+    /// The number of cases over `references` references, without building them (saturating).
+    pub fn case_count(&self, references: usize) -> usize {
+        let refs = references.max(1);
+        match self.mode {
+            SweepMode::MonteCarlo => self.cases,
+            SweepMode::Grid => {
+                let varied = self.ranges.iter().filter(|r| r.is_some()).count() as u32;
+                self.grid_points.max(1).saturating_pow(varied).saturating_mul(refs)
+            }
+        }
     }
 
     /// The cases of the campaign over `references` references (1 when only the base is used):
@@ -155,14 +211,14 @@ impl SweepSpec {
     /// on any other; a grid enumerates every combination, references outermost.
     pub fn cases(&self, references: usize) -> Vec<Case> {
         let refs = references.max(1);
-        let ranges = self.ranges();
+        let ranges = self.ranges;
         match self.mode {
             SweepMode::MonteCarlo => (0..self.cases)
                 .map(|index| {
                     let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
                     rng.set_stream(index as u64);
                     let reference = rng.random_range(0..refs);
-                    let mut values = [None; 10];
+                    let mut values = [None; DIMENSION_COUNT];
                     for (v, r) in values.iter_mut().zip(ranges) {
                         let u: f64 = rng.random();
                         *v = r.map(|r| r.at(u));
@@ -174,11 +230,11 @@ impl SweepSpec {
                 let n = self.grid_points.max(1);
                 let varied: Vec<usize> =
                     ranges.iter().enumerate().filter(|(_, r)| r.is_some()).map(|(i, _)| i).collect();
-                let per_ref = n.pow(varied.len() as u32);
-                (0..refs * per_ref)
+                let per_ref = n.saturating_pow(varied.len() as u32);
+                (0..refs.saturating_mul(per_ref))
                     .map(|index| {
                         let mut rest = index % per_ref;
-                        let mut values = [None; 10];
+                        let mut values = [None; DIMENSION_COUNT];
                         for &d in &varied {
                             let k = rest % n;
                             rest /= n;
@@ -201,42 +257,41 @@ pub fn apply(base: &Scenario<f64>, references: &[Reference<f64>], case: &Case) -
     if let Some(r) = references.get(case.reference) {
         s.reference = r.clone();
     }
-    let v = |i: usize| case.values.get(i).copied().flatten();
-    if let Some(x) = v(0) {
-        s.initial_pose.x = x;
-    }
-    if let Some(y) = v(1) {
-        s.initial_pose.y = y;
-    }
-    if let Some(th) = v(2) {
-        s.initial_pose.theta = th;
-    }
-    if let Some(ratio) = v(3) {
-        use crate::trajectory::Trajectory;
-        let v_d = s.reference.sample(0.0).v.abs();
-        if ratio > 0.0 && v_d > 0.0 {
-            s.limits.wheel_speed = Some(v_d / ratio / s.model.wheel_radius);
+    for d in Dimension::ALL {
+        if let Some(x) = case.value(d) {
+            apply_dimension(&mut s, d, x);
         }
     }
-    if let Some(m) = v(4) {
-        s.plant.mass = s.model.mass * m;
-        s.plant.platform_mass = s.model.platform_mass * m;
-    }
-    if let Some(i) = v(5) {
-        s.plant.inertia = s.model.inertia * i;
-    }
-    if let Some(r) = v(6) {
-        s.plant.wheel_radius = s.model.wheel_radius * r;
-    }
-    let (np, nh) = (v(7), v(8));
+    let (np, nh) = (case.value(Dimension::NoisePosition), case.value(Dimension::NoiseHeading));
     if np.is_some() || nh.is_some() {
         let seed = base.noise.map_or(0, |n| n.seed) ^ (case.index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         s.noise = Some(crate::sim::Noise { position: np.unwrap_or(0.0), heading: nh.unwrap_or(0.0), seed });
     }
-    if let Some(t) = v(9) {
-        s.limits.torque = Some(t);
-    }
     s
+}
+
+/// Sets one dimension of `s` to `x` (the noise is set by [`apply`], both axes at once).
+fn apply_dimension(s: &mut Scenario<f64>, d: Dimension, x: f64) {
+    match d {
+        Dimension::StartX => s.initial_pose.x = x,
+        Dimension::StartY => s.initial_pose.y = x,
+        Dimension::StartHeading => s.initial_pose.theta = x,
+        Dimension::SpeedRatio => {
+            use crate::trajectory::Trajectory;
+            let v_d = s.reference.sample(0.0).v.abs();
+            if x > 0.0 && v_d > 0.0 {
+                s.limits.wheel_speed = Some(v_d / x / s.model.wheel_radius);
+            }
+        }
+        Dimension::MassScale => {
+            s.plant.mass = s.model.mass * x;
+            s.plant.platform_mass = s.model.platform_mass * x;
+        }
+        Dimension::InertiaScale => s.plant.inertia = s.model.inertia * x,
+        Dimension::WheelRadiusScale => s.plant.wheel_radius = s.model.wheel_radius * x,
+        Dimension::NoisePosition | Dimension::NoiseHeading => {}
+        Dimension::TorqueLimit => s.limits.torque = Some(x),
+    }
 }
 
 /// One run of a campaign.

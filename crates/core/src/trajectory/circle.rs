@@ -1,4 +1,4 @@
-//! The paper's circle (eq. 27, corrected in NOTES.md) and circles in general.
+//! The paper's circle (eq. 27, corrected in docs/CONVENTIONS.md) and circles in general.
 
 use super::Trajectory;
 use crate::{wrap_angle, Pose, Real, TargetState};
@@ -6,7 +6,7 @@ use crate::{wrap_angle, Pose, Real, TargetState};
 /// A circle of radius `radius` (m) about `(center_x, center_y)` at constant speed `speed`
 /// (m/s), starting at polar angle `start_angle` (rad), counter-clockwise unless `clockwise`.
 ///
-/// [`Circle::paper`] is eq. 27 corrected (NOTES.md): `v_d = 4 m/s`, `w_d = 1 rad/s`, radius
+/// [`Circle::paper`] is eq. 27 corrected (docs/CONVENTIONS.md): `v_d = 4 m/s`, `w_d = 1 rad/s`, radius
 /// `v_d / w_d = 4 m`, start `(4, 0, pi/2)`, `theta_r = pi/2 + w_d t`.
 ///
 /// ```
@@ -37,8 +37,8 @@ impl<T: Real> Circle<T> {
         Self {
             center_x: T::ZERO,
             center_y: T::ZERO,
-            radius: T::lit(4.0),
-            speed: T::lit(4.0),
+            radius: T::lit(crate::paper::CIRCLE.radius()),
+            speed: T::lit(crate::paper::CIRCLE.speed),
             start_angle: T::ZERO,
             clockwise: false,
         }

@@ -3,9 +3,10 @@
 use super::{Bounds, Metric, Objective, TuneError};
 use crate::sim::{Scenario, Simulation};
 use crate::KinematicController;
-use core::sync::atomic::{AtomicU64, Ordering};
+use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use serde::{Deserialize, Serialize};
 use std::string::String;
+use std::sync::Arc;
 use std::vec::Vec;
 
 /// A tuned controller parameter and its bounds.
@@ -28,6 +29,31 @@ pub enum Aggregate {
     Mean,
     /// The worst scenario.
     Worst,
+}
+
+impl Aggregate {
+    /// Both, by name.
+    pub const NAMES: [&'static str; 2] = ["mean", "worst"];
+
+    /// The name used in scenario files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Mean => "mean",
+            Self::Worst => "worst",
+        }
+    }
+
+    /// The aggregate named `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Self::Mean, Self::Worst].into_iter().find(|a| a.name() == name)
+    }
+}
+
+/// The paper's tuned parameters of `controller` ([`Controller::default_tuned`]), each in
+/// [`crate::paper::GAIN_BOUNDS`].
+pub fn default_params(controller: &crate::Controller<f64>) -> Vec<TunedParam> {
+    let [min, max] = crate::paper::GAIN_BOUNDS;
+    controller.default_tuned().iter().map(|n| TunedParam { name: (*n).into(), min, max }).collect()
 }
 
 /// Tunes controller parameters: the cost of a position is the chosen metric of each scenario
@@ -53,6 +79,7 @@ pub struct GainObjective {
     pub penalty: f64,
     runs: AtomicU64,
     failures: AtomicU64,
+    cancel: Option<Arc<AtomicBool>>,
 }
 
 /// The default cost of a failed run.
@@ -102,6 +129,7 @@ impl GainObjective {
             penalty: DEFAULT_PENALTY,
             runs: AtomicU64::new(0),
             failures: AtomicU64::new(0),
+            cancel: None,
         })
     }
 
@@ -133,12 +161,30 @@ impl GainObjective {
         s
     }
 
-    /// The cost of one scenario, `None` for a failed run.
+    /// Makes every run stop within a few thousand steps once `flag` is set (its cost is then
+    /// meaningless: a caller that cancels discards the evaluation it interrupted).
+    pub fn set_cancel(&mut self, flag: Arc<AtomicBool>) {
+        self.cancel = Some(flag);
+    }
+
+    /// Whether a cancellation was asked for.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+
+    /// The cost of one scenario, `None` for a failed (or cancelled) run.
     pub fn scenario_cost(&self, scenario: &Scenario<f64>, x: &[f64]) -> Option<f64> {
         let s = self.apply(scenario, x);
         let horizon = s.horizon;
-        let r = Simulation::new(s).ok()?.run(&mut ()).ok()?;
-        let c = self.metric.value(&r.metrics, horizon);
+        let mut sim = Simulation::new(s).ok()?;
+        let mut steps = 0_u32;
+        while sim.step(&mut ()).ok()? {
+            steps = steps.wrapping_add(1);
+            if steps.is_multiple_of(4096) && self.cancelled() {
+                return None;
+            }
+        }
+        let c = self.metric.value(&sim.metrics(), horizon);
         c.is_finite().then_some(c)
     }
 

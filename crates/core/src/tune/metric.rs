@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Metric {
-    /// ITSE on the tracking error (NOTES.md, convention 5; the default outside the paper's scenario).
+    /// ITSE on the tracking error (docs/CONVENTIONS.md, convention 5; the default outside the paper's scenario).
     #[default]
     ItseTracking,
     /// ITSE on the strategy's own (control) error: the paper's J.
@@ -61,8 +61,26 @@ impl Metric {
         }
     }
 
+    /// Their names, in the order of [`Metric::ALL`].
+    // Evaluated at compile time: an index out of range fails the build, it cannot panic.
+    #[allow(clippy::indexing_slicing)]
+    pub const NAMES: [&'static str; 10] = {
+        let mut names = [""; 10];
+        let mut i = 0;
+        while i < 10 {
+            names[i] = Self::ALL[i].name();
+            i += 1;
+        }
+        names
+    };
+
+    /// The metric named `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// The snake_case name used in scenario files.
-    pub fn name(&self) -> &'static str {
+    pub const fn name(&self) -> &'static str {
         match self {
             Self::ItseTracking => "itse_tracking",
             Self::ItseControl => "itse_control",

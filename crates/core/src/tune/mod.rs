@@ -1,5 +1,5 @@
 //! The particle swarm tuner (behind `std`): MATLAB's documented `particleswarm` algorithm
-//! (NOTES.md, convention 8), parallel with rayon and bit-identical for a seed whatever the number
+//! (docs/CONVENTIONS.md, convention 8), parallel with rayon and bit-identical for a seed whatever the number
 //! of threads; and the objective that tunes controller gains on scenarios.
 //!
 //! ```
@@ -17,7 +17,7 @@ mod options;
 mod report;
 mod swarm;
 
-pub use gains::{Aggregate, GainObjective, TunedParam};
+pub use gains::{default_params, Aggregate, GainObjective, TunedParam};
 pub use metric::Metric;
 pub use objective::Objective;
 pub use options::{Bounds, InertiaRule, SwarmOptions, TuneError};

@@ -93,23 +93,26 @@ pub enum InertiaRule {
 
 impl Default for SwarmOptions {
     fn default() -> Self {
-        Self {
-            swarm_size: None,
-            inertia_range: (0.1, 1.1),
-            self_weight: 1.49,
-            social_weight: 1.49,
-            min_neighbors_fraction: 0.25,
-            max_stall_iterations: 20,
-            function_tolerance: 1e-6,
-            max_iterations: None,
-            objective_limit: None,
-            max_time: None,
-            inertia_rule: InertiaRule::EveryIteration,
-        }
+        Self::MATLAB
     }
 }
 
 impl SwarmOptions {
+    /// MATLAB's `particleswarm` defaults (docs/CONVENTIONS.md, convention 8).
+    pub const MATLAB: SwarmOptions = SwarmOptions {
+        swarm_size: None,
+        inertia_range: (0.1, 1.1),
+        self_weight: 1.49,
+        social_weight: 1.49,
+        min_neighbors_fraction: 0.25,
+        max_stall_iterations: 20,
+        function_tolerance: 1e-6,
+        max_iterations: None,
+        objective_limit: None,
+        max_time: None,
+        inertia_rule: InertiaRule::EveryIteration,
+    };
+
     /// The swarm size for `nvars` variables.
     pub fn swarm_size_for(&self, nvars: usize) -> usize {
         self.swarm_size.unwrap_or_else(|| (10 * nvars).min(100))

@@ -38,6 +38,8 @@ impl Clock {
 }
 use std::vec::Vec;
 
+mod verify;
+
 /// The swarm: its whole state serializes, so that a run can be checkpointed and resumed
 /// exactly (the time limit aside, which is wall-clock).
 #[derive(Clone, Debug, Serialize, Deserialize)]

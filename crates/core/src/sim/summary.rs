@@ -1,9 +1,11 @@
-//! The summary of one run and the columns of a trace, shared by the CLI and the browser.
+//! The summary of one run (stable keys, units in the names) and the columns of a trace: what the
+//! command line prints and writes and what the browser shows, computed once here.
 
+use super::{Metrics, PlantKind, Scenario, StepRecord};
+use crate::KinematicController;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use waylay_core::sim::{Metrics, StepRecord};
-use waylay_core::KinematicController;
+use std::string::{String, ToString};
 
 /// The summary of one run, with stable keys (units in the names).
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
@@ -62,7 +64,7 @@ pub struct RunSummary {
 
 impl RunSummary {
     /// The summary of metrics `m` of a run of `scenario`.
-    pub fn new(title: &str, scenario: &waylay_core::sim::Scenario<f64>, m: &Metrics<f64>) -> Self {
+    pub fn new(title: &str, scenario: &Scenario<f64>, m: &Metrics<f64>) -> Self {
         let c = &scenario.controller;
         let gains =
             c.param_names().iter().filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v))).collect();
@@ -71,8 +73,8 @@ impl RunSummary {
             controller: c.name().into(),
             strategy: scenario.strategy.name().into(),
             plant: match scenario.plant_kind {
-                waylay_core::sim::PlantKind::Dynamic => "dynamic".into(),
-                waylay_core::sim::PlantKind::Kinematic => "kinematic".into(),
+                PlantKind::Dynamic => "dynamic".into(),
+                PlantKind::Kinematic => "kinematic".into(),
             },
             gains,
             itse_tracking: m.tracking.itse,

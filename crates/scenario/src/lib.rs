@@ -1,0 +1,216 @@
+//! # waylay-scenario
+//!
+//! The one owner of the waylay scenario file (TOML): its schema (each section's keys with their
+//! types, defaults, units and one line of documentation, the controllers' and headings' taken from
+//! `waylay_core`'s parameter specs), the one validation pass that turns a file into core types
+//! (every message names the file, line and column of the offending value, the key path, the value
+//! and what is accepted), `waylay example`'s text, the file with its defaults filled in, and
+//! editing that keeps the user's comments and layout.
+//!
+//! ```
+//! let text = "[robot]\nmass = 5.0\n[controller]\nkind = \"backstepping\"\n";
+//! let f = waylay_scenario::load_str("my.toml", text).unwrap();
+//! assert_eq!(f.scenario.model.mass, 5.0);
+//! assert_eq!(f.scenario.controller.name(), "backstepping");
+//! let e = waylay_scenario::load_str("my.toml", "[robot]\nmass = -4.5\n").unwrap_err();
+//! assert_eq!(e.to_string(), "my.toml:2:8: robot.mass: -4.5 is not accepted: expected a finite number > 0 (kg)");
+//! ```
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod edit;
+mod error;
+pub mod example;
+pub mod fill;
+pub mod key;
+mod reader;
+pub mod sections;
+pub mod specs;
+
+pub use error::{line_col, quoted, InputError};
+pub use sections::control::HeadingParams;
+pub use sections::sweep::SweepSettings;
+pub use sections::tune::TuneSettings;
+
+use reader::{Source, Table};
+use sections::{control, plant, reference, robot, run, sweep, tune};
+use std::io::Read;
+use std::path::Path;
+use waylay_core::sim::Scenario;
+use waylay_core::tune::{default_params, GainObjective, TunedParam};
+use waylay_core::{Controller, ControllerKind, HeadingKind, HeadingStrategy};
+
+/// The longest scenario file read (bytes).
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// A scenario file, read and validated.
+#[derive(Clone, Debug)]
+pub struct ScenarioFile {
+    /// The file's name, as given (for messages).
+    pub file: String,
+    /// Its text.
+    pub source: String,
+    /// Its `name` (may be empty).
+    pub name: String,
+    /// The core scenario.
+    pub scenario: Scenario<f64>,
+    /// The heading parameters, to build any strategy with them.
+    pub heading: HeadingParams,
+    /// Keep every this many steps in a trace.
+    pub trace_decimation: usize,
+    /// The `[tune]` section.
+    pub tune: TuneSettings,
+    /// The `[sweep]` section, if any.
+    pub sweep: Option<SweepSettings>,
+}
+
+impl ScenarioFile {
+    /// The title: `name`, or the file's stem.
+    pub fn title(&self) -> String {
+        if !self.name.is_empty() {
+            return self.name.clone();
+        }
+        Path::new(&self.file)
+            .file_stem()
+            .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned())
+    }
+
+    /// The strategy of `kind` with the file's heading parameters.
+    pub fn strategy(&self, kind: HeadingKind) -> HeadingStrategy<f64> {
+        self.heading.strategy(kind)
+    }
+
+    /// The controller of `kind`: the file's own for its kind, that kind's defaults otherwise.
+    pub fn controller(&self, kind: ControllerKind) -> Controller<f64> {
+        if self.scenario.controller.kind() == kind {
+            self.scenario.controller
+        } else {
+            Controller::of_kind(kind)
+        }
+    }
+
+    /// The parameters a tuning of `controller` tunes: the file's `tune.params` when they are for
+    /// that controller's kind, the paper's defaults of that kind otherwise.
+    pub fn tuned_params(&self, controller: &Controller<f64>) -> Vec<TunedParam> {
+        if controller.kind() == self.scenario.controller.kind() && !self.tune.params.is_empty() {
+            self.tune.params.clone()
+        } else {
+            default_params(controller)
+        }
+    }
+
+    /// The tuning objective of `scenario` (this file's scenario or a variant of it): the `[tune]`
+    /// section over it and the extra starts, with the tuning's command bound unless the
+    /// simulation has its own.
+    pub fn objective(&self, scenario: &Scenario<f64>) -> Result<GainObjective, InputError> {
+        let t = &self.tune;
+        let mut base = scenario.clone();
+        base.command_bound.get_or_insert(t.command_bound);
+        let mut set = vec![base.clone()];
+        set.extend(t.starts.iter().map(|p| Scenario { initial_pose: *p, ..base.clone() }));
+        let mut o = GainObjective::new(set, self.tuned_params(&scenario.controller), t.cost, t.aggregate)
+            .map_err(|e| self.error("tune", e.to_string()))?;
+        o.penalty = t.penalty;
+        Ok(o)
+    }
+
+    /// An error at the key `path` of this file (located when the file spells it out).
+    pub fn error(&self, path: &str, message: impl Into<String>) -> InputError {
+        let src = Source { file: &self.file, text: &self.source };
+        src.error(edit::locate(&self.source, path), path, message)
+    }
+}
+
+/// Reads and validates the scenario file at `path` (at most [`MAX_FILE_BYTES`]).
+pub fn load(path: &Path) -> Result<ScenarioFile, InputError> {
+    let name = path.display().to_string();
+    let fail = |m: String| InputError { file: name.clone(), position: None, path: String::new(), message: m };
+    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the scenario: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(format!("cannot read the scenario: {e}")))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(fail(format!("longer than {MAX_FILE_BYTES} bytes: not a scenario file")));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|e| fail(format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
+    load_str(&name, &text)
+}
+
+/// Parses and validates scenario text; `file` names it in messages.
+pub fn load_str(file: &str, text: &str) -> Result<ScenarioFile, InputError> {
+    let src = Source { file, text };
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(src.error(None, "", format!("longer than {MAX_FILE_BYTES} bytes: not a scenario file")));
+    }
+    let doc = toml_edit::Document::parse(text.to_string()).map_err(|e| parse_error(src, &e))?;
+    read_file(&Table::root(src, &doc), src)
+}
+
+fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputError> {
+    let name = root.text(&sections::NAME)?;
+    let sim = run::read_simulation(&root.section("simulation")?)?;
+    let robot = robot::read(&root.section("robot")?)?;
+    let plant = plant::read(&root.section("plant")?, &robot.model)?;
+    let reference = reference::read(&root.section("reference")?, sim.horizon, sim.dt)?;
+    let heading = control::read_heading(&root.section("heading")?)?;
+    let controller = control::read_controller(&root.section("controller")?)?;
+    let thresholds = run::read_metrics(&root.section("metrics")?)?;
+    let tune = tune::read(&root.section("tune")?, &controller)?;
+    let scenario = Scenario {
+        model: robot.model,
+        plant: plant.params,
+        plant_kind: plant.kind,
+        velocity_loop: plant.velocity_loop,
+        limits: robot.limits,
+        initial_pose: robot.initial_pose,
+        initial_velocity: robot.initial_velocity,
+        reference,
+        strategy: heading.params.strategy(heading.kind),
+        controller,
+        rate_source: heading.rate,
+        dt: sim.dt,
+        horizon: sim.horizon,
+        control_every: sim.control_every,
+        noise: plant.noise,
+        disturbance: plant.disturbance,
+        command_bound: sim.command_bound,
+        thresholds,
+    };
+    let controller_of =
+        |k: ControllerKind| if k == controller.kind() { controller } else { Controller::of_kind(k) };
+    let sweep = if root.has("sweep") {
+        Some(sweep::read(&root.section("sweep")?, &heading.params, &controller_of, sim.horizon, sim.dt)?)
+    } else {
+        None
+    };
+    let mut top = vec![sections::NAME];
+    top.extend(sections::SECTIONS);
+    root.finish(&top)?;
+    // The core's own check is the last net; its fields map to the file's keys once, here.
+    scenario.check().map_err(|e| {
+        src.error(
+            None,
+            &specs::toml_key(&e.field),
+            format!("{} is not accepted: expected {}", e.value, e.accepted),
+        )
+    })?;
+    Ok(ScenarioFile {
+        file: src.file.to_string(),
+        source: src.text.to_string(),
+        name,
+        scenario,
+        heading: heading.params,
+        trace_decimation: sim.trace_decimation,
+        tune,
+        sweep,
+    })
+}
+
+/// A parse error, at its span, under the key of the line it is on when there is one.
+fn parse_error(src: Source<'_>, e: &toml_edit::TomlError) -> InputError {
+    let at = e.span().map(|s| s.start);
+    let path = at.map(|o| edit::path_of_line(src.text, o)).unwrap_or_default();
+    src.error(at, &path, e.message().trim().replace('\n', " "))
+}

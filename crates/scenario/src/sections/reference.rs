@@ -1,0 +1,187 @@
+//! `[reference]`: the reference trajectory the robot intercepts and tracks (eq. 27's circle by
+//! default), tagged by `kind`; also each entry of `[sweep] references`.
+
+use crate::key::{choice, num, point, Dv, Key, Ty};
+use crate::reader::Table;
+use crate::InputError;
+use waylay_core::sim::{ProfileKnot, Reference, SplinePath, VelocityProfile};
+use waylay_core::trajectory::{
+    AnalyticTrajectory, Circle, FigureEight, Lemniscate, Line, Sinusoid, Stationary,
+};
+use waylay_core::{paper, Accepted, Pose};
+
+/// The reference kinds.
+pub const KINDS: &[&str] =
+    &["circle", "line", "lemniscate", "figure_eight", "sinusoid", "stationary", "profile", "spline"];
+
+/// Most knots or waypoints a reference may list.
+pub const MAX_POINTS: usize = 10_000;
+/// Most grid points a velocity profile may integrate (`horizon / min(dt, 1 ms)`), 48 MB.
+pub const MAX_PROFILE_GRID: f64 = 2e6;
+
+const KIND: Key = choice("kind", KINDS, "circle", "the trajectory's shape");
+const CENTER: Key = point("center", "m", &[0.0, 0.0], Accepted::Finite, "centre [x, y]");
+const RADIUS: Key =
+    num("radius", "m", paper::CIRCLE.radius(), Accepted::Positive, "radius (eq. 27: v_d / w_d = 4 m)");
+const CIRCLE_SPEED: Key = num(
+    "speed",
+    "m/s",
+    paper::CIRCLE.speed,
+    Accepted::Finite,
+    "speed v_d along it (eq. 27: 4 m/s); w_d = speed / radius",
+);
+const START_ANGLE: Key =
+    num("start_angle", "rad", 0.0, Accepted::Finite, "polar angle of the start about the centre");
+const CLOCKWISE: Key = Key {
+    name: "clockwise",
+    ty: Ty::Bool,
+    default: Dv::Bool(false),
+    unit: "",
+    doc: "clockwise instead of counter-clockwise",
+};
+const START: Key = point("start", "m", &[0.0, 0.0], Accepted::Finite, "start [x, y]");
+const HEADING: Key = num("heading", "rad", 0.0, Accepted::Finite, "direction");
+const SPEED: Key = num("speed", "m/s", 1.0, Accepted::Finite, "speed v_d");
+const A: Key = num("a", "m", 4.0, Accepted::Positive, "half-width");
+const B: Key = num("b", "m", 4.0, Accepted::Positive, "height scale");
+const RATE: Key = num("rate", "rad/s", 0.5, Accepted::Finite, "rate of the curve's parameter");
+const PHASE: Key = num("phase", "rad", 0.0, Accepted::Finite, "the parameter at t = 0");
+const AMPLITUDE: Key = num("amplitude", "m", 1.0, Accepted::Finite, "lateral amplitude");
+const PERIOD: Key = num("period", "s", 4.0, Accepted::Positive, "period");
+const POSE: Key =
+    point("pose", "m, m, rad", &[0.0, 0.0, 0.0], Accepted::Finite, "the pose [x, y, theta] it stands at");
+const START_POSE: Key =
+    point("start", "m, m, rad", &[0.0, 0.0, 0.0], Accepted::Finite, "start pose [x, y, theta]");
+const KNOTS: Key = Key {
+    name: "knots",
+    ty: Ty::Points { len: 3, max: MAX_POINTS },
+    default: Dv::None,
+    unit: "s, m/s, rad/s",
+    doc: "knots [t, v_d, w_d], the first at t = 0, times increasing; linear in between",
+};
+const WAYPOINTS: Key = Key {
+    name: "waypoints",
+    ty: Ty::Points { len: 2, max: MAX_POINTS },
+    default: Dv::None,
+    unit: "m",
+    doc: "at least 2 waypoints [x, y] for a cubic spline",
+};
+const SPLINE_SPEED: Key = num("speed", "m/s", 1.0, Accepted::Positive, "constant speed along the spline");
+
+/// The keys of each kind (`kind` first).
+pub fn keys(kind: &str) -> &'static [Key] {
+    match kind {
+        "line" => &[KIND, START, HEADING, SPEED],
+        "lemniscate" => &[KIND, CENTER, A, RATE, PHASE],
+        "figure_eight" => &[KIND, CENTER, A, B, RATE, PHASE],
+        "sinusoid" => &[KIND, START, HEADING, SPEED, AMPLITUDE, PERIOD],
+        "stationary" => &[KIND, POSE],
+        "profile" => &[KIND, START_POSE, KNOTS],
+        "spline" => &[KIND, WAYPOINTS, SPLINE_SPEED],
+        _ => &[KIND, CENTER, RADIUS, CIRCLE_SPEED, START_ANGLE, CLOCKWISE],
+    }
+}
+
+/// Reads a reference table; `horizon` and `dt` (s) size a velocity profile's grid.
+pub(crate) fn read(t: &Table<'_>, horizon: f64, dt: f64) -> Result<Reference<f64>, InputError> {
+    let kind = t.choice(&KIND)?;
+    let r = read_kind(t, kind, horizon, dt)?;
+    t.finish(keys(kind))?;
+    Ok(r)
+}
+
+fn read_kind(t: &Table<'_>, kind: &str, horizon: f64, dt: f64) -> Result<Reference<f64>, InputError> {
+    let a = |x| Ok(Reference::Analytic(x));
+    match kind {
+        "line" => {
+            let [x0, y0] = t.point(&START)?;
+            a(AnalyticTrajectory::Line(Line { x0, y0, heading: t.num(&HEADING)?, speed: t.num(&SPEED)? }))
+        }
+        "lemniscate" => {
+            let [center_x, center_y] = t.point(&CENTER)?;
+            a(AnalyticTrajectory::Lemniscate(Lemniscate {
+                center_x,
+                center_y,
+                a: t.num(&A)?,
+                rate: t.num(&RATE)?,
+                phase: t.num(&PHASE)?,
+            }))
+        }
+        "figure_eight" => {
+            let [center_x, center_y] = t.point(&CENTER)?;
+            a(AnalyticTrajectory::FigureEight(FigureEight {
+                center_x,
+                center_y,
+                a: t.num(&A)?,
+                b: t.num(&B)?,
+                rate: t.num(&RATE)?,
+                phase: t.num(&PHASE)?,
+            }))
+        }
+        "sinusoid" => {
+            let [x0, y0] = t.point(&START)?;
+            a(AnalyticTrajectory::Sinusoid(Sinusoid {
+                x0,
+                y0,
+                heading: t.num(&HEADING)?,
+                speed: t.num(&SPEED)?,
+                amplitude: t.num(&AMPLITUDE)?,
+                period: t.num(&PERIOD)?,
+            }))
+        }
+        "stationary" => {
+            let [x, y, theta] = t.point(&POSE)?;
+            a(AnalyticTrajectory::Stationary(Stationary { pose: Pose::new(x, y, theta) }))
+        }
+        "profile" => profile(t, horizon, dt),
+        "spline" => spline(t),
+        _ => {
+            let [center_x, center_y] = t.point(&CENTER)?;
+            a(AnalyticTrajectory::Circle(Circle {
+                center_x,
+                center_y,
+                radius: t.num(&RADIUS)?,
+                speed: t.num(&CIRCLE_SPEED)?,
+                start_angle: t.num(&START_ANGLE)?,
+                clockwise: t.boolean(&CLOCKWISE)?,
+            }))
+        }
+    }
+}
+
+fn profile(t: &Table<'_>, horizon: f64, dt: f64) -> Result<Reference<f64>, InputError> {
+    let [x, y, theta] = t.point(&START_POSE)?;
+    if !t.has(KNOTS.name) {
+        return Err(t.fail(KNOTS.name, format!("missing: expected {}", KNOTS.accepted())));
+    }
+    let knots: Vec<ProfileKnot<f64>> =
+        t.points::<3>(&KNOTS)?.into_iter().map(|[t, v, w]| ProfileKnot { t, v, w }).collect();
+    let grid_dt = dt.min(1e-3);
+    if horizon / grid_dt > MAX_PROFILE_GRID {
+        return Err(t.fail_here(format!(
+            "a velocity profile over a {horizon} s horizon needs {:.3e} grid points of {grid_dt} s; at most \
+             {MAX_PROFILE_GRID:e} are accepted (shorten simulation.horizon)",
+            horizon / grid_dt
+        )));
+    }
+    VelocityProfile::new(Pose::new(x, y, theta), knots, grid_dt, horizon)
+        .map(Reference::Profile)
+        .map_err(|e| core_error(t, &e))
+}
+
+fn spline(t: &Table<'_>) -> Result<Reference<f64>, InputError> {
+    if !t.has(WAYPOINTS.name) {
+        return Err(t.fail(WAYPOINTS.name, format!("missing: expected {}", WAYPOINTS.accepted())));
+    }
+    let pts = t.points::<2>(&WAYPOINTS)?.into_iter().map(|[x, y]| (x, y)).collect();
+    SplinePath::new(pts, t.num(&SPLINE_SPEED)?).map(Reference::Spline).map_err(|e| core_error(t, &e))
+}
+
+/// A core error about the reference (`reference.knots[2].t`), under this table's path.
+fn core_error(t: &Table<'_>, e: &waylay_core::sim::ScenarioError) -> InputError {
+    let field = e.field.strip_prefix("reference.").unwrap_or(&e.field);
+    let key = field.split(['.', '[']).next().unwrap_or(field);
+    let mut err = t.fail(key, format!("{} is not accepted: expected {}", e.value, e.accepted));
+    err.path = t.key_path(field);
+    err
+}

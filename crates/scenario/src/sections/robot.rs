@@ -1,0 +1,109 @@
+//! `[robot]`: the controller's model of the robot (Table 1), its limits and its start.
+
+use crate::key::{num, opt_num, point, Key};
+use crate::reader::Table;
+use crate::InputError;
+use waylay_core::closed_loop::Limits;
+use waylay_core::{paper, Accepted, Pose, RobotParams, Velocity};
+
+const HALF_TRACK: Key =
+    num("half_track", "m", paper::ROBOT.half_track, Accepted::Positive, "half the track width L (Table 1)");
+const WHEEL_RADIUS: Key =
+    num("wheel_radius", "m", paper::ROBOT.wheel_radius, Accepted::Positive, "wheel radius R (Table 1)");
+const MASS: Key = num("mass", "kg", paper::ROBOT.mass, Accepted::Positive, "total mass m (Table 1)");
+const PLATFORM_MASS: Key = opt_num(
+    "platform_mass",
+    "kg",
+    Accepted::Positive,
+    "mass without wheels and actuators m_c of eq. 8; default: mass",
+);
+const INERTIA: Key =
+    num("inertia", "kg m^2", paper::ROBOT.inertia, Accepted::Positive, "total moment of inertia I (Table 1)");
+const WHEEL_INERTIA: Key = num(
+    "wheel_inertia",
+    "kg m^2",
+    0.0,
+    Accepted::NonNegative,
+    "moment of inertia of each wheel I_w of eq. 8 (the paper: 0)",
+);
+const COM_OFFSET: Key = num(
+    "com_offset",
+    "m",
+    0.0,
+    Accepted::Finite,
+    "distance d of the centre of mass ahead of the axle, eq. 8 (the paper: 0)",
+);
+const TORQUE_LIMIT: Key = opt_num(
+    "torque_limit",
+    "N m",
+    Accepted::Positive,
+    "saturation of each wheel's torque; none unless given",
+);
+const WHEEL_SPEED_LIMIT: Key = opt_num(
+    "wheel_speed_limit",
+    "rad/s",
+    Accepted::Positive,
+    "limit of each wheel's speed; none unless given",
+);
+const INITIAL_POSE: Key = point(
+    "initial_pose",
+    "m, m, rad",
+    &paper::INITIAL_POSE,
+    Accepted::Finite,
+    "start [x, y, theta] (the paper: 6 m, 2 m, pi)",
+);
+const INITIAL_VELOCITY: Key = point(
+    "initial_velocity",
+    "m/s, rad/s",
+    &[0.0, 0.0],
+    Accepted::Finite,
+    "start body velocity [v, w] (the paper: at rest)",
+);
+
+/// The keys of `[robot]`.
+pub const KEYS: &[Key] = &[
+    HALF_TRACK,
+    WHEEL_RADIUS,
+    MASS,
+    PLATFORM_MASS,
+    INERTIA,
+    WHEEL_INERTIA,
+    COM_OFFSET,
+    TORQUE_LIMIT,
+    WHEEL_SPEED_LIMIT,
+    INITIAL_POSE,
+    INITIAL_VELOCITY,
+];
+
+/// What `[robot]` says.
+pub(crate) struct Robot {
+    pub(crate) model: RobotParams<f64>,
+    pub(crate) limits: Limits<f64>,
+    pub(crate) initial_pose: Pose<f64>,
+    pub(crate) initial_velocity: Velocity<f64>,
+}
+
+pub(crate) fn read(t: &Table<'_>) -> Result<Robot, InputError> {
+    let mass = t.num(&MASS)?;
+    let platform_mass = t.opt_num(&PLATFORM_MASS)?.unwrap_or(mass);
+    if platform_mass > mass {
+        return Err(t.fail(
+            PLATFORM_MASS.name,
+            format!("{platform_mass} is not accepted: expected 0 < platform_mass <= mass ({mass} kg)"),
+        ));
+    }
+    let model = RobotParams {
+        half_track: t.num(&HALF_TRACK)?,
+        wheel_radius: t.num(&WHEEL_RADIUS)?,
+        mass,
+        platform_mass,
+        inertia: t.num(&INERTIA)?,
+        wheel_inertia: t.num(&WHEEL_INERTIA)?,
+        com_offset: t.num(&COM_OFFSET)?,
+    };
+    let limits = Limits { torque: t.opt_num(&TORQUE_LIMIT)?, wheel_speed: t.opt_num(&WHEEL_SPEED_LIMIT)? };
+    let [x, y, theta] = t.point(&INITIAL_POSE)?;
+    let [v, w] = t.point(&INITIAL_VELOCITY)?;
+    t.finish(KEYS)?;
+    Ok(Robot { model, limits, initial_pose: Pose::new(x, y, theta), initial_velocity: Velocity::new(v, w) })
+}

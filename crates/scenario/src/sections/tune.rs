@@ -1,0 +1,239 @@
+//! `[tune]` (what the particle swarm tunes, on which cost, over which starts) and `[tune.swarm]`
+//! (MATLAB's `particleswarm` options; docs/CONVENTIONS.md, convention 8).
+
+use crate::key::{choice, int, num, opt_int, opt_num, Dv, Key, Ty};
+use crate::reader::Table;
+use crate::InputError;
+use waylay_core::closed_loop::CommandBound;
+use waylay_core::tune::{Aggregate, InertiaRule, Metric, SwarmOptions, TunedParam};
+use waylay_core::{Accepted, Controller, KinematicController, Pose};
+
+/// Most particles a swarm may have.
+pub const MAX_SWARM: i64 = 10_000;
+/// Most iterations a swarm may run.
+pub const MAX_ITERATIONS: i64 = 1_000_000;
+/// Most extra starts of a tuning.
+pub const MAX_STARTS: usize = 1_000;
+
+const M: SwarmOptions = SwarmOptions::MATLAB;
+const PARAMS: Key = Key {
+    name: "params",
+    ty: Ty::Tables { max: 16 },
+    default: Dv::Empty,
+    unit: "",
+    doc: "the tuned parameters [{ name, min, max }]; default: the paper's, in [0.1, 100]",
+};
+const COST: Key = choice(
+    "cost",
+    &Metric::NAMES,
+    "itse_tracking",
+    "the metric minimised (docs/CONVENTIONS.md, convention 5)",
+);
+const AGGREGATE: Key = choice("aggregate", &Aggregate::NAMES, "mean", "how the costs of the starts combine");
+const SEED: Key = int("seed", 1, 0, i64::MAX, "seed of the swarm");
+const PENALTY: Key =
+    num("penalty", "", 1e6, Accepted::Positive, "cost of a failed run (diverged, or beyond a command bound)");
+const BOUND_V: Key = num(
+    "command_bound_v",
+    "m/s",
+    100.0,
+    Accepted::Positive,
+    "during tuning, a run with |v_c| above this fails (unless [simulation] sets one)",
+);
+const BOUND_W: Key = num(
+    "command_bound_w",
+    "rad/s",
+    1000.0,
+    Accepted::Positive,
+    "during tuning, a run with |w_c| above this fails",
+);
+const STARTS: Key = Key {
+    name: "starts",
+    ty: Ty::Points { len: 3, max: MAX_STARTS },
+    default: Dv::Empty,
+    unit: "m, m, rad",
+    doc: "further initial poses [x, y, theta]: the cost combines the scenario's start and these",
+};
+
+/// The keys of `[tune]` (with its section `swarm`).
+pub const TUNE_KEYS: &[Key] = &[PARAMS, COST, AGGREGATE, SEED, PENALTY, BOUND_V, BOUND_W, STARTS];
+
+const NAME: Key = Key {
+    name: "name",
+    ty: Ty::Text { max_len: 64 },
+    default: Dv::None,
+    unit: "",
+    doc: "a parameter of the controller",
+};
+const MIN: Key = opt_num("min", "", Accepted::Finite, "lower bound");
+const MAX: Key = opt_num("max", "", Accepted::Finite, "upper bound");
+const PARAM_KEYS: &[Key] = &[NAME, MIN, MAX];
+
+const SWARM_SIZE: Key = opt_int("swarm_size", 2, MAX_SWARM, "particles; default: min(100, 10 nvars)");
+const INERTIA_RANGE: Key = Key {
+    name: "inertia_range",
+    ty: Ty::Interval(Accepted::NonNegative),
+    default: Dv::Nums(&[M.inertia_range.0, M.inertia_range.1]),
+    unit: "",
+    doc: "range of the adaptive inertia W",
+};
+const SELF_WEIGHT: Key =
+    num("self_weight", "", M.self_weight, Accepted::NonNegative, "self adjustment weight y_1 of eq. 25");
+const SOCIAL_WEIGHT: Key = num(
+    "social_weight",
+    "",
+    M.social_weight,
+    Accepted::NonNegative,
+    "social adjustment weight y_2 of eq. 25",
+);
+const MIN_NEIGHBORS: Key = num(
+    "min_neighbors_fraction",
+    "",
+    M.min_neighbors_fraction,
+    Accepted::Between(0.0, 1.0),
+    "smallest neighbourhood, as a fraction of the swarm",
+);
+const STALL: Key =
+    int("max_stall_iterations", M.max_stall_iterations as i64, 1, 100_000, "iterations of the stall window");
+const TOLERANCE: Key = num(
+    "function_tolerance",
+    "",
+    M.function_tolerance,
+    Accepted::NonNegative,
+    "relative change over the stall window that counts as a stall",
+);
+const ITERATIONS: Key = opt_int("max_iterations", 1, MAX_ITERATIONS, "most iterations; default: 200 nvars");
+const OBJECTIVE_LIMIT: Key =
+    opt_num("objective_limit", "", Accepted::Finite, "stop once the best cost is at most this");
+const MAX_TIME: Key =
+    opt_num("max_time", "s", Accepted::Positive, "stop after this much wall-clock time (breaks determinism)");
+const INERTIA_RULE: Key = choice(
+    "inertia_rule",
+    &["every_iteration", "on_improvement"],
+    "every_iteration",
+    "when the adaptive inertia rule applies (README, \"Conventions worth knowing\")",
+);
+
+/// The keys of `[tune.swarm]`.
+pub const SWARM_KEYS: &[Key] = &[
+    SWARM_SIZE,
+    INERTIA_RANGE,
+    SELF_WEIGHT,
+    SOCIAL_WEIGHT,
+    MIN_NEIGHBORS,
+    STALL,
+    TOLERANCE,
+    ITERATIONS,
+    OBJECTIVE_LIMIT,
+    MAX_TIME,
+    INERTIA_RULE,
+];
+
+/// What `[tune]` says.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuneSettings {
+    /// The tuned parameters as the file lists them (empty: the controller's defaults).
+    pub params: Vec<TunedParam>,
+    /// The cost.
+    pub cost: Metric,
+    /// How the starts' costs combine.
+    pub aggregate: Aggregate,
+    /// Seed of the swarm.
+    pub seed: u64,
+    /// Cost of a failed run.
+    pub penalty: f64,
+    /// The command bound during tuning.
+    pub command_bound: CommandBound<f64>,
+    /// Further starts.
+    pub starts: Vec<Pose<f64>>,
+    /// The swarm's options.
+    pub swarm: SwarmOptions,
+}
+
+pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSettings, InputError> {
+    let mut params = Vec::new();
+    for p in t.tables(&PARAMS)? {
+        params.push(read_param(&p, controller, &params)?);
+    }
+    let settings = TuneSettings {
+        params,
+        cost: Metric::from_name(t.choice(&COST)?).unwrap_or_default(),
+        aggregate: Aggregate::from_name(t.choice(&AGGREGATE)?).unwrap_or_default(),
+        seed: t.uint(&SEED)?,
+        penalty: t.num(&PENALTY)?,
+        command_bound: CommandBound { v: t.num(&BOUND_V)?, w: t.num(&BOUND_W)? },
+        starts: t.points::<3>(&STARTS)?.into_iter().map(|[x, y, th]| Pose::new(x, y, th)).collect(),
+        swarm: read_swarm(&t.section("swarm")?)?,
+    };
+    t.finish(TUNE_KEYS)?;
+    Ok(settings)
+}
+
+fn read_param(
+    p: &Table<'_>,
+    controller: &Controller<f64>,
+    before: &[TunedParam],
+) -> Result<TunedParam, InputError> {
+    let name = p.text(&NAME)?;
+    if !p.has(NAME.name) {
+        return Err(p.fail_here(format!("missing name: expected a parameter of {}", controller.name())));
+    }
+    if controller.param(&name).is_none() {
+        return Err(p.fail(
+            NAME.name,
+            format!(
+                "{} is not accepted: expected a parameter of {}: {}",
+                crate::error::quoted(&name),
+                controller.name(),
+                controller.param_names().join(", ")
+            ),
+        ));
+    }
+    if before.iter().any(|b| b.name == name || overlaps(&b.name, &name)) {
+        return Err(p.fail(NAME.name, format!("{} is tuned twice", crate::error::quoted(&name))));
+    }
+    let [lo, hi] = waylay_core::paper::GAIN_BOUNDS;
+    let (min, max) = (p.opt_num(&MIN)?.unwrap_or(lo), p.opt_num(&MAX)?.unwrap_or(hi));
+    if min > max {
+        return Err(p.fail(MAX.name, format!("{max} is not accepted: expected max >= min ({min})")));
+    }
+    let spec = controller.specs().iter().find(|s| s.name == name || (name == "bd" && s.name == "b"));
+    if let Some(s) = spec {
+        for (key, v) in [(&MIN, min), (&MAX, max)] {
+            if !s.accepted.contains(v) {
+                return Err(p.fail(key.name, format!("{v} is not accepted: {name} must be {}", s.accepted)));
+            }
+        }
+    }
+    p.finish(PARAM_KEYS)?;
+    Ok(TunedParam { name, min, max })
+}
+
+/// Whether two of backstepping's names set the same value (`bd` is `b` and `d`).
+fn overlaps(a: &str, b: &str) -> bool {
+    matches!((a, b), ("bd", "b" | "d") | ("b" | "d", "bd"))
+}
+
+fn read_swarm(t: &Table<'_>) -> Result<SwarmOptions, InputError> {
+    let [lo, hi] = t.opt_interval(&INERTIA_RANGE)?.unwrap_or([M.inertia_range.0, M.inertia_range.1]);
+    let to_usize = |v: Option<i64>| v.and_then(|v| usize::try_from(v).ok());
+    let o = SwarmOptions {
+        swarm_size: to_usize(t.opt_int(&SWARM_SIZE)?),
+        inertia_range: (lo, hi),
+        self_weight: t.num(&SELF_WEIGHT)?,
+        social_weight: t.num(&SOCIAL_WEIGHT)?,
+        min_neighbors_fraction: t.num(&MIN_NEIGHBORS)?,
+        max_stall_iterations: t.size(&STALL)?,
+        function_tolerance: t.num(&TOLERANCE)?,
+        max_iterations: to_usize(t.opt_int(&ITERATIONS)?),
+        objective_limit: t.opt_num(&OBJECTIVE_LIMIT)?,
+        max_time: t.opt_num(&MAX_TIME)?,
+        inertia_rule: match t.choice(&INERTIA_RULE)? {
+            "on_improvement" => InertiaRule::OnImprovement,
+            _ => InertiaRule::EveryIteration,
+        },
+    };
+    o.check().map_err(|e| t.fail_here(e.to_string()))?;
+    t.finish(SWARM_KEYS)?;
+    Ok(o)
+}
