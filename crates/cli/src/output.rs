@@ -170,8 +170,10 @@ pub fn trace_csv(trace: &Trace<f64>) -> String {
     s
 }
 
-/// The longest trace file read back (bytes).
-pub const MAX_TRACE_BYTES: u64 = 1 << 30;
+/// The longest line of a trace read back (bytes): 27 numbers need far less.
+pub const MAX_TRACE_LINE: u64 = 64 << 10;
+/// The most rows of a trace read back (the most a run may record).
+pub const MAX_TRACE_ROWS: usize = waylay_scenario::sections::run::MAX_TRACE_ROWS as usize;
 
 /// Reads a text file of at most `max` bytes; the error names the file.
 pub fn read_bounded(path: &Path, max: u64, what: &str) -> CliResult<String> {
@@ -188,6 +190,36 @@ pub fn read_bounded(path: &Path, max: u64, what: &str) -> CliResult<String> {
         .map_err(|_| CliError::Input(format!("{}: not UTF-8 text: not a {what}", path.display())))
 }
 
+/// The lines of a trace file, each at most [`MAX_TRACE_LINE`] bytes and at most
+/// [`MAX_TRACE_ROWS`] of them, read one at a time.
+pub fn read_trace_lines(path: &Path) -> CliResult<Vec<String>> {
+    use std::io::BufRead;
+    let bad = |m: String| CliError::Input(format!("{}{m}", path.display()));
+    let f = File::open(path).map_err(|e| bad(format!(": cannot read the trace: {e}")))?;
+    let mut reader = std::io::BufReader::new(f);
+    let mut lines = Vec::new();
+    loop {
+        let mut buf = Vec::new();
+        let n = (&mut reader)
+            .take(MAX_TRACE_LINE + 1)
+            .read_until(b'\n', &mut buf)
+            .map_err(|e| bad(format!(": cannot read the trace: {e}")))?;
+        if n == 0 {
+            return Ok(lines);
+        }
+        let number = lines.len() + 1;
+        if n as u64 > MAX_TRACE_LINE {
+            return Err(bad(format!(":{number}: a line longer than {MAX_TRACE_LINE} bytes: not a trace")));
+        }
+        if lines.len() > MAX_TRACE_ROWS {
+            return Err(bad(format!(": more than {MAX_TRACE_ROWS} rows: not a trace a run records")));
+        }
+        let line =
+            String::from_utf8(buf).map_err(|_| bad(format!(":{number}: not UTF-8 text: not a trace")))?;
+        lines.push(line.trim_end_matches(['\n', '\r']).to_string());
+    }
+}
+
 /// A trace read back from CSV: one column per name.
 #[derive(Clone, Debug, Default)]
 pub struct TraceTable {
@@ -201,9 +233,9 @@ impl TraceTable {
         self.columns.get(name).map_or(&[], |v| v.as_slice())
     }
 
-    /// Parses trace CSV; the error names the line. A trace needs at least one row.
-    pub fn parse(text: &str, file: &Path) -> CliResult<Self> {
-        let mut lines = text.lines();
+    /// Parses trace CSV lines; the error names the line. A trace needs at least one row.
+    pub fn parse(lines: &[String], file: &Path) -> CliResult<Self> {
+        let mut lines = lines.iter().map(String::as_str);
         let header: Vec<&str> = lines
             .next()
             .ok_or_else(|| CliError::Input(format!("{}: empty trace file", file.display())))?

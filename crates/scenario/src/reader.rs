@@ -478,8 +478,9 @@ impl<'a> Table<'a> {
             let names: Vec<&str> = keys.iter().map(|k| k.name).collect();
             let here = if self.path.is_empty() { "the file".to_string() } else { format!("[{}]", self.path) };
             let accepted = if names.is_empty() { "none".to_string() } else { names.join(", ") };
+            let at = t.get_key_value(name).and_then(|(k, _)| k.span()).map(|s| s.start).or(self.at);
             return Err(self.src.error(
-                self.offset_of(name),
+                at,
                 &self.key_path(name),
                 format!("unknown key {} in {here}; accepted: {accepted}", quoted(name)),
             ));

@@ -1,15 +1,14 @@
 //! `waylay plot TRACE.csv`: redraws the figures from a saved trace.
 
 use crate::error::CliResult;
-use crate::output::{read_bounded, OutDir, TraceTable, MAX_TRACE_BYTES};
+use crate::output::{read_trace_lines, OutDir, TraceTable};
 use crate::plots::{run_figures, Run};
 use crate::say;
 use std::path::Path;
 
 /// The command: figures next to the trace, or in the folder `out`.
 pub fn run(trace: &Path, out: Option<&Path>) -> CliResult<()> {
-    let text = read_bounded(trace, MAX_TRACE_BYTES, "trace")?;
-    let table = TraceTable::parse(&text, trace)?;
+    let table = TraceTable::parse(&read_trace_lines(trace)?, trace)?;
     let dir = out.map(OutDir::prepare).transpose()?;
     let title = trace.file_stem().map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
     let run = Run { label: title.clone(), table: &table, convergence: None };

@@ -205,6 +205,12 @@ pub fn tune_scenario(
         Start::Seed(seed) => {
             let s = Swarm::new(file.tune.swarm.clone(), objective.bounds(), seed, objective)
                 .map_err(|e| file.error("tune.swarm", e.to_string()))?;
+            if cancel.load(Ordering::Relaxed) {
+                return Err(CliError::Run(
+                    "interrupted while the initial swarm was evaluated: nothing to resume, start again"
+                        .into(),
+                ));
+            }
             (s, seed, 0, 0, 0.0)
         }
     };

@@ -49,7 +49,7 @@ impl Aggregate {
     }
 }
 
-/// The paper's tuned parameters of `controller` ([`Controller::default_tuned`]), each in
+/// The paper's tuned parameters of `controller` ([`crate::Controller::default_tuned`]), each in
 /// [`crate::paper::GAIN_BOUNDS`].
 pub fn default_params(controller: &crate::Controller<f64>) -> Vec<TunedParam> {
     let [min, max] = crate::paper::GAIN_BOUNDS;

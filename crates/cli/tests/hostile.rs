@@ -1,0 +1,485 @@
+//! The binary against a hostile user, one table per class of bad input: each case states the
+//! exit code, what the message must name, and that nothing was written.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn waylay() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_waylay"))
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn paper() -> String {
+    std::fs::read_to_string(root().join("scenarios/paper-circle.toml")).unwrap()
+}
+
+fn run(args: &[&str]) -> Output {
+    waylay().args(args).output().expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Every file under `dir`, hidden ones included.
+fn files_in(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(files_in(&p));
+            }
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// A scenario file's text, the path its message must name and the `file:line:col` it must give.
+/// Each runs through `validate`, `simulate --out` and `tune --out`: exit 2, the message, and the
+/// output folder left absent.
+const BAD_FILES: &[(&str, &str, &str)] = &[
+    // Sizes.
+    ("[tune.swarm]\nswarm_size = 18446744073709551615\n", "tune.swarm.swarm_size", ":2:14"),
+    ("[tune.swarm]\nswarm_size = 1000000000\n", "tune.swarm.swarm_size: 1000000000 is not accepted", ":2:14"),
+    ("[tune.swarm]\nmax_iterations = 100000000\n", "tune.swarm.max_iterations", ":2:18"),
+    ("[tune.swarm]\nmax_stall_iterations = 0\n", "tune.swarm.max_stall_iterations", ":2:24"),
+    ("[simulation]\nhorizon = 1e12\n", "simulation.horizon", ":2:11"),
+    ("[simulation]\ndt = 1e-6\nhorizon = 1000.0\ntrace_decimation = 1\n", "simulation.horizon", ":3:11"),
+    ("[simulation]\ncontrol_every = 0\n", "simulation.control_every", ":2:17"),
+    ("[simulation]\ncontrol_every = 99999999999\n", "simulation.control_every", ":2:17"),
+    ("[simulation]\ntrace_decimation = -3\n", "simulation.trace_decimation", ":2:20"),
+    ("[tune]\nseed = 99999999999999999999999\n", "tune.seed", ":2:8"),
+    ("[sweep]\ncases = 0\n", "sweep.cases", ":2:9"),
+    ("[sweep]\ncases = 5000000\n", "sweep.cases", ":2:9"),
+    ("[sweep]\nmode = \"grid\"\ngrid_points = 0\n", "sweep.grid_points", ":3:15"),
+    ("[sweep]\nmode = \"grid\"\ngrid_points = 1000\nstart_x = [0, 1]\nstart_y = [0, 1]\n", "sweep.grid_points", ":3:15"),
+    ("[simulation]\nhorizon = 5000.0\n[reference]\nkind = \"profile\"\nknots = [[0, 1, 0]]\n", "reference", ":3:1"),
+    // Silent wrong results, now refused.
+    ("[robot]\ninitial_pose = [1, 2, 3, 4]\n", "robot.initial_pose: [1, 2, 3, 4] is not accepted", ":2:16"),
+    ("[robot]\ninitial_pose = [1, 2]\n", "robot.initial_pose", ":2:16"),
+    ("[robot]\ninitial_velocity = [0, \"x\"]\n", "robot.initial_velocity", ":2:20"),
+    ("[tune]\nparams = [{ name = \"g1\" }, { name = \"g1\" }]\n", "tune.params[1].name: \"g1\" is tuned twice", ":2:"),
+    ("[controller]\nkind = \"backstepping\"\n[tune]\nparams = [{ name = \"bd\" }, { name = \"b\" }]\n", "tune.params[1].name", ":4:"),
+    ("[tune.swarm]\nobjective_limit = nan\n", "tune.swarm.objective_limit: NaN is not accepted", ":2:19"),
+    ("[tune.swarm]\nmax_time = -1.0\n", "tune.swarm.max_time", ":2:12"),
+    ("[tune.swarm]\nmax_iterations = 0\n", "tune.swarm.max_iterations: 0 is not accepted", ":2:18"),
+    ("[tune]\npenalty = inf\n", "tune.penalty", ":2:11"),
+    ("[tune]\nparams = [{ name = \"g1\", min = nan, max = 1.0 }]\n", "tune.params[0].min", ":2:"),
+    ("[tune]\nparams = [{ name = \"g1\", min = -5.0, max = 1.0 }]\n", "tune.params[0].min", ":2:"),
+    ("[tune]\nparams = [{ name = \"g1\", mn = 1.0 }]\n", "tune.params[0].mn: unknown key", ":2:"),
+    ("[plant]\ndisturbance_std = 0.1\n", "plant.disturbance_std: has no effect with disturbance = \"none\"", ":2:19"),
+    ("[plant]\ndisturbance = \"random\"\ndisturbance_right = 0.1\n", "plant.disturbance_right: has no effect", ":3:21"),
+    ("[plant]\nmodel = \"kinematic\"\nvelocity_gain = 20.0\n", "plant.velocity_gain: has no effect", ":3:17"),
+    ("[plant]\nnoise_seed = 4\n", "plant.noise_seed: has no effect", ":2:14"),
+    ("[controller]\nkind = \"backstepping\"\ng1 = 3.0\n", "controller.g1: unknown key \"g1\" in [controller]", ":3:1"),
+    ("[controller]\nkappa = 0.5\n", "controller.kappa: has no effect with lambda2_mode = \"fixed\"", ":2:9"),
+    ("[controller]\nlambda2_mode = \"state_dependent\"\nlambda2 = 3.0\n", "controller.lambda2: has no effect", ":3:11"),
+    ("[controller]\nlambda2_mode = \"state_dependent\"\nkappa = 1.5\n", "controller.kappa: 1.5 is not accepted: expected a number in [0, 1]", ":3:9"),
+    ("[reference]\nkind = \"line\"\nradius = 3.0\n", "reference.radius: unknown key", ":3:1"),
+    ("[sweep]\nmode = \"grid\"\ncases = 10\n", "sweep.cases: has no effect with mode = \"grid\"", ":3:9"),
+    ("[sweep]\nstrategies = []\n", "sweep.strategies", ":2:14"),
+    ("[sweep]\nstrategies = [\"intercept\", \"intercept\"]\n", "sweep.strategies[1]: \"intercept\" is listed twice", ":2:28"),
+    ("[sweep]\ncontrollers = [\"pid\"]\n", "sweep.controllers[0]: \"pid\" is not accepted", ":2:16"),
+    ("[sweep]\nmass_scale = [1.2, 0.9]\n", "sweep.mass_scale", ":2:14"),
+    ("[sweep]\nnoise_position_std = [-1.0, 0.1]\n", "sweep.noise_position_std", ":2:22"),
+    ("[sweep]\nreferences = [{ kind = \"circle\", radius = -1.0 }]\n", "sweep.references[0].radius", ":2:"),
+    ("[sweep]\nbogus = 1\n", "sweep.bogus: unknown key", ":2:1"),
+    // Locations: at the value, under its own key.
+    ("[controller]\ng1 = \"fast\"\n", "controller.g1: \"fast\" is not accepted: expected a finite number >= 0 (1/s)", ":2:6"),
+    ("[robot]\nmass = nan\ninertia = 3.0\n", "robot.mass: NaN is not accepted", ":2:8"),
+    ("[robot]\nmass = 4.5\ninertia = nan\n", "robot.inertia: NaN is not accepted", ":3:11"),
+    ("[tune.swarm]\nself_weight = \"a lot\"\n", "tune.swarm.self_weight", ":2:15"),
+    ("[tune.swarm]\ninertia_range = [1.1, 0.1]\n", "tune.swarm.inertia_range", ":2:17"),
+    ("[robot]\nmass = 99999999999999999999999999\n", "robot.mass", ":2:8"),
+    ("[robot\nmass = 1.0\n", "unclosed table", ":1:7"),
+    ("robot = 3\n", "robot: 3 is not accepted: expected a table [robot]", ":1:9"),
+    ("[[robot]]\nmass = 1.0\n", "robot: a list of tables is not accepted", ":1:"),
+    ("[robt]\nmass = 1.0\n", "robt: unknown key \"robt\" in the file", ":1:2"),
+    ("name = 5\n", "name: 5 is not accepted", ":1:8"),
+    ("name = \"a\\u0007b\"\n", "name: \"a\\u{7}b\" is not accepted", ":1:8"),
+    ("[heading]\nstrategy = \"lineofsight\"\n", "heading.strategy: \"lineofsight\" is not accepted: expected one of \"reference\", \"line_of_sight\" or \"intercept\"", ":2:12"),
+    ("[robot]\nplatform_mass = 9.0\n", "robot.platform_mass: 9 is not accepted: expected 0 < platform_mass <= mass (4.5 kg)", ":2:17"),
+    ("[reference]\nkind = \"profile\"\nknots = [[1, 1, 0]]\n", "reference.knots[0].t", ":3:"),
+    ("[reference]\nkind = \"profile\"\nknots = [[0, 1, 0], [0, 2, 0]]\n", "reference.knots[1].t", ":3:"),
+    ("[reference]\nkind = \"spline\"\nwaypoints = [[0, 0]]\n", "reference.waypoints", ":3:"),
+    ("[reference]\nkind = \"spline\"\n", "reference.waypoints: missing", ":1:1"),
+];
+
+#[test]
+fn bad_scenario_files_exit_2_with_a_located_message_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    for (i, (text, names, at)) in BAD_FILES.iter().enumerate() {
+        let f = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&f, text).unwrap();
+        let out_dir = dir.path().join(format!("out{i}"));
+        for args in [
+            vec!["validate", f.to_str().unwrap()],
+            vec!["simulate", f.to_str().unwrap(), "--out", out_dir.to_str().unwrap()],
+            vec!["tune", f.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--quiet"],
+        ] {
+            let o = run(&args);
+            let err = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{args:?} on {text:?}: {err}");
+            assert!(err.contains(names), "{args:?} on {text:?}: expected {names:?} in {err}");
+            assert!(
+                err.contains(&format!("bad{i}.toml{at}")),
+                "{args:?} on {text:?}: expected {at} in {err}"
+            );
+            assert!(!err.contains("panicked"), "{err}");
+            assert!(!out_dir.exists(), "{args:?} on {text:?} wrote {}", out_dir.display());
+        }
+    }
+    // Only the inputs are left: no temporary files, no lock, no checkpoint.
+    let left: Vec<PathBuf> =
+        files_in(dir.path()).into_iter().filter(|p| !p.to_string_lossy().ends_with(".toml")).collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn bad_arguments_and_files_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper()).unwrap();
+    let big = dir.path().join("big.toml");
+    std::fs::write(&big, format!("{}\n# {}\n", paper(), "x".repeat(2 << 20))).unwrap();
+    let binary = dir.path().join("bin.toml");
+    std::fs::write(&binary, [0xff_u8, 0xfe, 0x00, 0x41]).unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["validate", "/dev/zero"], "longer than 1048576 bytes"),
+        (vec!["validate", big.to_str().unwrap()], "longer than 1048576 bytes"),
+        (vec!["validate", binary.to_str().unwrap()], "not UTF-8"),
+        (vec!["validate", dir.path().to_str().unwrap()], "cannot read the scenario"),
+        (vec!["validate", "no-such-file.toml"], "cannot read the scenario"),
+        (vec!["--threads", "10000", "simulate", p.to_str().unwrap()], "--threads 10000 is not accepted"),
+        (vec!["--threads", "0", "tune", p.to_str().unwrap()], "--threads 0 is not accepted"),
+        (vec!["sweep", p.to_str().unwrap()], "has no [sweep] section"),
+        (vec!["plot", "no-such-trace.csv"], "cannot read the trace"),
+        (vec!["plot", "/dev/zero"], "/dev/zero:1: a line longer than"),
+    ];
+    for (args, message) in cases {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn plot_refuses_a_trace_without_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = waylay_core::sim::TRACE_COLUMNS.join(",");
+    for (name, text, message) in [
+        ("empty.csv", String::new(), "empty trace file"),
+        ("header.csv", format!("{header}\n"), "a header and no rows"),
+        ("short.csv", format!("{header}\n1,2\n"), "short.csv:2: 2 cells"),
+        ("word.csv", format!("{header}\n{}\n", vec!["x"; 27].join(",")), "is not a number"),
+        ("nocol.csv", "t,x\n0,1\n".into(), "has no column"),
+    ] {
+        let f = dir.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        let o = run(&["plot", f.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{name}: {}", stderr(&o));
+    }
+    let svgs = files_in(dir.path()).into_iter().filter(|p| p.extension().is_some_and(|e| e == "svg")).count();
+    assert_eq!(svgs, 0, "no figure from a trace that has none");
+}
+
+#[test]
+fn output_folders_are_checked_before_the_work_and_complete_or_absent() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper()).unwrap();
+    let a_file = dir.path().join("a-file");
+    std::fs::write(&a_file, "mine").unwrap();
+    let foreign = dir.path().join("foreign");
+    std::fs::create_dir(&foreign).unwrap();
+    std::fs::write(foreign.join("notes.txt"), "mine").unwrap();
+    for (out, message) in
+        [(&a_file, "exists and is not a folder"), (&foreign, "is not a waylay output folder")]
+    {
+        for cmd in ["simulate", "tune", "compare"] {
+            let o = run(&[cmd, p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+            assert_eq!(o.status.code(), Some(2), "{cmd}: {}", stderr(&o));
+            assert!(stderr(&o).contains(message), "{cmd}: {}", stderr(&o));
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&a_file).unwrap(), "mine");
+    assert_eq!(std::fs::read_to_string(foreign.join("notes.txt")).unwrap(), "mine");
+    // A missing parent is created; a rerun replaces the whole folder, leaving nothing of the first.
+    let out = dir.path().join("deep/er/run");
+    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(out.join("stale.svg"), "old").unwrap();
+    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("stale.svg").exists() && out.join("trace.csv").exists());
+    let names: Vec<String> = std::fs::read_dir(out.parent().unwrap())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["run".to_string()], "no temporary folder or lock is left beside it");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_locked_output_folder_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper()).unwrap();
+    let out = dir.path().join("run");
+    // Another run holds the lock.
+    let lock = std::fs::File::create(dir.path().join(".run.waylay-lock")).unwrap();
+    lock.lock().unwrap();
+    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("another waylay run is writing it"), "{}", stderr(&o));
+    assert!(!out.exists());
+    lock.unlock().unwrap();
+    assert!(run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]).status.success());
+}
+
+#[cfg(unix)]
+#[test]
+fn files_follow_the_umask() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper().replace("horizon = 10.0", "horizon = 1.0")).unwrap();
+    for (umask, file_mode, dir_mode) in [("022", 0o644, 0o755), ("077", 0o600, 0o700), ("002", 0o664, 0o775)]
+    {
+        let out = dir.path().join(format!("run{umask}"));
+        let ck = dir.path().join(format!("ck{umask}.json"));
+        let script = format!("umask {umask} && exec \"$0\" simulate \"$1\" --out \"$2\"",);
+        let o = Command::new("sh")
+            .args(["-c", &script, env!("CARGO_BIN_EXE_waylay"), p.to_str().unwrap(), out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let tune = format!("umask {umask} && exec \"$0\" tune \"$1\" --quiet --checkpoint \"$2\"");
+        let small = dir.path().join("small.toml");
+        std::fs::write(
+            &small,
+            paper().replace("horizon = 10.0", "horizon = 0.5")
+                + "\n[tune.swarm]\nmax_iterations = 1\nswarm_size = 4\n",
+        )
+        .unwrap();
+        let o = Command::new("sh")
+            .args(["-c", &tune, env!("CARGO_BIN_EXE_waylay"), small.to_str().unwrap(), ck.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&out), dir_mode, "the folder under umask {umask}");
+        for f in ["trace.csv", "summary.json", "xy.svg"] {
+            assert_eq!(mode(&out.join(f)), file_mode, "{f} under umask {umask}");
+        }
+        assert_eq!(mode(&ck), file_mode, "the checkpoint under umask {umask}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn closed_pipes_end_quietly_and_full_disks_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper().replace("horizon = 10.0", "horizon = 1.0")).unwrap();
+    for args in [
+        vec!["simulate", p.to_str().unwrap(), "--json"],
+        vec!["example"],
+        vec!["validate", p.to_str().unwrap()],
+    ] {
+        let mut child = waylay().args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take()); // the reader goes away at once, like `| head -c 0`
+        let o = child.wait_with_output().unwrap();
+        assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let o = waylay().args(&args).stdout(full).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{args:?} > /dev/full: {}", stderr(&o));
+        assert!(stderr(&o).contains("cannot write to standard output"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn names_with_markup_and_control_characters_give_svg_that_is_xml() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = paper().replace("horizon = 10.0", "horizon = 1.0");
+    let named = dir.path().join("markup.toml");
+    std::fs::write(&named, text.replace("name = \"paper-circle\"", "name = \"a <b> & 'c' \\\"d\\\"\""))
+        .unwrap();
+    let stem = dir.path().join("ctl\u{7}\u{1b}[31m.toml");
+    std::fs::write(&stem, text.replace("name = \"paper-circle\"\n", "")).unwrap();
+    for (f, must) in [(&named, "a &lt;b&gt; &amp;"), (&stem, "ctl")] {
+        let out = dir.path().join(format!("out-{}", f.file_stem().unwrap().len()));
+        let o = run(&["simulate", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        for svg in ["xy.svg", "errors.svg", "controls.svg"] {
+            let s = std::fs::read_to_string(out.join(svg)).unwrap();
+            assert!(s.contains(must), "{svg}");
+            assert!(
+                !s.chars().any(|c| c.is_control() && !matches!(c, '\n' | '\t' | '\r')),
+                "{svg} has a control character"
+            );
+            assert!(!s.contains("<b>") && s.matches('<').count() == s.matches('>').count(), "{svg}");
+        }
+    }
+}
+
+#[test]
+fn a_tune_in_which_every_run_fails_writes_nothing_and_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("fails.toml");
+    // A command bound no run can keep: every evaluation fails.
+    let text = paper().replace("horizon = 10.0", "horizon = 0.5")
+        + "\n[tune.swarm]\nmax_iterations = 2\nswarm_size = 4\n";
+    std::fs::write(&f, text.replace("seed = 1", "seed = 1\ncommand_bound_v = 1e-9")).unwrap();
+    let out = dir.path().join("out");
+    let o = run(&["tune", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("every position the swarm tried failed"), "{}", stderr(&o));
+    assert!(!out.exists());
+}
+
+#[test]
+fn non_finite_metrics_print_as_numbers_not_as_never() {
+    assert_eq!(waylay_cli::table::num(Some(f64::NAN), 3), "NaN");
+    assert_eq!(waylay_cli::table::num(Some(f64::INFINITY), 3), "inf");
+    assert_eq!(waylay_cli::table::num(None, 3), "-");
+}
+
+/// A small tuning, its checkpoint after `iterations`, and the uninterrupted result.
+fn checkpointed(dir: &Path) -> (PathBuf, PathBuf, Value) {
+    let f = dir.join("t.toml");
+    std::fs::write(
+        &f,
+        paper().replace("horizon = 10.0", "horizon = 1.0")
+            + "\n[tune.swarm]\nmax_iterations = 3\nswarm_size = 6\n",
+    )
+    .unwrap();
+    let ck = dir.join("ck.json");
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--json", "--checkpoint", ck.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let whole: Value = serde_json::from_slice(&o.stdout).unwrap();
+    (f, ck, whole)
+}
+
+#[test]
+fn edited_checkpoints_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (f, ck, whole) = checkpointed(dir.path());
+    let good: Value = serde_json::from_str(&std::fs::read_to_string(&ck).unwrap()).unwrap();
+    type Edit = fn(&mut Value);
+    let edits: Vec<(&str, Edit, &str)> = vec![
+        ("best cost -1", |v| v["swarm"]["best_cost"] = (-1.0).into(), "not consistent"),
+        ("a particle outside the bounds", |v| v["swarm"]["x"][0][0] = 1e6.into(), "outside the bounds"),
+        (
+            "a wrong dimension",
+            |v| v["swarm"]["x"][0].as_array_mut().unwrap().push(1.0.into()),
+            "outside the bounds",
+        ),
+        ("iteration 1e12", |v| v["swarm"]["iteration"] = 1_000_000_000_000_u64.into(), "disagree"),
+        ("an unknown format", |v| v["format"] = 99.into(), "checkpoint format Some(99)"),
+        (
+            "no format",
+            |v| {
+                v.as_object_mut().unwrap().remove("format");
+            },
+            "checkpoint format None",
+        ),
+        ("another problem", |v| v["problem_fingerprint"] = "0".into(), "another tuning problem"),
+        ("a field of its own", |v| v["extra"] = 1.into(), "unknown field"),
+        ("a NaN velocity", |v| v["swarm"]["v"][0][0] = Value::Null, "not a waylay tune checkpoint"),
+        ("more failures than runs", |v| v["failures"] = 1_000_000.into(), "counters"),
+        ("other swarm options", |v| v["swarm"]["options"]["self_weight"] = 2.0.into(), "options differ"),
+    ];
+    for (what, edit, message) in edits {
+        let mut v = good.clone();
+        edit(&mut v);
+        let bad = dir.path().join("bad.json");
+        std::fs::write(&bad, serde_json::to_string(&v).unwrap()).unwrap();
+        let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--resume", bad.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{what}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{what}: {}", stderr(&o));
+    }
+    for text in ["", "{", "[]", "null"] {
+        let bad = dir.path().join("bad.json");
+        std::fs::write(&bad, text).unwrap();
+        let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--resume", bad.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{text:?}: {}", stderr(&o));
+    }
+    // --seed beside --resume must agree with the checkpoint.
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--seed", "7", "--resume", ck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--seed 7 differs from the checkpoint's seed 1"), "{}", stderr(&o));
+    // A comment or a reordered key does not change the problem: the resume is accepted and ends
+    // where the uninterrupted run did.
+    let text = std::fs::read_to_string(&f).unwrap();
+    std::fs::write(&f, format!("# a note\n{text}\n# another\n")).unwrap();
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--json", "--resume", ck.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let resumed: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(resumed["best_cost"], whole["best_cost"]);
+    // A changed gain bound is another problem.
+    std::fs::write(&f, text.replace("max = 100.0 }]", "max = 50.0 }]")).unwrap();
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--resume", ck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn compare_tune_tunes_each_controller_over_its_own_parameters() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("c.toml");
+    std::fs::write(
+        &f,
+        paper().replace("horizon = 10.0", "horizon = 1.0")
+            + "\n[tune.swarm]\nmax_iterations = 1\nswarm_size = 4\n",
+    )
+    .unwrap();
+    let o = run(&["compare", f.to_str().unwrap(), "--tune", "--json", "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 9);
+    for r in runs {
+        let g = &r["gains"];
+        match r["controller"].as_str().unwrap() {
+            // The file's own tune.params (g1, g2) for its controller; the paper's for the others.
+            "sliding_mode" => assert!(g["g1"].as_f64().unwrap() != 13.1741),
+            "backstepping" => assert!(g["a"].as_f64().unwrap() != 55.1726),
+            _ => assert!(g["kx"].as_f64().unwrap() != 2.0),
+        }
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_a_long_evaluation_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("long.toml");
+    // One run is 2e7 steps: the initial swarm alone takes far longer than the wait below.
+    let text = paper().replace("horizon = 10.0", "horizon = 20000.0\ntrace_decimation = 100")
+        + "\n[tune.swarm]\nmax_iterations = 2\nswarm_size = 8\n";
+    std::fs::write(&f, text).unwrap();
+    let ck = dir.path().join("ck.json");
+    let child = waylay()
+        .args(["tune", f.to_str().unwrap(), "--quiet", "--checkpoint", ck.to_str().unwrap()])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let sent = std::time::Instant::now();
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let o = child.wait_with_output().unwrap();
+    // Generous against a loaded machine; an uninterrupted iteration takes minutes.
+    assert!(sent.elapsed().as_secs() < 20, "Ctrl-C took {:?}", sent.elapsed());
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted while the initial swarm was evaluated"), "{}", stderr(&o));
+    assert!(!ck.exists(), "no checkpoint of a swarm that was never evaluated");
+}

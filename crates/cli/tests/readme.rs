@@ -1,0 +1,83 @@
+//! Every command README.md shows in a `sh` block runs: the `waylay` ones here, in order, in a
+//! scratch folder that has the repository's `scenarios/`; each of the others is named with the
+//! test or CI step that runs it. A README command that is neither fails this test.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// README commands that are not `waylay` invocations, and what runs each.
+const ELSEWHERE: &[(&str, &str)] = &[
+    ("rustup target add thumbv7em-none-eabihf", "the README's test command; .ci/run runs it"),
+    ("cargo test", "the README's test command; .ci/run runs it"),
+    ("./web/build.sh", ".ci/run builds the playground with it before the browser tests"),
+    ("./web/serve.sh", "tests/browser/playground.test.mjs serves web/ the same way"),
+    ("cd examples/firmware && cargo run --release", "tests/firmware.rs builds and runs the firmware on QEMU"),
+];
+
+/// The commands of the README's `sh` blocks, comments removed, in order.
+fn readme_commands() -> Vec<String> {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let mut out = Vec::new();
+    let mut in_sh = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with("```") {
+            in_sh = !in_sh && t == "```sh";
+            continue;
+        }
+        if in_sh && !t.is_empty() {
+            let command = t.split("  #").next().unwrap_or(t).trim();
+            out.push(command.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn every_readme_command_runs() {
+    let commands = readme_commands();
+    assert!(commands.len() >= 10, "the README shows its commands in sh blocks: {commands:?}");
+    let scratch = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink(root().join("scenarios"), scratch.path().join("scenarios")).unwrap();
+    let mut ran = 0;
+    for command in &commands {
+        if let Some(args) = command.strip_prefix("cargo run --release -- ") {
+            let (args, into) = match args.split_once(" > ") {
+                Some((a, f)) => (a, Some(f.trim())),
+                None => (args, None),
+            };
+            let out = Command::new(env!("CARGO_BIN_EXE_waylay"))
+                .args(args.split_whitespace())
+                .current_dir(scratch.path())
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "README: `{command}` failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            if let Some(f) = into {
+                std::fs::write(scratch.path().join(f), &out.stdout).unwrap();
+            }
+            ran += 1;
+        } else {
+            let covered = ELSEWHERE.iter().any(|(prefix, _)| command.contains(prefix));
+            assert!(covered, "README shows `{command}`, which no test runs: add it here or to ELSEWHERE");
+        }
+    }
+    assert!(ran >= 8, "{ran} waylay commands ran");
+    // What they wrote is there, from a scratch folder as a user would have it.
+    for f in [
+        "my.toml",
+        "runs/circle/trace.csv",
+        "runs/tuned/tuned.toml",
+        "runs/compare/compare.json",
+        "reproduction/REPORT.md",
+    ] {
+        assert!(scratch.path().join(f).exists(), "{f}");
+    }
+}
