@@ -10,8 +10,7 @@ use waylay_core::trajectory::{
     AnalyticTrajectory, Circle, FigureEight, Lemniscate, Line, Sinusoid, Stationary, Trajectory,
 };
 use waylay_core::{
-    Backstepping, Controller, DynamicState, HeadingStrategy, KinematicController, Pose, RobotParams, Torques,
-    Velocity, VelocityLoop,
+    Controller, DynamicState, HeadingStrategy, Pose, RobotParams, Torques, Velocity, VelocityLoop,
 };
 
 /// Closed form of a unicycle with constant w0 != 0 and constant acceleration a from (0, 0, th0).
@@ -177,18 +176,15 @@ fn ideal_kinematic_and_deadbeat_dynamic_plants_agree() {
 fn paper_six() -> Vec<Scenario<f64>> {
     let strategies =
         [HeadingStrategy::Reference, HeadingStrategy::line_of_sight(), HeadingStrategy::intercept()];
-    let smc = [(32.5166, 44.9584), (0.9444, 82.9444), (13.1741, 32.7398)];
-    let bs = [(37.2667, 100.0), (94.2135, 18.2315), (55.1726, 100.0)];
     let mut out = Vec::new();
-    for (i, s) in strategies.into_iter().enumerate() {
-        let mut c = Controller::<f64>::sliding_mode();
-        c.set_param("g1", smc[i].0).unwrap();
-        c.set_param("g2", smc[i].1).unwrap();
-        out.push(Scenario { strategy: s, controller: c, ..Scenario::paper() });
-        let mut b = Controller::Backstepping(Backstepping::default());
-        b.set_param("a", bs[i].0).unwrap();
-        b.set_param("bd", bs[i].1).unwrap();
-        out.push(Scenario { strategy: s, controller: b, ..Scenario::paper() });
+    for (heading, s) in waylay_core::HeadingKind::ALL.into_iter().zip(strategies) {
+        for kind in [waylay_core::ControllerKind::SlidingMode, waylay_core::ControllerKind::Backstepping] {
+            out.push(Scenario {
+                strategy: s,
+                controller: Controller::paper_tuned(kind, heading),
+                ..Scenario::paper()
+            });
+        }
     }
     out
 }

@@ -171,9 +171,11 @@ proptest! {
 fn tuning_the_paper_gains_improves_on_the_published_ones_and_counts_failures() {
     for controller in [Controller::sliding_mode(), Controller::backstepping()] {
         let objective = gains(controller);
-        let published = match controller.name() {
-            "sliding_mode" => [13.1741, 32.7398],
-            _ => [55.1726, 100.0],
+        let published = match controller.kind() {
+            waylay_core::ControllerKind::SlidingMode => {
+                waylay_core::paper::SLIDING_MODE_GAINS.intercept.gains
+            }
+            _ => waylay_core::paper::BACKSTEPPING_GAINS.intercept.gains,
         };
         let before = objective.cost(&published);
         let options = SwarmOptions { max_iterations: Some(15), ..SwarmOptions::default() };

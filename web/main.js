@@ -1,15 +1,13 @@
 // The waylay playground. All the maths runs in wasm (crates/wasm over waylay-core); this file
 // draws, edits the scenario TOML through wasm helpers, and talks to the tuning worker.
-import init, { Playground, set_value, get_value, set_controller, set_reference, remove_value, scenario_json }
+import init, { Playground, set_value, get_value, set_controller, set_reference, remove_value, scenario_json, specs_json }
   from './pkg/waylay_wasm.js';
 
 const $ = (id) => document.getElementById(id);
-const GAINS = {
-  sliding_mode: [['g1', 0.1, 100], ['g2', 0.1, 100], ['phi', 0.05, 2], ['lambda2', 0, 10]],
-  backstepping: [['a', 0.1, 100], ['b', 0.1, 100], ['k1', 0, 20], ['k2', 0, 20], ['k3', 0, 20]],
-  kanayama: [['kx', 0, 20], ['ky', 0, 80], ['ktheta', 0, 40]],
-};
-const STRATEGIES = ['reference', 'line_of_sight', 'intercept'];
+// What the scenario file accepts comes from wasm (waylay-scenario's key specs): the page holds no
+// list of controllers, gains, headings or trajectories of its own.
+let SPECS = null;
+let STRATEGIES = [];
 const GHOST_COLORS = { reference: '#8e44ad', line_of_sight: '#e67e22', intercept: '#16a085' };
 
 let wasm;            // the module's exports (memory)
@@ -76,11 +74,14 @@ function syncControls() {
   if (box.dataset.kind !== kind) {
     box.dataset.kind = kind;
     box.innerHTML = '';
-    for (const [name, lo, hi] of GAINS[kind]) {
+    for (const spec of gainSpecs(kind)) {
+      const [lo, hi] = spec.typical;
       const row = document.createElement('div');
       row.className = 'gain';
-      row.innerHTML = `<span>${name}</span><input type="range" min="${lo}" max="${hi}" step="any" data-gain="${name}">` +
-        `<input type="number" step="any" data-gain-num="${name}">`;
+      row.title = spec.doc;
+      row.innerHTML = `<span>${spec.name}${spec.unit ? ` (${spec.unit})` : ''}</span>` +
+        `<input type="range" min="${lo}" max="${hi}" step="any" data-gain="${spec.name}" aria-label="${spec.name}">` +
+        `<input type="number" step="any" data-gain-num="${spec.name}" aria-label="${spec.name}">`;
       box.appendChild(row);
     }
     box.querySelectorAll('input').forEach((el) => el.addEventListener('change', (ev) => {
@@ -89,15 +90,45 @@ function syncControls() {
       if (Number.isFinite(v)) edit(`controller.${name}`, v.toString().includes('.') ? v.toString() : v.toFixed(1));
     }));
   }
-  for (const [name] of GAINS[kind]) {
+  for (const { name } of gainSpecs(kind)) {
     const v = file.controller[name];
     box.querySelector(`[data-gain="${name}"]`).value = v;
     box.querySelector(`[data-gain-num="${name}"]`).value = v;
   }
 }
 
+// The controller's numeric parameters that apply to the scenario as it stands (kappa only in
+// the state-dependent mode, and so on): those the filled-in file spells out.
+function gainSpecs(kind) {
+  return SPECS.controllers[kind].filter((k) => k.kind === 'number' && k.typical && file && file.controller[k.name] !== undefined);
+}
+
+// A trajectory's speed: its key in m/s or rad/s.
 function refSpeedKey(kind) {
-  return { circle: 'speed', line: 'speed', sinusoid: 'speed', lemniscate: 'rate', figure_eight: 'rate' }[kind];
+  const key = (SPECS.references[kind] ?? []).find((k) => k.kind === 'number' && (k.unit === 'm/s' || k.unit === 'rad/s'));
+  return key?.name;
+}
+
+function fillSelect(id, options) {
+  const sel = $(id);
+  sel.innerHTML = '';
+  for (const [value, label] of options) {
+    const o = document.createElement('option');
+    o.value = value; o.textContent = label;
+    sel.appendChild(o);
+  }
+}
+
+function buildControls() {
+  SPECS = JSON.parse(specs_json());
+  STRATEGIES = SPECS.strategies.map((s) => s.name);
+  fillSelect('controller', Object.keys(SPECS.controllers).map((k) => [k, k.replace('_', ' ')]));
+  fillSelect('strategy', SPECS.strategies.map((s) => [s.name, `${s.symbol} (${s.name.replace(/_/g, ' ')})`]));
+  // Trajectories that need points of their own (knots, waypoints) are edited in the TOML box.
+  const self = Object.entries(SPECS.references).filter(([, keys]) => keys.every((k) => k.default !== null));
+  fillSelect('reference', self.map(([k]) => [k, k.replace('_', '-')]));
+  const model = SPECS.plant.find((k) => k.name === 'model');
+  fillSelect('plant', model.choices.map((c) => [c, c === 'dynamic' ? 'dynamic (eq. 8)' : 'ideal kinematic']));
 }
 
 function wire() {
@@ -380,6 +411,7 @@ function costPlot(h) {
 async function main() {
   window.addEventListener('error', (e) => api.errors.push(String(e.message)));
   wasm = await init();
+  buildControls();
   Playground.fields().forEach((f, i) => { F[f] = i; });
   N = Object.keys(F).length;
   toml = await (await fetch('./pkg/paper-circle.toml')).text();

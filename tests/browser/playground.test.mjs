@@ -58,6 +58,20 @@ test('the page loads without console errors and draws', async () => {
   assert.equal(await page.isHidden('#error'), true);
 });
 
+test('the controls are built from the scenario specs that wasm exports', async () => {
+  const specs = JSON.parse(execFileSync('cargo', ['run', '-q', '-p', 'waylay-wasm', '--example', 'specs'], { cwd: root }).toString());
+  const options = (id) => page.$$eval(`#${id} option`, (os) => os.map((o) => o.value));
+  assert.deepEqual(await options('controller'), Object.keys(specs.controllers));
+  assert.deepEqual(await options('strategy'), specs.strategies.map((s) => s.name));
+  assert.ok((await options('reference')).includes('lemniscate'));
+  // Every numeric parameter of the sliding mode that applies (not kappa: lambda2 is fixed).
+  const gains = await page.$$eval('[data-gain]', (es) => es.map((e) => [e.dataset.gain, Number(e.min), Number(e.max)]));
+  const expected = specs.controllers.sliding_mode
+    .filter((k) => k.kind === 'number' && k.typical && k.name !== 'kappa')
+    .map((k) => [k.name, k.typical[0], k.typical[1]]);
+  assert.deepEqual(gains, expected);
+});
+
 test('a run on the paper circle equals `waylay simulate --json` bit for bit', async () => {
   const cli = JSON.parse(execFileSync('cargo', ['run', '-q', '--', 'simulate', 'scenarios/paper-circle.toml', '--json'], { cwd: root }).toString());
   const ours = await summary();
@@ -118,7 +132,7 @@ test('a bad TOML shows the error message, not a blank page', async () => {
   await page.fill('#toml', '[robot]\nmass = -4.5\n');
   await page.click('#apply');
   const msg = await page.textContent('#error');
-  assert.match(msg, /error: scenario\.toml:2:1: robot\.mass: -4\.5 is not accepted/);
+  assert.match(msg, /error: scenario\.toml:2:8: robot\.mass: -4\.5 is not accepted/);
   assert.equal(await page.isVisible('#controls'), true);
   await page.fill('#toml', '[robot\n');
   await page.click('#apply');

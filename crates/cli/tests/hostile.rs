@@ -4,6 +4,7 @@
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+use waylay_core::paper;
 
 fn waylay() -> Command {
     Command::new(env!("CARGO_BIN_EXE_waylay"))
@@ -451,8 +452,12 @@ fn compare_tune_tunes_each_controller_over_its_own_parameters() {
         let g = &r["gains"];
         match r["controller"].as_str().unwrap() {
             // The file's own tune.params (g1, g2) for its controller; the paper's for the others.
-            "sliding_mode" => assert!(g["g1"].as_f64().unwrap() != 13.1741),
-            "backstepping" => assert!(g["a"].as_f64().unwrap() != 55.1726),
+            "sliding_mode" => {
+                assert!(g["g1"].as_f64().unwrap() != paper::SLIDING_MODE_GAINS.intercept.gains[0])
+            }
+            "backstepping" => {
+                assert!(g["a"].as_f64().unwrap() != paper::BACKSTEPPING_GAINS.intercept.gains[0])
+            }
             _ => assert!(g["kx"].as_f64().unwrap() != 2.0),
         }
     }

@@ -28,8 +28,11 @@ fn wrap(a: f64) -> f64 {
 /// eqs. 19-21, computed torque, RK4 on eq. 8 with d = 0, trapezoidal metrics.
 fn hand_written_run() -> f64 {
     use libm::{asin, atan2, cos, hypot, sin};
-    let (l, r, m, inertia) = (0.15, 0.03, 4.5, 3.0);
-    let (phi, l2, g1, g2, margin) = (0.5, 6.0, 13.1741, 32.7398, 0.05);
+    let p = waylay_core::paper::ROBOT;
+    let (l, r, m, inertia) = (p.half_track, p.wheel_radius, p.mass, p.inertia);
+    let c = waylay_core::paper::SLIDING_MODE_CONSTANTS;
+    let [g1, g2] = waylay_core::paper::SLIDING_MODE_GAINS.intercept.gains;
+    let (phi, l2, margin) = (c.phi, c.lambda2, 0.05);
     let (k_v, k_w, v_min, eps) = (50.0, 50.0, 0.1, 0.05);
     let dt = 1e-3;
     let (mut x, mut y, mut th, mut v, mut w) = (6.0f64, 2.0f64, std::f64::consts::PI, 0.0f64, 0.0f64);

@@ -2,7 +2,7 @@
 //! plant and on the ideal kinematic plant: `cargo run --release -p waylay-core --example paper_six`.
 
 use waylay_core::sim::{PlantKind, Scenario, Simulation};
-use waylay_core::{Backstepping, Controller, HeadingStrategy, KinematicController, SlidingMode};
+use waylay_core::{Controller, ControllerKind, HeadingKind, HeadingStrategy};
 
 fn main() {
     let strategies = [
@@ -10,28 +10,15 @@ fn main() {
         ("theta_TR", HeadingStrategy::line_of_sight()),
         ("theta_TVR", HeadingStrategy::intercept()),
     ];
-    let smc = [(32.5166, 44.9584), (0.9444, 82.9444), (13.1741, 32.7398)];
-    let bs = [(37.2667, 100.0), (94.2135, 18.2315), (55.1726, 100.0)];
     for plant in [PlantKind::Dynamic, PlantKind::Kinematic] {
         println!("{plant:?}");
         println!(
             "{:<14} {:<10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>6}",
             "controller", "heading", "J_ctrl", "J_track", "conv_c", "conv_t", "peak_v", "guard"
         );
-        for (i, (name, strategy)) in strategies.iter().enumerate() {
-            for ctrl in ["sliding_mode", "backstepping"] {
-                let mut c = if ctrl == "sliding_mode" {
-                    Controller::SlidingMode(SlidingMode::default())
-                } else {
-                    Controller::Backstepping(Backstepping::default())
-                };
-                if ctrl == "sliding_mode" {
-                    c.set_param("g1", smc[i].0).unwrap();
-                    c.set_param("g2", smc[i].1).unwrap();
-                } else {
-                    c.set_param("a", bs[i].0).unwrap();
-                    c.set_param("bd", bs[i].1).unwrap();
-                }
+        for (heading, (name, strategy)) in HeadingKind::ALL.into_iter().zip(strategies.iter()) {
+            for kind in [ControllerKind::SlidingMode, ControllerKind::Backstepping] {
+                let (ctrl, c) = (kind.name(), Controller::paper_tuned(kind, heading));
                 let s = Scenario {
                     strategy: *strategy,
                     controller: c,

@@ -185,15 +185,6 @@ pub fn conventions(f: &ScenarioFile) -> Vec<String> {
     ]
 }
 
-/// The controller of `kind` with the paper's tuned `gains` for a heading.
-fn controller_with(kind: ControllerKind, gains: [f64; 2]) -> Controller<f64> {
-    let mut c = Controller::of_kind(kind);
-    for (n, v) in c.default_tuned().iter().zip(gains) {
-        let _ = c.set_param(n, v);
-    }
-    c
-}
-
 /// One configuration: tuned, then run with our gains and with the paper's.
 fn reproduce_one(
     file: &ScenarioFile,
@@ -204,7 +195,7 @@ fn reproduce_one(
     let paper = paper_row(kind, heading);
     let mut at_paper: Scenario<f64> = file.scenario.clone();
     at_paper.plant_kind = plant;
-    at_paper.controller = controller_with(kind, paper.gains);
+    at_paper.controller = Controller::paper_tuned(kind, heading);
     at_paper.strategy = file.strategy(heading);
     let obj = file.objective(&at_paper)?;
     let hidden = indicatif::ProgressBar::hidden();

@@ -173,6 +173,29 @@ impl<T: Real> Controller<T> {
         }
     }
 
+    /// The controller of `kind` with the gains the paper's PSO found for `heading`: Table 3's
+    /// `(g_1, g_2)` or Table 6's `(A, B = D)`; Kanayama's law, which the paper does not tune, keeps
+    /// its defaults.
+    ///
+    /// ```
+    /// use waylay_core::{Controller, ControllerKind, HeadingKind, KinematicController};
+    /// let c = Controller::<f64>::paper_tuned(ControllerKind::Backstepping, HeadingKind::LineOfSight);
+    /// assert_eq!((c.param("a"), c.param("d")), (Some(94.2135), Some(18.2315)));
+    /// ```
+    pub fn paper_tuned(kind: ControllerKind, heading: crate::HeadingKind) -> Self {
+        let mut c = Self::of_kind(kind);
+        let gains = match kind {
+            ControllerKind::SlidingMode => crate::paper::SLIDING_MODE_GAINS.get(heading).gains,
+            ControllerKind::Backstepping => crate::paper::BACKSTEPPING_GAINS.get(heading).gains,
+            ControllerKind::Kanayama => return c,
+        };
+        for (name, g) in c.default_tuned().iter().zip(gains) {
+            // The names are the controller's own.
+            let _ = c.set_param(name, T::lit(g));
+        }
+        c
+    }
+
     /// The kind of controller.
     pub fn kind(&self) -> ControllerKind {
         match self {

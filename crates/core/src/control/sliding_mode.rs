@@ -248,8 +248,9 @@ mod tests {
         assert!((t.equivalent.w - a2 / 4.0).abs() < 1e-12);
         assert!((t.equivalent.v - (4.0 * 0.1f64.cos() + 0.2 * a2 / 4.0)).abs() < 1e-12);
         // Both sigma* saturate at phi = 0.5: switching = (+g1 0.5, +g2 0.5).
-        assert!((t.switching.v - 13.1741 * 0.5).abs() < 1e-12);
-        assert!((t.switching.w - 32.7398 * 0.5).abs() < 1e-12);
+        let [g1, g2] = paper::SLIDING_MODE_GAINS.intercept.gains;
+        assert!((t.switching.v - g1 * 0.5).abs() < 1e-12);
+        assert!((t.switching.w - g2 * 0.5).abs() < 1e-12);
     }
 
     #[test]
