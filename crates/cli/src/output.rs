@@ -105,8 +105,17 @@ impl OutDir {
                 lock_path.display()
             )));
         }
+        // Holding the lock, any folder left under this name's temporary prefix is a killed run's.
+        let prefix = format!("{TEMP_PREFIX}{}-", name.to_string_lossy());
+        if let Ok(entries) = std::fs::read_dir(&parent) {
+            for e in entries.flatten() {
+                if e.file_name().to_string_lossy().starts_with(&prefix) && e.path().is_dir() {
+                    let _ = std::fs::remove_dir_all(e.path());
+                }
+            }
+        }
         let staging = tempfile::Builder::new()
-            .prefix(&format!("{TEMP_PREFIX}{}-", name.to_string_lossy()))
+            .prefix(&prefix)
             .tempdir_in(&parent)
             .map_err(|e| bad(format!("cannot write beside it: {e}")))?;
         std::fs::write(staging.path().join(MARKER), b"written by waylay\n")

@@ -218,6 +218,10 @@ fn output_folders_are_checked_before_the_work_and_complete_or_absent() {
     let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     std::fs::write(out.join("stale.svg"), "old").unwrap();
+    // What a killed run leaves beside it goes with the next run.
+    let killed = out.parent().unwrap().join(".waylay-partial-run-killed");
+    std::fs::create_dir(&killed).unwrap();
+    std::fs::write(killed.join("trace.csv"), "half").unwrap();
     let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!out.join("stale.svg").exists() && out.join("trace.csv").exists());
