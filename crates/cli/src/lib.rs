@@ -1,10 +1,15 @@
 //! The `waylay` command line as a library: scenario files in (read and validated by
 //! `waylay-scenario`), tables, traces and figures out. It translates between files and
 //! `waylay-core`; it computes nothing of its own.
+//!
+//! Each command (`commands/`) is three steps: its settings, a computation through the shared
+//! [`runner`] (a traced run, a tuning, progress), and the exporters of [`export`], one per format.
+//! `reproduce/` is the paper's side, the results, the report and the figures. No command imports
+//! another.
 
 pub mod commands;
 pub mod error;
+pub mod export;
 pub mod output;
-pub mod plots;
-pub mod report;
-pub mod table;
+pub mod reproduce;
+pub mod runner;

@@ -5,8 +5,9 @@ use clap::{Parser, Subcommand};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use waylay_cli::commands;
 use waylay_cli::error::{CliError, CliResult};
+use waylay_cli::export::Format;
+use waylay_cli::{commands, reproduce};
 
 #[derive(Parser)]
 #[command(name = "waylay", version, about = "Interception and trajectory tracking of differential-drive robots", long_about = None)]
@@ -162,21 +163,26 @@ fn run(cli: Cli) -> CliResult<()> {
         }
     }
     start_pool(cli.threads, &cli.command)?;
-    waylay_cli::plots::set_png(cli.png && !matches!(cli.command, Command::Reproduce { .. }));
+    let format = if cli.png { Format::Png } else { Format::Svg };
     match cli.command {
-        Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json),
+        Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json, format),
         Command::Tune { file, out, seed, checkpoint, resume, quiet, json } => commands::tune::run(
             &file,
-            &commands::tune::TuneArgs { out, seed, checkpoint, resume, quiet, json },
+            &commands::tune::TuneArgs { out, seed, checkpoint, resume, quiet, json, format },
         ),
-        Command::Compare { file, tune, out, json, quiet } => {
-            commands::compare::run(&file, tune, out.as_deref(), json, quiet)
-        }
+        Command::Compare { file, tune, out, json, quiet } => commands::compare::run(
+            &file,
+            out.as_deref(),
+            commands::compare::CompareArgs { tune, json, quiet, format },
+        ),
         Command::Validate { file } => commands::inspect::validate(&file),
         Command::Example => commands::inspect::example(),
-        Command::Reproduce { out, quick, quiet } => commands::reproduce::run(&out, quick, quiet),
-        Command::Sweep { file, out, json, quiet } => commands::sweep::run(&file, out.as_deref(), json, quiet),
-        Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref()),
+        // The report links SVG figures: --png does not apply.
+        Command::Reproduce { out, quick, quiet } => reproduce::run(&out, quick, quiet),
+        Command::Sweep { file, out, json, quiet } => {
+            commands::sweep::run(&file, out.as_deref(), json, quiet, format)
+        }
+        Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref(), format),
     }
 }
 

@@ -5,12 +5,9 @@
 //! absent, never a mix of two runs.
 
 use crate::error::{CliError, CliResult};
-use serde::Serialize;
-use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use waylay_core::sim::Trace;
 pub use waylay_core::sim::{trace_row as row, RunSummary, TRACE_COLUMNS};
 
 /// Prints `text` on standard output.
@@ -54,13 +51,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
     tmp.as_file().sync_all().map_err(|e| CliError::io(path, e))?;
     tmp.persist(path).map_err(|e| CliError::io(path, e.error))?;
     Ok(())
-}
-
-/// Serializes `value` as pretty JSON to `path`, atomically.
-pub fn write_json(path: &Path, value: &impl Serialize) -> CliResult<()> {
-    let mut s = serde_json::to_string_pretty(value).map_err(CliError::run)?;
-    s.push('\n');
-    write_atomic(path, s.as_bytes())
 }
 
 /// The file that marks a folder as a waylay output (so that a later run may replace it).
@@ -123,6 +113,11 @@ impl OutDir {
         Ok(Self { target: target.to_path_buf(), staging: Some(staging), lock: Some((lock, lock_path)) })
     }
 
+    /// The folder being written.
+    pub fn root(&self) -> PathBuf {
+        self.staging.as_ref().map_or_else(|| self.target.clone(), |s| s.path().to_path_buf())
+    }
+
     /// The path of `name` in the folder being written.
     pub fn path(&self, name: &str) -> PathBuf {
         self.staging.as_ref().map_or_else(|| self.target.join(name), |s| s.path().join(name))
@@ -166,24 +161,6 @@ impl Drop for OutDir {
     }
 }
 
-/// The trace as CSV text (an absent interception is an empty cell).
-pub fn trace_csv(trace: &Trace<f64>) -> String {
-    let mut s = TRACE_COLUMNS.join(",");
-    s.push('\n');
-    for r in &trace.records {
-        let cells: Vec<String> =
-            row(r).iter().map(|v| if v.is_nan() { String::new() } else { format!("{v}") }).collect();
-        s.push_str(&cells.join(","));
-        s.push('\n');
-    }
-    s
-}
-
-/// The longest line of a trace read back (bytes): 27 numbers need far less.
-pub const MAX_TRACE_LINE: u64 = 64 << 10;
-/// The most rows of a trace read back (the most a run may record).
-pub const MAX_TRACE_ROWS: usize = waylay_scenario::sections::run::MAX_TRACE_ROWS as usize;
-
 /// Reads a text file of at most `max` bytes; the error names the file.
 pub fn read_bounded(path: &Path, max: u64, what: &str) -> CliResult<String> {
     let f = File::open(path)
@@ -197,124 +174,4 @@ pub fn read_bounded(path: &Path, max: u64, what: &str) -> CliResult<String> {
     }
     String::from_utf8(bytes)
         .map_err(|_| CliError::Input(format!("{}: not UTF-8 text: not a {what}", path.display())))
-}
-
-/// The lines of a trace file, each at most [`MAX_TRACE_LINE`] bytes and at most
-/// [`MAX_TRACE_ROWS`] of them, read one at a time.
-pub fn read_trace_lines(path: &Path) -> CliResult<Vec<String>> {
-    use std::io::BufRead;
-    let bad = |m: String| CliError::Input(format!("{}{m}", path.display()));
-    let f = File::open(path).map_err(|e| bad(format!(": cannot read the trace: {e}")))?;
-    let mut reader = std::io::BufReader::new(f);
-    let mut lines = Vec::new();
-    loop {
-        let mut buf = Vec::new();
-        let n = (&mut reader)
-            .take(MAX_TRACE_LINE + 1)
-            .read_until(b'\n', &mut buf)
-            .map_err(|e| bad(format!(": cannot read the trace: {e}")))?;
-        if n == 0 {
-            return Ok(lines);
-        }
-        let number = lines.len() + 1;
-        if n as u64 > MAX_TRACE_LINE {
-            return Err(bad(format!(":{number}: a line longer than {MAX_TRACE_LINE} bytes: not a trace")));
-        }
-        if lines.len() > MAX_TRACE_ROWS {
-            return Err(bad(format!(": more than {MAX_TRACE_ROWS} rows: not a trace a run records")));
-        }
-        let line =
-            String::from_utf8(buf).map_err(|_| bad(format!(":{number}: not UTF-8 text: not a trace")))?;
-        lines.push(line.trim_end_matches(['\n', '\r']).to_string());
-    }
-}
-
-/// A trace read back from CSV: one column per name.
-#[derive(Clone, Debug, Default)]
-pub struct TraceTable {
-    /// Column name to values (NaN for empty cells).
-    pub columns: BTreeMap<String, Vec<f64>>,
-}
-
-impl TraceTable {
-    /// A column, or an empty slice.
-    pub fn col(&self, name: &str) -> &[f64] {
-        self.columns.get(name).map_or(&[], |v| v.as_slice())
-    }
-
-    /// Parses trace CSV lines; the error names the line. A trace needs at least one row.
-    pub fn parse(lines: &[String], file: &Path) -> CliResult<Self> {
-        let mut lines = lines.iter().map(String::as_str);
-        let header: Vec<&str> = lines
-            .next()
-            .ok_or_else(|| CliError::Input(format!("{}: empty trace file", file.display())))?
-            .split(',')
-            .collect();
-        for needed in ["t", "x", "y", "x_d", "y_d", "xe_control", "v_c", "w_c", "torque_r", "torque_l"] {
-            if !header.contains(&needed) {
-                return Err(CliError::Input(format!(
-                    "{}:1: the header has no column `{needed}`; expected the columns {}",
-                    file.display(),
-                    TRACE_COLUMNS.join(",")
-                )));
-            }
-        }
-        let mut columns: BTreeMap<String, Vec<f64>> =
-            header.iter().map(|h| (h.to_string(), Vec::new())).collect();
-        let mut rows = 0;
-        for (n, line) in lines.enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != header.len() {
-                return Err(CliError::Input(format!(
-                    "{}:{}: {} cells, expected {}",
-                    file.display(),
-                    n + 2,
-                    cells.len(),
-                    header.len()
-                )));
-            }
-            for (h, c) in header.iter().zip(cells) {
-                let v = if c.is_empty() {
-                    f64::NAN
-                } else {
-                    c.parse::<f64>().map_err(|_| {
-                        CliError::Input(format!(
-                            "{}:{}: column {h}: {} is not a number",
-                            file.display(),
-                            n + 2,
-                            waylay_scenario::quoted(c)
-                        ))
-                    })?
-                };
-                if let Some(col) = columns.get_mut(*h) {
-                    col.push(v);
-                }
-            }
-            rows += 1;
-        }
-        if rows == 0 {
-            return Err(CliError::Input(format!(
-                "{}: the trace has a header and no rows: nothing to plot",
-                file.display()
-            )));
-        }
-        Ok(Self { columns })
-    }
-
-    /// A table straight from a recorded trace.
-    pub fn from_trace(trace: &Trace<f64>) -> Self {
-        let mut columns: BTreeMap<String, Vec<f64>> =
-            TRACE_COLUMNS.iter().map(|h| (h.to_string(), Vec::new())).collect();
-        for r in &trace.records {
-            for (h, v) in TRACE_COLUMNS.iter().zip(row(r)) {
-                if let Some(col) = columns.get_mut(*h) {
-                    col.push(v);
-                }
-            }
-        }
-        Self { columns }
-    }
 }

@@ -354,9 +354,9 @@ fn a_tune_in_which_every_run_fails_writes_nothing_and_exits_1() {
 
 #[test]
 fn non_finite_metrics_print_as_numbers_not_as_never() {
-    assert_eq!(waylay_cli::table::num(Some(f64::NAN), 3), "NaN");
-    assert_eq!(waylay_cli::table::num(Some(f64::INFINITY), 3), "inf");
-    assert_eq!(waylay_cli::table::num(None, 3), "-");
+    assert_eq!(waylay_cli::export::table::num(Some(f64::NAN), 3), "NaN");
+    assert_eq!(waylay_cli::export::table::num(Some(f64::INFINITY), 3), "inf");
+    assert_eq!(waylay_cli::export::table::num(None, 3), "-");
 }
 
 /// A small tuning, its checkpoint after `iterations`, and the uninterrupted result.

@@ -1,17 +1,18 @@
 //! `waylay compare FILE`: every heading strategy against every controller, as the paper's
 //! Tables 3-6 (gains, ITSE, convergence, time reductions, energy, total variation).
 
-use crate::commands::simulate::{run_traced, summary_table};
-use crate::commands::tune::{progress_bar, tune_scenario, Start};
-use crate::error::{CliError, CliResult};
-use crate::output::{write_json, OutDir, RunSummary, TraceTable};
-use crate::plots::{run_figures, Run};
+use crate::error::CliResult;
+use crate::export::csv::TraceTable;
+use crate::export::figures::{run_figures, Format, Run};
+use crate::export::json;
+use crate::export::table::{markdown, num, summary_table};
+use crate::output::OutDir;
+use crate::runner::{progress_bar, run_traced, tune_scenario, Start};
 use crate::say;
-use crate::table::{markdown, num};
 use serde::Serialize;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
-use waylay_core::sim::time_reduction;
+use waylay_core::sim::{time_reduction, RunSummary};
 use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::{load, ScenarioFile};
 
@@ -126,8 +127,22 @@ fn print_comparison(c: &Comparison) -> CliResult<()> {
     crate::output::say(&markdown(&["controller", "versus", "tracking error (%)", "control error (%)"], &rows))
 }
 
+/// Options of the command.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CompareArgs {
+    /// Tune each configuration first.
+    pub tune: bool,
+    /// Print JSON.
+    pub json: bool,
+    /// No progress bars.
+    pub quiet: bool,
+    /// How figures are written.
+    pub format: Format,
+}
+
 /// The command.
-pub fn run(path: &Path, tune: bool, out: Option<&Path>, json: bool, quiet: bool) -> CliResult<()> {
+pub fn run(path: &Path, out: Option<&Path>, args: CompareArgs) -> CliResult<()> {
+    let CompareArgs { tune, json: json_out, quiet, format } = args;
     let file = load(path)?;
     let dir = out.map(OutDir::prepare).transpose()?;
     let mut configs = Vec::new();
@@ -142,13 +157,13 @@ pub fn run(path: &Path, tune: bool, out: Option<&Path>, json: bool, quiet: bool)
         runs: configs.iter().map(|c| c.summary.clone()).collect(),
         reductions: reductions(&configs),
     };
-    if json {
-        say!("{}", serde_json::to_string_pretty(&comparison).map_err(CliError::run)?);
+    if json_out {
+        say!("{}", json::to_text(&comparison)?);
     } else {
         print_comparison(&comparison)?;
     }
     let Some(dir) = dir else { return Ok(()) };
-    write_json(&dir.path("compare.json"), &comparison)?;
+    json::write(&dir.path("compare.json"), &comparison)?;
     let mut written = vec!["compare.json".to_string()];
     for c in ControllerKind::ALL {
         let set: Vec<Run<'_>> = configs
@@ -161,11 +176,11 @@ pub fn run(path: &Path, tune: bool, out: Option<&Path>, json: bool, quiet: bool)
             })
             .collect();
         let title = format!("{}: {}", comparison.scenario, c.name());
-        written.extend(run_figures(&dir.path(""), &format!("{}-", c.name()), &title, &set)?);
+        written.extend(run_figures(&dir.root(), format, &format!("{}-", c.name()), &title, &set)?);
     }
     let target = dir.target().to_path_buf();
     dir.commit()?;
-    if !json {
+    if !json_out {
         for f in written {
             say!("wrote {}", target.join(f).display());
         }

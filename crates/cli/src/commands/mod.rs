@@ -3,7 +3,6 @@
 pub mod compare;
 pub mod inspect;
 pub mod plot;
-pub mod reproduce;
 pub mod simulate;
 pub mod sweep;
 pub mod tune;

@@ -1,12 +1,13 @@
 //! `waylay sweep FILE`: a robustness campaign from the scenario's `[sweep]` section (read and
 //! validated with the rest of the file by `waylay-scenario`).
 
-use crate::commands::tune::progress_bar;
-use crate::error::{CliError, CliResult};
-use crate::output::{write_atomic, write_json, OutDir};
-use crate::plots::{box_figure, start_map_figure};
+use crate::error::CliResult;
+use crate::export::figures::{box_figure, start_map_figure, Format};
+use crate::export::table::{markdown, num};
+use crate::export::{csv, json};
+use crate::output::OutDir;
+use crate::runner::progress_bar;
 use crate::say;
-use crate::table::{markdown, num};
 use serde::Serialize;
 use std::path::Path;
 use waylay_core::sweep::{
@@ -57,27 +58,6 @@ struct SummaryJson {
     groups: Vec<GroupJson>,
     interception_losses: usize,
     losses: Vec<LossJson>,
-}
-
-fn csv(rows: &[RunRow]) -> CliResult<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["case", "reference", "controller", "strategy"];
-    header.extend(Dimension::ALL.map(Dimension::key));
-    header.extend(["itse_tracking", "convergence_s", "energy_j", "failure"]);
-    w.write_record(&header).map_err(CliError::run)?;
-    let f = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
-    for r in rows {
-        let mut rec = vec![
-            r.case.index.to_string(),
-            r.case.reference.to_string(),
-            r.controller.into(),
-            r.strategy.into(),
-        ];
-        rec.extend(r.case.values.iter().map(|v| f(*v)));
-        rec.extend([f(r.itse), f(r.convergence), f(r.energy), r.failure.clone().unwrap_or_default()]);
-        w.write_record(&rec).map_err(CliError::run)?;
-    }
-    w.into_inner().map_err(CliError::run)
 }
 
 fn summary_of(
@@ -175,13 +155,14 @@ fn print_table(
 
 fn write_all(
     dir: &OutDir,
+    format: Format,
     file: &ScenarioFile,
     sweep: &SweepSettings,
     rows: &[RunRow],
     s: &SummaryJson,
 ) -> CliResult<Vec<String>> {
-    write_atomic(&dir.path("runs.csv"), &csv(rows)?)?;
-    write_json(&dir.path("summary.json"), s)?;
+    csv::write_runs(&dir.path("runs.csv"), rows)?;
+    json::write(&dir.path("summary.json"), s)?;
     let label = |r: &RunRow| format!("{} {}", r.controller, r.strategy);
     let mut labels: Vec<String> = Vec::new();
     for r in rows {
@@ -197,19 +178,26 @@ fn write_all(
     };
     box_figure(
         &dir.path("convergence-box.svg"),
+        format,
         &format!("{}: convergence time (s), converged runs", s.scenario),
         &series(&|r| r.convergence),
     )?;
-    box_figure(&dir.path("itse-box.svg"), &format!("{}: ITSE (tracking)", s.scenario), &series(&|r| r.itse))?;
+    box_figure(
+        &dir.path("itse-box.svg"),
+        format,
+        &format!("{}: ITSE (tracking)", s.scenario),
+        &series(&|r| r.itse),
+    )?;
     box_figure(
         &dir.path("energy-box.svg"),
+        format,
         &format!("{}: mechanical energy (J)", s.scenario),
         &series(&|r| r.energy),
     )?;
     let mut written: Vec<String> =
         ["runs.csv", "summary.json", "convergence-box.svg", "itse-box.svg", "energy-box.svg"]
             .into_iter()
-            .map(|n| if n.ends_with(".svg") { crate::plots::figure_file(n) } else { n.to_string() })
+            .map(|n| format.file(n))
             .collect();
     let varied = |d: Dimension| sweep.spec.ranges.get(d.index()).copied().flatten().is_some();
     if varied(Dimension::StartX) || varied(Dimension::StartY) {
@@ -226,15 +214,15 @@ fn write_all(
                 controller.name(),
                 strategy.symbol()
             );
-            start_map_figure(&dir.path(&name), &title, &pts, file.scenario.horizon)?;
-            written.push(crate::plots::figure_file(&name));
+            start_map_figure(&dir.path(&name), format, &title, &pts, file.scenario.horizon)?;
+            written.push(format.file(&name));
         }
     }
     Ok(written)
 }
 
 /// The command.
-pub fn run(path: &Path, out: Option<&Path>, json: bool, quiet: bool) -> CliResult<()> {
+pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format: Format) -> CliResult<()> {
     let file = load(path)?;
     let Some(sweep) = file.sweep.clone() else {
         return Err(file
@@ -251,16 +239,16 @@ pub fn run(path: &Path, out: Option<&Path>, json: bool, quiet: bool) -> CliResul
     bar.finish_and_clear();
     let (groups, losses) = summarize(&rows);
     let summary = summary_of(&file, cases, &rows, &groups, &losses);
-    if json {
-        say!("{}", serde_json::to_string_pretty(&summary).map_err(CliError::run)?);
+    if json_out {
+        say!("{}", json::to_text(&summary)?);
     } else {
         print_table(&summary, &sweep, &groups, &losses)?;
     }
     if let Some(dir) = dir {
-        let written = write_all(&dir, &file, &sweep, &rows, &summary)?;
+        let written = write_all(&dir, format, &file, &sweep, &rows, &summary)?;
         let target = dir.target().to_path_buf();
         dir.commit()?;
-        if !json {
+        if !json_out {
             for w in written {
                 say!("wrote {}", target.join(w).display());
             }

@@ -3,7 +3,7 @@
 use crate::Real;
 
 /// Which plant the simulator integrates.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum PlantKind {
     /// The dynamic model of eq. 8 driven by the dynamic controller's torques.
     #[default]

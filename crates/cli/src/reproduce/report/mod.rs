@@ -1,8 +1,12 @@
 //! `REPORT.md` of `waylay reproduce`: the paper's tables beside ours, and what differs.
 
-use crate::commands::reproduce::{ConfigResult, Results};
-use crate::table::{markdown, num};
+mod findings;
+
+use super::results::{tuned_gains, ConfigResult, Results};
+use crate::export::table::{markdown, num};
+use findings::findings;
 use std::fmt::Write;
+use waylay_core::ControllerKind;
 
 fn pct(v: Option<f64>) -> String {
     match v {
@@ -11,25 +15,26 @@ fn pct(v: Option<f64>) -> String {
     }
 }
 
+/// The two tuned gains of a configuration, in the order the controller tunes them.
 fn gains(c: &ConfigResult) -> [f64; 2] {
-    let v: Vec<f64> = c.tuned.gains.values().copied().collect();
-    // BTreeMap order: (a, bd) and (g1, g2) are both alphabetical already.
+    let v: Vec<f64> = tuned_gains(c).into_iter().map(|(_, v)| v).collect();
     [v.first().copied().unwrap_or(f64::NAN), v.get(1).copied().unwrap_or(f64::NAN)]
 }
 
-fn controller_label(c: &str) -> &'static str {
-    if c == "sliding_mode" {
-        "FOSMC"
-    } else {
-        "backstepping"
+/// The paper's name of a controller.
+fn controller_label(c: ControllerKind) -> &'static str {
+    match c {
+        ControllerKind::SlidingMode => "FOSMC",
+        ControllerKind::Backstepping => "backstepping",
+        ControllerKind::Kanayama => "Kanayama",
     }
 }
 
-fn gains_table(r: &Results, controller: &str, names: [&str; 2]) -> String {
+fn gains_table(r: &Results, controller: ControllerKind, names: [&str; 2]) -> String {
     let rows: Vec<Vec<String>> = r
         .configs
         .iter()
-        .filter(|c| c.controller == controller)
+        .filter(|c| c.key.controller == controller)
         .map(|c| {
             let g = gains(c);
             vec![
@@ -73,7 +78,7 @@ fn convergence_table(r: &Results) -> String {
         .iter()
         .map(|c| {
             vec![
-                controller_label(&c.controller).into(),
+                controller_label(c.key.controller).into(),
                 c.heading.clone(),
                 c.plant.clone(),
                 num(Some(c.paper.convergence_s), 1),
@@ -107,7 +112,7 @@ fn reductions_table(r: &Results) -> String {
         .iter()
         .map(|x| {
             vec![
-                controller_label(&x.controller).into(),
+                controller_label(x.key.controller).into(),
                 format!("theta_TVR vs {}", x.versus),
                 x.plant.clone(),
                 format!("{:.2} %", x.paper_pct),
@@ -139,7 +144,7 @@ fn energy_table(r: &Results) -> String {
             let s = &c.with_our_gains;
             let p = &c.with_paper_gains;
             vec![
-                controller_label(&c.controller).into(),
+                controller_label(c.key.controller).into(),
                 c.heading.clone(),
                 c.plant.clone(),
                 num(Some(s.torque_energy), 1),
@@ -175,142 +180,6 @@ fn energy_table(r: &Results) -> String {
     )
 }
 
-/// Which heading has the lowest value of `metric` for each plant and controller.
-fn winners(r: &Results, metric: impl Fn(&ConfigResult) -> f64) -> Vec<(String, String, String, f64)> {
-    let mut out = Vec::new();
-    for plant in ["dynamic", "kinematic"] {
-        for controller in ["sliding_mode", "backstepping"] {
-            let best = r
-                .configs
-                .iter()
-                .filter(|c| c.plant == plant && c.controller == controller)
-                .min_by(|a, b| metric(a).total_cmp(&metric(b)));
-            if let Some(b) = best {
-                out.push((
-                    plant.to_string(),
-                    controller_label(controller).to_string(),
-                    b.heading.clone(),
-                    metric(b),
-                ));
-            }
-        }
-    }
-    out
-}
-
-fn findings(r: &Results) -> String {
-    let mut s = String::new();
-    let say = |s: &mut String, title: &str, w: Vec<(String, String, String, f64)>| {
-        let _ = writeln!(s, "- {title}:");
-        for (plant, controller, heading, v) in w {
-            let _ = writeln!(s, "  - {controller}, {plant} plant: {heading} ({v:.4})");
-        }
-    };
-    say(
-        &mut s,
-        "Lowest J on the control error (the paper's J), with our tuned gains",
-        winners(r, |c| c.with_our_gains.itse_control),
-    );
-    say(
-        &mut s,
-        "Lowest J on the tracking error (against the reference robot's own pose), with our tuned gains",
-        winners(r, |c| c.with_our_gains.itse_tracking),
-    );
-    say(
-        &mut s,
-        "Lowest J on the control error with the paper's published gains",
-        winners(r, |c| c.with_paper_gains.itse_control),
-    );
-    let tvr_faster = r.reductions.iter().filter(|x| x.control_pct.is_some_and(|v| v > 0.0)).count();
-    let defined = r.reductions.iter().filter(|x| x.control_pct.is_some()).count();
-    let _ = writeln!(
-        s,
-        "- theta_TVR converges faster than the classical heading (control error, our gains) in {tvr_faster} of the {defined} comparisons where both converge ({} comparisons in all; the rest have a heading that does not converge within the horizon).",
-        r.reductions.len()
-    );
-    let worse: Vec<String> = r
-        .configs
-        .iter()
-        .filter(|c| c.with_our_gains.itse_control > c.with_paper_gains.itse_control)
-        .map(|c| {
-            format!(
-                "{} {} on the {} plant ({:.4} against {:.4})",
-                controller_label(&c.controller),
-                c.heading,
-                c.plant,
-                c.with_our_gains.itse_control,
-                c.with_paper_gains.itse_control
-            )
-        })
-        .collect();
-    if worse.is_empty() {
-        let _ = writeln!(
-            s,
-            "- Our tuning reaches a J at most the one the paper's gains give, in every configuration."
-        );
-    } else {
-        let _ = writeln!(
-            s,
-            "- Our tuning ends with a higher J than the paper's own gains give under our conventions in: {}. The swarm stalled in a local minimum there (one seed, MATLAB's default swarm).",
-            worse.join("; ")
-        );
-    }
-    for (what, pick) in [("our gains", true), ("the paper's gains", false)] {
-        let mut lines = Vec::new();
-        for plant in ["dynamic", "kinematic"] {
-            for controller in ["sliding_mode", "backstepping"] {
-                let set: Vec<&ConfigResult> =
-                    r.configs.iter().filter(|c| c.plant == plant && c.controller == controller).collect();
-                let run = |c: &ConfigResult| {
-                    if pick {
-                        c.with_our_gains.clone()
-                    } else {
-                        c.with_paper_gains.clone()
-                    }
-                };
-                let lowest = |f: &dyn Fn(&crate::output::RunSummary) -> f64| {
-                    set.iter()
-                        .min_by(|a, b| f(&run(a)).total_cmp(&f(&run(b))))
-                        .map(|c| c.heading.clone())
-                        .unwrap_or_default()
-                };
-                lines.push(format!(
-                    "{} on the {plant} plant: lowest energy with {}, lowest total variation of w_c with {}",
-                    controller_label(controller),
-                    lowest(&|m| m.mechanical_energy_j),
-                    lowest(&|m| m.tv_w)
-                ));
-            }
-        }
-        let _ =
-            writeln!(s, "- The paper's energy and oscillation claims, with {what}: {}.", lines.join("; "));
-    }
-    let failed: u64 = r.configs.iter().map(|c| c.tuned.failed_runs).sum();
-    let _ = writeln!(
-        s,
-        "- Runs that the tunings counted as failed (diverged, or commands beyond the bound): {failed}."
-    );
-    let mut gap = Vec::new();
-    for c in r.configs.iter().filter(|c| c.plant == "dynamic") {
-        if let Some(k) = r
-            .configs
-            .iter()
-            .find(|k| k.plant == "kinematic" && k.controller == c.controller && k.heading == c.heading)
-        {
-            gap.push(
-                100.0 * (c.with_paper_gains.itse_control - k.with_paper_gains.itse_control).abs()
-                    / k.with_paper_gains.itse_control.max(1e-12),
-            );
-        }
-    }
-    let max_gap = gap.iter().copied().fold(0.0, f64::max);
-    let _ = writeln!(
-        s,
-        "- With the paper's gains, J on the dynamic plant (K = 50 1/s) differs from J on the ideal kinematic plant by up to {max_gap:.0} %: the velocity loop, which the paper does not give, moves the numbers by that much on its own."
-    );
-    s
-}
-
 /// The whole report.
 pub fn render(r: &Results) -> String {
     let mut s = String::new();
@@ -329,12 +198,12 @@ pub fn render(r: &Results) -> String {
     let _ = writeln!(
         s,
         "\n## Table 3: FOSMC gains and J_ITSE\n\n{}",
-        gains_table(r, "sliding_mode", ["g1", "g2"])
+        gains_table(r, ControllerKind::SlidingMode, ["g1", "g2"])
     );
     let _ = writeln!(
         s,
         "## Table 6: backstepping gains and J_ITSE\n\n{}",
-        gains_table(r, "backstepping", ["A", "B = D"])
+        gains_table(r, ControllerKind::Backstepping, ["A", "B = D"])
     );
     let _ = writeln!(s, "## Table 5: convergence times\n\n{}", convergence_table(r));
     let _ = writeln!(s, "## Table 4: time reduction of theta_TVR\n\n{}", reductions_table(r));

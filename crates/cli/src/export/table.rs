@@ -1,5 +1,7 @@
 //! Plain-text tables in Markdown form: aligned in a terminal, rendered in a report.
 
+use waylay_core::sim::RunSummary;
+
 /// A Markdown table with aligned columns.
 pub fn markdown(headers: &[&str], rows: &[Vec<String>]) -> String {
     let n = headers.len();
@@ -43,4 +45,44 @@ pub fn num(v: Option<f64>, digits: usize) -> String {
         Some(v) => format!("{v}"),
         None => "-".into(),
     }
+}
+
+/// The summary table of one or more runs.
+pub fn summary_table(rows: &[RunSummary]) -> String {
+    let body: Vec<Vec<String>> = rows
+        .iter()
+        .map(|s| {
+            vec![
+                s.controller.clone(),
+                s.strategy.clone(),
+                s.plant.clone(),
+                num(Some(s.itse_control), 4),
+                num(Some(s.itse_tracking), 4),
+                num(s.convergence_control_s, 3),
+                num(s.convergence_tracking_s, 3),
+                num(Some(s.torque_energy), 1),
+                num(Some(s.mechanical_energy_j), 2),
+                num(Some(s.tv_v), 2),
+                num(Some(s.tv_w), 2),
+                num(Some(s.peak_torque_nm), 2),
+            ]
+        })
+        .collect();
+    markdown(
+        &[
+            "controller",
+            "heading",
+            "plant",
+            "ITSE control",
+            "ITSE tracking",
+            "conv. control (s)",
+            "conv. tracking (s)",
+            "int T^2 dt",
+            "energy (J)",
+            "TV v_c",
+            "TV w_c",
+            "peak T (N m)",
+        ],
+        &body,
+    )
 }

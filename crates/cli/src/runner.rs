@@ -1,0 +1,262 @@
+//! What the commands compute, shared so that no command imports another: a traced run, a tuning
+//! (from a seed or a checkpoint, with progress, cancellation that keeps the state from before the
+//! cut iteration, and the report), and the progress bar.
+
+use crate::error::{CliError, CliResult};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+use waylay_core::sim::{RunResult, Scenario, Simulation, Trace};
+use waylay_core::tune::{GainObjective, IterationInfo, StopReason, Swarm, SwarmResult};
+use waylay_scenario::ScenarioFile;
+
+/// Runs `scenario` with a trace kept every `decimation` steps.
+pub fn run_traced(scenario: &Scenario<f64>, decimation: usize) -> CliResult<(RunResult<f64>, Trace<f64>)> {
+    let sim = Simulation::new(scenario.clone()).map_err(|e| CliError::Input(e.to_string()))?;
+    sim.run_traced(decimation).map_err(|e| CliError::Run(format!("the run failed: {e}")))
+}
+
+/// The checkpoint format this version writes and reads.
+pub const CHECKPOINT_FORMAT: u32 = 2;
+/// The largest checkpoint read (bytes).
+pub const MAX_CHECKPOINT_BYTES: u64 = 256 << 20;
+
+/// A saved tuning: the swarm and the counters, tied to the tuning problem it was made from.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    /// Format version ([`CHECKPOINT_FORMAT`]).
+    pub format: u32,
+    /// Fingerprint of the validated tuning problem (scenarios, parameters, cost, swarm options).
+    pub problem_fingerprint: String,
+    /// The swarm's seed.
+    pub seed: u64,
+    /// Simulations run so far.
+    pub runs: u64,
+    /// Failed simulations so far.
+    pub failures: u64,
+    /// Wall-clock seconds so far.
+    pub seconds: f64,
+    /// The whole swarm.
+    pub swarm: Swarm,
+}
+
+/// FNV-1a over text written into it: a fingerprint of `Debug` output without building it.
+struct Fnv(u64);
+
+impl std::fmt::Write for Fnv {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        for b in s.bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+        Ok(())
+    }
+}
+
+/// The fingerprint of what a tuning computes: its scenarios, tuned parameters, cost, aggregate,
+/// penalty and swarm options, as validated (a comment or a reordered key does not change it).
+pub fn fingerprint(file: &ScenarioFile, objective: &GainObjective) -> String {
+    use std::fmt::Write;
+    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let t = &file.tune;
+    let _ = write!(
+        h,
+        "{:?}{:?}{:?}{:?}{:?}{:?}",
+        objective.scenarios(),
+        objective.params(),
+        t.cost,
+        t.aggregate,
+        t.penalty,
+        t.swarm
+    );
+    format!("{:016x}", h.0)
+}
+
+/// A tuned parameter in the result.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct TunedValue {
+    /// Name.
+    pub name: String,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+    /// Tuned value.
+    pub value: f64,
+}
+
+/// The result file (`result.json`), with stable keys.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct TuneReport {
+    /// Scenario title.
+    pub scenario: String,
+    /// Controller kind.
+    pub controller: String,
+    /// Heading strategy.
+    pub strategy: String,
+    /// The cost metric.
+    pub cost_metric: String,
+    /// Mean or worst over the scenario set.
+    pub aggregate: String,
+    /// Scenarios in the set.
+    pub scenarios: usize,
+    /// Tuned values.
+    pub params: Vec<TunedValue>,
+    /// Best cost.
+    pub best_cost: f64,
+    /// Iterations.
+    pub iterations: usize,
+    /// Objective evaluations (each runs every scenario of the set).
+    pub evaluations: u64,
+    /// Why the swarm stopped.
+    pub stop_reason: StopReason,
+    /// Simulations run.
+    pub runs: u64,
+    /// Simulations that failed (diverged or left the command bound) and cost the penalty.
+    pub failed_runs: u64,
+    /// Swarm size.
+    pub swarm_size: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Threads.
+    pub threads: usize,
+    /// Best cost after each iteration (the initial swarm first).
+    pub best_history: Vec<f64>,
+    /// Mean cost of the swarm after each iteration.
+    pub mean_history: Vec<f64>,
+}
+
+/// The outcome of one tuning, for `tune`, `compare --tune` and `reproduce`.
+pub struct Tuned {
+    /// The result.
+    pub result: SwarmResult,
+    /// The report.
+    pub report: TuneReport,
+    /// The scenario with the tuned gains.
+    pub scenario: Scenario<f64>,
+    /// The swarm as it ended (for the checkpoint of an interrupted run).
+    pub swarm: Swarm,
+    /// Simulations and failures counted in the saved swarm (before an interrupted iteration).
+    pub counters: (u64, u64),
+}
+
+/// Progress on stderr, hidden when it is not a terminal or when quiet.
+pub fn progress_bar(len: u64, quiet: bool, label: &str) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    if let Ok(style) =
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} iterations, {msg} ({elapsed})")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_prefix(label.to_string());
+    bar
+}
+
+/// Where a tuning starts from: a new swarm of `seed`, or a verified checkpoint.
+pub enum Start {
+    /// A new swarm.
+    Seed(u64),
+    /// A checkpoint.
+    Resume(Box<Checkpoint>),
+}
+
+impl Start {
+    /// The swarm's seed.
+    pub fn seed(&self) -> u64 {
+        match self {
+            Self::Seed(s) => *s,
+            Self::Resume(c) => c.seed,
+        }
+    }
+}
+
+/// Tunes `scenario` with `objective` from `start`; after every iteration `save` sees the swarm
+/// and the counters. When `cancel` is set the interrupted iteration is discarded, so that the
+/// swarm returned (stop reason `Cancelled`) resumes exactly.
+pub fn tune_scenario(
+    file: &ScenarioFile,
+    scenario: &Scenario<f64>,
+    objective: &GainObjective,
+    start: Start,
+    cancel: &AtomicBool,
+    bar: &ProgressBar,
+    save: &mut dyn FnMut(&Swarm, u64, u64, f64) -> CliResult<()>,
+) -> CliResult<Tuned> {
+    let clock = Instant::now();
+    let (mut swarm, seed, runs0, failures0, seconds0) = match start {
+        Start::Resume(c) => {
+            let mut s = c.swarm;
+            s.resume();
+            (s, c.seed, c.runs, c.failures, c.seconds)
+        }
+        Start::Seed(seed) => {
+            let s = Swarm::new(file.tune.swarm.clone(), objective.bounds(), seed, objective)
+                .map_err(|e| file.error("tune.swarm", e.to_string()))?;
+            if cancel.load(Ordering::Relaxed) {
+                return Err(CliError::Run(
+                    "interrupted while the initial swarm was evaluated: nothing to resume, start again"
+                        .into(),
+                ));
+            }
+            (s, seed, 0, 0, 0.0)
+        }
+    };
+    bar.set_length(file.tune.swarm.max_iterations_for(objective.params().len()) as u64);
+    let mut show = |i: &IterationInfo<'_>| {
+        bar.set_position(i.iteration as u64);
+        bar.set_message(format!("best {:.6}", i.best_cost));
+    };
+    show(&swarm.info());
+    let mut counters = (runs0 + objective.runs(), failures0 + objective.failures());
+    while swarm.stopped().is_none() {
+        let before = swarm.clone();
+        swarm.run_until(objective, &mut show, Some(cancel), 1);
+        if cancel.load(Ordering::Relaxed) {
+            // The iteration was cut short: its costs are not the objective's. Keep the state
+            // from before it.
+            swarm = before;
+            swarm.cancel();
+            break;
+        }
+        counters = (runs0 + objective.runs(), failures0 + objective.failures());
+        save(&swarm, counters.0, counters.1, seconds0 + clock.elapsed().as_secs_f64())?;
+    }
+    bar.finish_and_clear();
+    let result = swarm.result();
+    let tuned = objective.apply(scenario, &result.best_position);
+    let report = TuneReport {
+        scenario: file.title(),
+        controller: scenario.controller.name().into(),
+        strategy: scenario.strategy.name().into(),
+        cost_metric: file.tune.cost.name().into(),
+        aggregate: file.tune.aggregate.name().into(),
+        scenarios: objective.scenarios().len(),
+        params: objective
+            .params()
+            .iter()
+            .zip(&result.best_position)
+            .map(|(p, v)| TunedValue { name: p.name.clone(), min: p.min, max: p.max, value: *v })
+            .collect(),
+        best_cost: result.best_cost,
+        iterations: result.iterations,
+        evaluations: result.evaluations,
+        stop_reason: result.stop_reason,
+        runs: counters.0,
+        failed_runs: counters.1,
+        swarm_size: swarm.size(),
+        seed,
+        seconds: seconds0 + clock.elapsed().as_secs_f64(),
+        threads: rayon::current_num_threads(),
+        best_history: result.best_history.clone(),
+        mean_history: result.mean_history.clone(),
+    };
+    Ok(Tuned { result, report, scenario: tuned, swarm, counters })
+}
