@@ -10,7 +10,13 @@ use waylay_core::sim::{Scenario, Simulation};
 use waylay_core::trajectory::Circle;
 use waylay_core::Torques;
 
+/// The firmware's output, built and run once for all the tests here.
 fn firmware_output() -> String {
+    static OUT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    OUT.get_or_init(build_and_run).clone()
+}
+
+fn build_and_run() -> String {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/firmware");
     let build = Command::new(env!("CARGO"))
         .args(["build", "--release", "--quiet"])
@@ -93,4 +99,23 @@ fn firmware_summary_equals_the_host_f32_run_bit_for_bit() {
     }
     assert!(out.contains("steps 10000"));
     assert!(out.contains("control_step instructions_mean"));
+}
+
+/// The loop as a firmware runs it (SysTick at 1 kHz, encoder odometry) intercepts and tracks.
+#[test]
+fn the_timer_driven_loop_with_odometry_tracks_the_circle() {
+    let out = firmware_output();
+    let number = |name: &str| -> f64 {
+        out.lines()
+            .find_map(|l| {
+                l.strip_prefix(name).map(|v| v.split_whitespace().next().unwrap_or("").parse().unwrap())
+            })
+            .unwrap_or_else(|| panic!("no {name} in {out}"))
+    };
+    assert_eq!(number("timer ticks "), 10_000.0);
+    // Dead reckoning from 4096-count encoders drifts by centimetres in 10 s, and the robot,
+    // steered by it, stays within a few centimetres of the target.
+    assert!(number("timer odometry_drift_m ") < 0.05);
+    assert!(number("timer final_distance_to_target_m ") < 0.05);
+    assert!(out.contains("timer control_step instructions_mean"));
 }

@@ -75,8 +75,8 @@ pub use heading::{
     HeadingStrategy, InterceptHeading, InterceptStatus, Interception, LineOfSight, RateSource, TargetState,
 };
 pub use model::{
-    DynamicController, DynamicState, Pose, RobotParams, TorqueCommand, Torques, Velocity, VelocityLoop,
-    WheelSpeeds,
+    DynamicController, DynamicState, Odometry, Pose, RobotParams, TorqueCommand, Torques, Velocity,
+    VelocityLoop, WheelSpeeds,
 };
 pub use posture_error::PostureError;
 pub use real::Real;

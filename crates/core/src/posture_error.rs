@@ -32,7 +32,7 @@ impl<T: Real> PostureError<T> {
     /// ```
     #[inline]
     pub fn new(robot: &Pose<T>, x_d: T, y_d: T, theta_d: T) -> Self {
-        let (s, c) = (robot.theta.sin(), robot.theta.cos());
+        let (s, c) = robot.theta.sin_cos();
         let dx = x_d - robot.x;
         let dy = y_d - robot.y;
         Self { x: c * dx + s * dy, y: -s * dx + c * dy, theta: wrap_angle(theta_d - robot.theta) }
@@ -50,11 +50,8 @@ impl<T: Real> PostureError<T> {
     /// ```
     #[inline]
     pub fn derivative(&self, u: Velocity<T>, v_d: T, w_d: T) -> PostureError<T> {
-        PostureError {
-            x: self.y * u.w - u.v + v_d * self.theta.cos(),
-            y: -self.x * u.w + v_d * self.theta.sin(),
-            theta: w_d - u.w,
-        }
+        let (s, c) = self.theta.sin_cos();
+        PostureError { x: self.y * u.w - u.v + v_d * c, y: -self.x * u.w + v_d * s, theta: w_d - u.w }
     }
 
     /// `x_e^2 + y_e^2 + theta_e^2`, the integrand of the ITSE (eq. 24) without the time weight.

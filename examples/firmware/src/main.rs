@@ -3,11 +3,15 @@
 //! dynamic plant stepped on the device as a stand-in for the motors.
 //!
 //! Prints, through semihosting, the run's summary with every number as its exact f32 bits, then
-//! how many instructions one control step takes and how much stack it uses, and exits with 0
-//! (a panic exits with 1).
+//! how many instructions one control step takes and how much stack it uses; then runs the loop as
+//! a firmware does (`timer`): from the SysTick exception at 1 kHz, with the pose from wheel-encoder
+//! odometry, and reports its cost and the share of an 80 MHz Cortex-M4F it takes. Exits with 0 (a
+//! panic exits with 1).
 
 #![no_std]
 #![no_main]
+
+mod timer;
 
 use core::panic::PanicInfo;
 use cortex_m::peripheral::{syst::SystClkSource, Peripherals, SYST};
@@ -16,8 +20,8 @@ use cortex_m_semihosting::{debug, hprintln};
 use waylay_core::closed_loop::{ClosedLoop, LoopConfig, Metrics};
 use waylay_core::trajectory::{Circle, Trajectory};
 use waylay_core::{
-    Controller, DynamicController, DynamicState, HeadingStrategy, Pose, RobotParams, TargetState, Torques,
-    Tracker, Velocity,
+    Controller, DynamicController, DynamicState, HeadingStrategy, Odometry, Pose, RobotParams, TargetState,
+    Torques, Tracker, Velocity,
 };
 
 /// The control step a firmware calls from its 1 kHz timer interrupt: measured pose and body
@@ -150,7 +154,70 @@ fn main() -> ! {
     });
     hprintln!("control_step stack_bytes {}", used);
     hprintln!("tracker_state_bytes {}", core::mem::size_of::<Tracker<f32>>());
+    from_the_timer(p.SYST, &config);
     exit(debug::EXIT_SUCCESS)
+}
+
+/// 3. The loop as a firmware runs it: 10 s of 1 kHz SysTick exceptions with encoder odometry.
+fn from_the_timer(mut syst: SYST, config: &LoopConfig<f32>) {
+    let tracker = Tracker::new(
+        HeadingStrategy::intercept(),
+        Controller::sliding_mode(),
+        DynamicController::new(RobotParams::paper()),
+    );
+    let params = RobotParams::<f32>::paper();
+    let robot = timer::Robot {
+        tracker,
+        odometry: Odometry::new(
+            config.initial.pose,
+            params.half_track,
+            params.wheel_radius,
+            timer::COUNTS_PER_TURN,
+        ),
+        reference: Circle::paper(),
+        plant: config.initial,
+        params,
+        wheel_angles: (0.0, 0.0),
+        ticks: 0,
+        steps: config.steps as u32,
+        step_counts: (0, 0),
+        work_counts: (0, 0),
+    };
+    cortex_m::interrupt::free(|cs| timer::ROBOT.borrow(cs).replace(Some(robot)));
+    syst.disable_counter();
+    syst.set_reload(timer::RELOAD);
+    syst.clear_current();
+    syst.enable_interrupt();
+    syst.enable_counter();
+    while !timer::DONE.load(core::sync::atomic::Ordering::SeqCst) {
+        cortex_m::asm::wfi();
+    }
+    syst.disable_interrupt();
+    cortex_m::interrupt::free(|cs| {
+        let cell = timer::ROBOT.borrow(cs).borrow();
+        let Some(r) = cell.as_ref() else { return };
+        let per = u64::from(timer::INSTRUCTIONS_PER_COUNT);
+        let n = u64::from(r.ticks.max(1));
+        let (step_mean, work_mean) = (r.step_counts.0 * per / n, r.work_counts.0 * per / n);
+        hprintln!("timer ticks {}", r.ticks);
+        hprintln!(
+            "timer control_step instructions_mean {} max {}",
+            step_mean,
+            u64::from(r.step_counts.1) * per
+        );
+        hprintln!(
+            "timer control_work instructions_mean {} max {}",
+            work_mean,
+            u64::from(r.work_counts.1) * per
+        );
+        // 80,000 cycles a millisecond at 80 MHz; counted here as one instruction a cycle.
+        hprintln!("timer share_of_80mhz_per_mille {}", work_mean * 1000 / 80_000);
+        let target = r.reference.sample(timer::DT * r.ticks as f32);
+        let err = r.plant.pose.distance(&target.pose);
+        let drift = r.plant.pose.distance(&r.odometry.pose);
+        hprintln!("timer final_distance_to_target_m {}", err);
+        hprintln!("timer odometry_drift_m {}", drift);
+    });
 }
 
 #[panic_handler]

@@ -165,11 +165,10 @@ impl<T: Real> KinematicController<T> for Backstepping<T> {
     #[inline]
     fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
         let e = &input.error;
-        let feedforward = Velocity::new(input.v_d * e.theta.cos(), input.w_d);
-        let feedback = Velocity::new(
-            self.k1 * self.v_x,
-            self.k2 * input.v_d * e.y + self.k3 * input.v_d * e.theta.sin(),
-        );
+        let (sin_e, cos_e) = e.theta.sin_cos();
+        let feedforward = Velocity::new(input.v_d * cos_e, input.w_d);
+        let feedback =
+            Velocity::new(self.k1 * self.v_x, self.k2 * input.v_d * e.y + self.k3 * input.v_d * sin_e);
         self.v_x = self.shunting.step(self.v_x, e.x, input.dt);
         ControlOutput {
             command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),

@@ -74,9 +74,9 @@ impl<T: Real> KinematicController<T> for Kanayama<T> {
     #[inline]
     fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
         let e = &input.error;
-        let feedforward = Velocity::new(input.v_d * e.theta.cos(), input.w_d);
-        let feedback =
-            Velocity::new(self.kx * e.x, input.v_d * (self.ky * e.y + self.ktheta * e.theta.sin()));
+        let (sin_e, cos_e) = e.theta.sin_cos();
+        let feedforward = Velocity::new(input.v_d * cos_e, input.w_d);
+        let feedback = Velocity::new(self.kx * e.x, input.v_d * (self.ky * e.y + self.ktheta * sin_e));
         ControlOutput {
             command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),
             feedforward,

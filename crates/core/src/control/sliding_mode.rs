@@ -144,7 +144,8 @@ impl<T: Real> SlidingMode<T> {
             Lambda2::StateDependent { kappa } => l3 * kappa / (e.x.abs() + T::ONE),
         };
         let sigma = [l1 * e.x, l2 * e.y + l3 * e.theta];
-        let a0 = [l1 * input.v_d * e.theta.cos(), l2 * input.v_d * e.theta.sin() + l3 * input.w_d];
+        let (sin_e, cos_e) = e.theta.sin_cos();
+        let a0 = [l1 * input.v_d * cos_e, l2 * input.v_d * sin_e + l3 * input.w_d];
         let det_factor = l2 * e.x + l3;
         let sigma_star = [-l1.sq() * e.x, l1.sq() * e.x * e.y - det_factor * sigma[1]];
         let margin = self.singularity_margin;

@@ -31,7 +31,8 @@ impl<T: Real> TargetState<T> {
     /// World-frame velocity `(x_d', y_d')` (m/s).
     #[inline]
     pub fn world_velocity(&self) -> (T, T) {
-        (self.v * self.pose.theta.cos(), self.v * self.pose.theta.sin())
+        let (s, c) = self.pose.theta.sin_cos();
+        (self.v * c, self.v * s)
     }
 }
 
@@ -66,8 +67,9 @@ impl<T: Real> Bearing<T> {
     pub fn new(robot: &Pose<T>, u: Velocity<T>, target: &TargetState<T>) -> Self {
         let Self { dx, dy, distance, theta, .. } = Self::position_only(robot, target);
         let (tvx, tvy) = target.world_velocity();
-        let ddx = tvx - u.v * robot.theta.cos();
-        let ddy = tvy - u.v * robot.theta.sin();
+        let (s, c) = robot.theta.sin_cos();
+        let ddx = tvx - u.v * c;
+        let ddy = tvy - u.v * s;
         let d_sq = distance.sq();
         let (theta_rate, distance_rate) = if d_sq > T::ZERO && d_sq.is_finite() {
             ((dx * ddy - dy * ddx) / d_sq, (dx * ddx + dy * ddy) / distance)

@@ -91,7 +91,7 @@ fn solve_on_bearing<T: Real>(
         return InterceptStatus::Unreachable;
     }
     let beta = wrap_angle(target.pose.theta - theta_tr);
-    let (sin_b, cos_b) = (beta.sin(), beta.cos());
+    let (sin_b, cos_b) = beta.sin_cos();
     let arg = target.v / v_i * sin_b;
     if !(arg.abs() <= T::ONE) {
         return InterceptStatus::Unreachable;
@@ -249,8 +249,9 @@ fn lead_rate<T: Real>(
     second_branch: bool,
 ) -> T {
     let beta = target.pose.theta - b.theta;
-    let arg = target.v / v_i * beta.sin();
-    let darg = (target.accel * beta.sin() + target.v * beta.cos() * (target.w - los_rate)) / v_i;
+    let (sin_b, cos_b) = beta.sin_cos();
+    let arg = target.v / v_i * sin_b;
+    let darg = (target.accel * sin_b + target.v * cos_b * (target.w - los_rate)) / v_i;
     // Near |a| = 1 the derivative of asin is unbounded; floor its denominator.
     let root = (T::ONE - arg.sq()).max(T::ZERO).sqrt().max(T::lit(1e-3));
     let rate = darg / root;

@@ -36,7 +36,8 @@ impl<T: Real> Pose<T> {
     /// ```
     #[inline]
     pub fn derivative(&self, u: Velocity<T>) -> Pose<T> {
-        Pose { x: u.v * self.theta.cos(), y: u.v * self.theta.sin(), theta: u.w }
+        let (s, c) = self.theta.sin_cos();
+        Pose { x: u.v * c, y: u.v * s, theta: u.w }
     }
 
     /// Distance (m) between the positions of two poses.

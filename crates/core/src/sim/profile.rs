@@ -87,7 +87,8 @@ impl<T: Real> VelocityProfile<T> {
         let velocity_at = |prof: &Self, t: T| {
             let (v, _) = prof.rates(t);
             let th = start.theta + prof.heading_change(t);
-            (v * th.cos(), v * th.sin())
+            let (s, c) = th.sin_cos();
+            (v * c, v * s)
         };
         for i in 0..n {
             let h = grid_dt;
@@ -172,7 +173,8 @@ impl<T: Real> Trajectory<T> for VelocityProfile<T> {
         let s = ((t - t0) / h).min(T::lit(1.0e9));
         let (va, _) = self.rates(t0);
         let (vb, _) = self.rates(t0 + h);
-        let (ma, mb) = ((va * a.theta.cos(), va * a.theta.sin()), (vb * b.theta.cos(), vb * b.theta.sin()));
+        let ((sa, ca), (sb, cb)) = (a.theta.sin_cos(), b.theta.sin_cos());
+        let (ma, mb) = ((va * ca, va * sa), (vb * cb, vb * sb));
         let (x, y) = if s <= T::ONE {
             let s2 = s * s;
             let s3 = s2 * s;

@@ -62,10 +62,11 @@ impl<T: Real> Trajectory<T> for Circle<T> {
         let w = self.turn_rate();
         let phi = self.start_angle + w * t;
         let side = if self.clockwise { -T::FRAC_PI_2 } else { T::FRAC_PI_2 };
+        let (s, c) = phi.sin_cos();
         TargetState {
             pose: Pose::new(
-                self.center_x + self.radius * phi.cos(),
-                self.center_y + self.radius * phi.sin(),
+                self.center_x + self.radius * c,
+                self.center_y + self.radius * s,
                 wrap_angle(phi + side),
             ),
             v: self.speed,

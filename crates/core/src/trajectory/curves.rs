@@ -38,8 +38,8 @@ pub struct Lemniscate<T> {
 impl<T: Real> Trajectory<T> for Lemniscate<T> {
     fn sample(&self, t: T) -> TargetState<T> {
         let s = self.rate * t + self.phase;
-        let (sn, cs) = (s.sin(), s.cos());
-        let (s2, c2) = ((T::TWO * s).sin(), (T::TWO * s).cos());
+        let (sn, cs) = s.sin_cos();
+        let (s2, c2) = (T::TWO * s).sin_cos();
         let den = [T::ONE + sn * sn, s2, T::TWO * c2];
         let a = self.a;
         let x = quotient([a * cs, -a * sn, -a * cs], den);
@@ -86,8 +86,8 @@ impl<T: Real> Trajectory<T> for FigureEight<T> {
     fn sample(&self, t: T) -> TargetState<T> {
         let s = self.rate * t + self.phase;
         let r = self.rate;
-        let (sn, cs) = (s.sin(), s.cos());
-        let (s2, c2) = ((T::TWO * s).sin(), (T::TWO * s).cos());
+        let (sn, cs) = s.sin_cos();
+        let (s2, c2) = (T::TWO * s).sin_cos();
         from_derivatives(
             self.center_x + self.a * sn,
             self.center_y + self.b * T::HALF * s2,
@@ -127,11 +127,11 @@ pub struct Sinusoid<T> {
 impl<T: Real> Trajectory<T> for Sinusoid<T> {
     fn sample(&self, t: T) -> TargetState<T> {
         let om = T::TAU / self.period;
-        let (sn, cs) = ((om * t).sin(), (om * t).cos());
+        let (sn, cs) = (om * t).sin_cos();
         // In the curve's own frame, then rotated by `heading`.
         let (u, du, ddu) = (self.speed * t, self.speed, T::ZERO);
         let (v, dv, ddv) = (self.amplitude * sn, self.amplitude * om * cs, -self.amplitude * om * om * sn);
-        let (sh, ch) = (self.heading.sin(), self.heading.cos());
+        let (sh, ch) = self.heading.sin_cos();
         let rot = |a: T, b: T| (ch * a - sh * b, sh * a + ch * b);
         let (x, y) = rot(u, v);
         let (dx, dy) = rot(du, dv);

@@ -26,8 +26,9 @@ impl<T: Real> Trajectory<T> for Line<T> {
     #[inline]
     fn sample(&self, t: T) -> TargetState<T> {
         let d = self.speed * t;
+        let (s, c) = self.heading.sin_cos();
         TargetState {
-            pose: Pose::new(self.x0 + d * self.heading.cos(), self.y0 + d * self.heading.sin(), self.heading),
+            pose: Pose::new(self.x0 + d * c, self.y0 + d * s, self.heading),
             v: self.speed,
             w: T::ZERO,
             accel: T::ZERO,

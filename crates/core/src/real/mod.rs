@@ -1,8 +1,12 @@
 //! The scalar type of every computation in core: `f32` or `f64`.
 //!
-//! Every transcendental function is routed through the [`libm`] crate, with `std` as well as
-//! without it, so that the host, the browser (wasm32) and a Cortex-M4F compute the same bits for
-//! the same inputs: IEEE basic operations are exact on all three, and libm is the same code.
+//! Every transcendental function is the same code on every target, with `std` as well as without
+//! it, so that the host, the browser (wasm32) and a Cortex-M4F compute the same bits for the same
+//! inputs (IEEE basic operations are exact on all three): for `f64` the [`libm`] crate; for `f32`
+//! the kernels of `f32_kernels` (sine, cosine, arc tangent, arc sine, square root, hypot), which
+//! compute in `f32` so that a single-precision FPU runs them in hardware, and libm for the rest.
+
+mod f32_kernels;
 
 use core::fmt::{Debug, Display};
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -65,6 +69,9 @@ pub trait Real:
     fn sin(self) -> Self;
     /// Cosine (libm).
     fn cos(self) -> Self;
+    /// `(sin, cos)` with one argument reduction (libm's `sincos`): the same bits as `sin` and
+    /// `cos` apart, for about half the work.
+    fn sin_cos(self) -> (Self, Self);
     /// Four-quadrant arc tangent of `self / x` (libm), in [-pi, pi].
     fn atan2(self, x: Self) -> Self;
     /// Arc sine (libm), in [-pi/2, pi/2]; NaN outside [-1, 1].
@@ -134,8 +141,8 @@ pub trait Real:
 }
 
 macro_rules! impl_real {
-    ($t:ident, $m:ident, $sin:ident, $cos:ident, $atan2:ident, $asin:ident, $sqrt:ident,
-     $exp:ident, $fabs:ident, $hypot:ident, $floor:ident, $rem:ident) => {
+    ($t:ident, $m:ident, $sin:path, $cos:path, $atan2:path, $asin:path, $sqrt:path,
+     $exp:path, $fabs:path, $hypot:path, $floor:path, $rem:path, $sincos:path) => {
         impl Real for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -158,43 +165,47 @@ macro_rules! impl_real {
             }
             #[inline]
             fn sin(self) -> Self {
-                libm::$sin(self)
+                $sin(self)
             }
             #[inline]
             fn cos(self) -> Self {
-                libm::$cos(self)
+                $cos(self)
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                $sincos(self)
             }
             #[inline]
             fn atan2(self, x: Self) -> Self {
-                libm::$atan2(self, x)
+                $atan2(self, x)
             }
             #[inline]
             fn asin(self) -> Self {
-                libm::$asin(self)
+                $asin(self)
             }
             #[inline]
             fn sqrt(self) -> Self {
-                libm::$sqrt(self)
+                $sqrt(self)
             }
             #[inline]
             fn exp(self) -> Self {
-                libm::$exp(self)
+                $exp(self)
             }
             #[inline]
             fn abs(self) -> Self {
-                libm::$fabs(self)
+                $fabs(self)
             }
             #[inline]
             fn hypot(self, y: Self) -> Self {
-                libm::$hypot(self, y)
+                $hypot(self, y)
             }
             #[inline]
             fn floor(self) -> Self {
-                libm::$floor(self)
+                $floor(self)
             }
             #[inline]
             fn remainder(self, y: Self) -> Self {
-                libm::$rem(self, y)
+                $rem(self, y)
             }
             #[inline]
             fn is_finite(self) -> bool {
@@ -204,8 +215,38 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, f32, sinf, cosf, atan2f, asinf, sqrtf, expf, fabsf, hypotf, floorf, remainderf);
-impl_real!(f64, f64, sin, cos, atan2, asin, sqrt, exp, fabs, hypot, floor, remainder);
+impl_real!(
+    f64,
+    f64,
+    libm::sin,
+    libm::cos,
+    libm::atan2,
+    libm::asin,
+    libm::sqrt,
+    libm::exp,
+    libm::fabs,
+    libm::hypot,
+    libm::floor,
+    libm::remainder,
+    libm::sincos
+);
+// f32: the trigonometric, square-root and hypot kernels computed in f32 (`f32_kernels`), so that a
+// single-precision FPU runs them in hardware; the rest from libm.
+impl_real!(
+    f32,
+    f32,
+    f32_kernels::sin,
+    f32_kernels::cos,
+    f32_kernels::atan2,
+    f32_kernels::asin,
+    f32_kernels::sqrt,
+    libm::expf,
+    libm::fabsf,
+    f32_kernels::hypot,
+    libm::floorf,
+    libm::remainderf,
+    f32_kernels::sin_cos
+);
 
 #[cfg(test)]
 mod tests {
@@ -217,6 +258,32 @@ mod tests {
         assert_eq!(Real::max(1.0, f64::NAN), 1.0);
         assert_eq!(f64::NAN.clamp_to(-1.0, 1.0), -1.0);
         assert_eq!(5.0f32.clamp_to(-1.0, 1.0), 1.0);
+    }
+
+    #[test]
+    fn sin_cos_is_sin_and_cos_bit_for_bit() {
+        // Dense over the angles a run meets (headings that wind up to hundreds of rad), the
+        // tiny arguments where the special cases differ, and a few huge ones.
+        let mut x = -700.0f64;
+        while x < 700.0 {
+            for v in [x, x * 1e-9, x * 1e-300] {
+                let (s, c) = v.sin_cos();
+                assert_eq!((s.to_bits(), c.to_bits()), (v.sin().to_bits(), v.cos().to_bits()), "f64 {v:e}");
+                let f = v as f32;
+                let (s, c) = f.sin_cos();
+                assert_eq!((s.to_bits(), c.to_bits()), (f.sin().to_bits(), f.cos().to_bits()), "f32 {f:e}");
+            }
+            x += 0.000_731;
+        }
+        for v in [1e10, -3e15, 1e300, f64::MIN_POSITIVE, 2.0f64.powi(-27), 2.0f64.powi(-26), 3e38] {
+            assert_eq!(v.sin_cos(), (v.sin(), v.cos()), "{v:e}");
+            let f = v as f32;
+            if f.is_finite() {
+                assert_eq!(f.sin_cos(), (f.sin(), f.cos()), "{f:e}");
+            }
+        }
+        let (s, c) = f32::INFINITY.sin_cos();
+        assert!(s.is_nan() && c.is_nan());
     }
 
     #[test]
