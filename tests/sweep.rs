@@ -76,12 +76,12 @@ fn summary_is_the_rows_aggregated_by_hand() {
     // A loss is a case where the interception heading's ITSE is above a classical one's.
     let by_hand = rows
         .iter()
-        .filter(|r| r.strategy == "intercept")
+        .filter(|r| r.strategy == waylay_core::HeadingKind::Intercept)
         .flat_map(|r| {
             rows.iter().filter(move |o| {
                 o.case.index == r.case.index
                     && o.controller == r.controller
-                    && o.strategy != "intercept"
+                    && o.strategy != waylay_core::HeadingKind::Intercept
                     && match (o.itse, r.itse) {
                         (Some(theirs), Some(ours)) => theirs < ours,
                         (Some(_), None) => true,

@@ -58,6 +58,20 @@ fn compare_tables() {
 }
 
 #[test]
+fn sweep_summary_json_and_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("sweep.toml");
+    std::fs::write(
+        &f,
+        "name = \"small-sweep\"\n[simulation]\nhorizon = 3.0\n[sweep]\ncases = 8\nseed = 2\n\
+         start_x = [2.0, 8.0]\nstart_y = [-3.0, 3.0]\nmass_scale = [0.9, 1.1]\n",
+    )
+    .unwrap();
+    insta::assert_snapshot!("sweep_summary_json", json(&["sweep", f.to_str().unwrap(), "--json", "--quiet"]));
+    insta::assert_snapshot!("sweep_table", stdout(&["sweep", f.to_str().unwrap(), "--quiet"]));
+}
+
+#[test]
 fn quick_report() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");

@@ -13,6 +13,7 @@ use std::path::Path;
 use waylay_core::sweep::{
     run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, Loss, RunRow,
 };
+use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::{load, ScenarioFile, SweepSettings};
 
 #[derive(Serialize)]
@@ -74,8 +75,8 @@ fn summary_of(
         groups: groups
             .iter()
             .map(|g| GroupJson {
-                controller: g.controller.clone(),
-                strategy: g.strategy.clone(),
+                controller: g.controller.name().into(),
+                strategy: g.strategy.name().into(),
                 runs: g.runs,
                 failed: g.failed,
                 converged_share: g.converged_share,
@@ -89,8 +90,8 @@ fn summary_of(
             .iter()
             .map(|l| LossJson {
                 case: l.case,
-                controller: l.controller.clone(),
-                versus: l.versus.clone(),
+                controller: l.controller.name().into(),
+                versus: l.versus.name().into(),
                 itse_intercept: l.itse_intercept,
                 itse_versus: l.itse_versus,
             })
@@ -109,8 +110,8 @@ fn print_table(
         .iter()
         .map(|g| {
             vec![
-                g.controller.clone(),
-                g.strategy.clone(),
+                g.controller.name().into(),
+                g.strategy.name().into(),
                 format!("{:.1} %", 100.0 * g.converged_share),
                 g.failed.to_string(),
                 num(g.convergence.median, 3),
@@ -142,12 +143,12 @@ fn print_table(
     ];
     crate::output::say(&markdown(&headers, &body))?;
     say!("\ncases where the interception heading has a higher ITSE than a classical one: {}", losses.len());
-    let mut controllers: Vec<&str> = sweep.configs.iter().map(|c| c.1.name()).collect();
+    let mut controllers: Vec<ControllerKind> = sweep.configs.iter().map(|c| c.1.kind()).collect();
     controllers.dedup();
     for c in controllers {
-        for v in ["reference", "line_of_sight"] {
+        for v in [HeadingKind::Reference, HeadingKind::LineOfSight] {
             let n = losses.iter().filter(|l| l.controller == c && l.versus == v).count();
-            say!("  {c}: worse than {v} in {n} of {} cases", s.cases);
+            say!("  {}: worse than {} in {n} of {} cases", c.name(), v.name(), s.cases);
         }
     }
     Ok(())
@@ -163,7 +164,7 @@ fn write_all(
 ) -> CliResult<Vec<String>> {
     csv::write_runs(&dir.path("runs.csv"), rows)?;
     json::write(&dir.path("summary.json"), s)?;
-    let label = |r: &RunRow| format!("{} {}", r.controller, r.strategy);
+    let label = |r: &RunRow| format!("{} {}", r.controller.name(), r.strategy.name());
     let mut labels: Vec<String> = Vec::new();
     for r in rows {
         if !labels.contains(&label(r)) {
@@ -204,7 +205,7 @@ fn write_all(
         for (strategy, controller) in &sweep.configs {
             let pts: Vec<(f64, f64, Option<f64>)> = rows
                 .iter()
-                .filter(|r| r.controller == controller.name() && r.strategy == strategy.name())
+                .filter(|r| r.controller == controller.kind() && r.strategy == strategy.kind())
                 .map(|r| (r.start.x, r.start.y, r.convergence))
                 .collect();
             let name = format!("map-{}-{}.svg", controller.name(), strategy.name());

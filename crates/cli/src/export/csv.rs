@@ -47,8 +47,8 @@ pub fn write_runs(path: &Path, rows: &[RunRow]) -> CliResult<()> {
         let mut rec = vec![
             r.case.index.to_string(),
             r.case.reference.to_string(),
-            r.controller.into(),
-            r.strategy.into(),
+            r.controller.name().into(),
+            r.strategy.name().into(),
         ];
         rec.extend(r.case.values.iter().map(|v| cell(*v)));
         rec.extend([

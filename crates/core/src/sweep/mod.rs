@@ -18,7 +18,7 @@ mod stats;
 pub use stats::{quantile, summarize, Distribution, GroupSummary, Loss};
 
 use crate::sim::{Reference, Scenario, Simulation};
-use crate::{Controller, HeadingStrategy, Pose};
+use crate::{Controller, ControllerKind, HeadingKind, HeadingStrategy, Pose};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -299,10 +299,10 @@ fn apply_dimension(s: &mut Scenario<f64>, d: Dimension, x: f64) {
 pub struct RunRow {
     /// The case.
     pub case: Case,
-    /// Controller name.
-    pub controller: &'static str,
-    /// Strategy name.
-    pub strategy: &'static str,
+    /// The controller.
+    pub controller: ControllerKind,
+    /// The heading strategy.
+    pub strategy: HeadingKind,
     /// The start pose of the case.
     pub start: Pose<f64>,
     /// ITSE on the tracking error (`None` for a failed run).
@@ -350,8 +350,8 @@ pub fn run_campaign_with_progress(
                     match outcome {
                         Ok(r) => RunRow {
                             case: *case,
-                            controller: controller.name(),
-                            strategy: strategy.name(),
+                            controller: controller.kind(),
+                            strategy: strategy.kind(),
                             start,
                             itse: Some(r.metrics.tracking.itse),
                             convergence: r.metrics.tracking.convergence_time,
@@ -360,8 +360,8 @@ pub fn run_campaign_with_progress(
                         },
                         Err(e) => RunRow {
                             case: *case,
-                            controller: controller.name(),
-                            strategy: strategy.name(),
+                            controller: controller.kind(),
+                            strategy: strategy.kind(),
                             start,
                             itse: None,
                             convergence: None,

@@ -1,7 +1,7 @@
 //! Distributions of a campaign's results.
 
 use super::RunRow;
-use std::string::String;
+use crate::{ControllerKind, HeadingKind};
 use std::vec::Vec;
 
 /// The `q`-quantile (0 to 1) of `values` by linear interpolation between order statistics
@@ -56,9 +56,9 @@ pub struct Loss {
     /// The case index.
     pub case: usize,
     /// Controller.
-    pub controller: String,
+    pub controller: ControllerKind,
     /// The classical heading that did better.
-    pub versus: String,
+    pub versus: HeadingKind,
     /// ITSE (tracking) of the interception heading (`None`: its run failed).
     pub itse_intercept: Option<f64>,
     /// ITSE (tracking) of the classical heading.
@@ -69,9 +69,9 @@ pub struct Loss {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroupSummary {
     /// Controller.
-    pub controller: String,
+    pub controller: ControllerKind,
     /// Strategy.
-    pub strategy: String,
+    pub strategy: HeadingKind,
     /// Runs.
     pub runs: usize,
     /// Runs that failed (non-finite state or command bound).
@@ -89,7 +89,7 @@ pub struct GroupSummary {
 /// The summary of a campaign: one group per (controller, strategy) in first-seen order, and the
 /// cases where the interception heading's ITSE is higher than a classical heading's.
 pub fn summarize(rows: &[RunRow]) -> (Vec<GroupSummary>, Vec<Loss>) {
-    let mut keys: Vec<(&str, &str)> = Vec::new();
+    let mut keys: Vec<(ControllerKind, HeadingKind)> = Vec::new();
     for r in rows {
         if !keys.contains(&(r.controller, r.strategy)) {
             keys.push((r.controller, r.strategy));
@@ -103,8 +103,8 @@ pub fn summarize(rows: &[RunRow]) -> (Vec<GroupSummary>, Vec<Loss>) {
             let itse: Vec<f64> = g.iter().filter_map(|r| r.itse).collect();
             let energy: Vec<f64> = g.iter().filter_map(|r| r.energy).collect();
             GroupSummary {
-                controller: (*c).into(),
-                strategy: (*s).into(),
+                controller: *c,
+                strategy: *s,
                 runs: g.len(),
                 failed: g.iter().filter(|r| r.failure.is_some()).count(),
                 converged_share: if g.is_empty() { 0.0 } else { conv.len() as f64 / g.len() as f64 },
@@ -115,17 +115,19 @@ pub fn summarize(rows: &[RunRow]) -> (Vec<GroupSummary>, Vec<Loss>) {
         })
         .collect();
     let mut losses = Vec::new();
-    for r in rows.iter().filter(|r| r.strategy == "intercept") {
+    for r in rows.iter().filter(|r| r.strategy == HeadingKind::Intercept) {
         for o in rows.iter().filter(|o| {
-            o.case.index == r.case.index && o.controller == r.controller && o.strategy != "intercept"
+            o.case.index == r.case.index
+                && o.controller == r.controller
+                && o.strategy != HeadingKind::Intercept
         }) {
             // A failed interception run loses to any finished classical one.
             let ours = r.itse.unwrap_or(f64::INFINITY);
             if let Some(theirs) = o.itse.filter(|t| *t < ours) {
                 losses.push(Loss {
                     case: r.case.index,
-                    controller: r.controller.into(),
-                    versus: o.strategy.into(),
+                    controller: r.controller,
+                    versus: o.strategy,
                     itse_intercept: r.itse,
                     itse_versus: theirs,
                 });
