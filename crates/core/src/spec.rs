@@ -45,7 +45,7 @@ impl fmt::Display for Accepted {
             Self::Finite => f.write_str("a finite number"),
             Self::NonNegative => f.write_str("a finite number >= 0"),
             Self::Positive => f.write_str("a finite number > 0"),
-            Self::Between(lo, hi) => write!(f, "a number in [{lo}, {hi}]"),
+            Self::Between(lo, hi) => write!(f, "a number in [{}, {}]", Num(*lo), Num(*hi)),
         }
     }
 }
@@ -93,4 +93,27 @@ pub(crate) const fn spec(
     doc: &'static str,
 ) -> ParamSpec {
     ParamSpec { name, unit, default, accepted, typical, doc }
+}
+
+/// A number as messages show it: plainly (`4.5`, `-1`, `NaN`), or in exponent form when plain
+/// digits would run long (`1e-300`, `2.5e20`).
+///
+/// ```
+/// use waylay_core::spec::Num;
+/// assert_eq!(Num(4.5).to_string(), "4.5");
+/// assert_eq!(Num(1e-300).to_string(), "1e-300");
+/// assert_eq!(Num(-2.5e20).to_string(), "-2.5e20");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-4..1e15).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }

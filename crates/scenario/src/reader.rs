@@ -6,6 +6,7 @@ use crate::error::{line_col, quoted, InputError};
 use crate::key::{list, Key, Ty};
 use std::cell::RefCell;
 use toml_edit::{Item, TableLike, Value};
+use waylay_core::spec::Num;
 
 /// The text being read and the name it is reported under.
 #[derive(Clone, Copy, Debug)]
@@ -42,7 +43,7 @@ pub(crate) fn shown(v: &Value) -> String {
     match v {
         Value::String(s) => quoted(s.value()),
         Value::Integer(i) => i.value().to_string(),
-        Value::Float(f) => f.value().to_string(),
+        Value::Float(f) => Num(*f.value()).to_string(),
         Value::Boolean(b) => b.value().to_string(),
         Value::Array(a) => {
             let items: Vec<String> = a.iter().take(8).map(shown).collect();
@@ -150,7 +151,7 @@ impl<'a> Table<'a> {
         if accepted.contains(x) {
             Ok(Some(x))
         } else {
-            Err(self.reject(key, &x.to_string()))
+            Err(self.reject(key, &Num(x).to_string()))
         }
     }
 

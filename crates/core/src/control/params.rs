@@ -39,7 +39,7 @@ impl fmt::Display for ParamError {
                 Ok(())
             }
             Self::OutOfRange { name, value, accepted } => {
-                write!(f, "{name} = {value} is not accepted: expected {accepted}")
+                write!(f, "{name} = {} is not accepted: expected {accepted}", crate::spec::Num(*value))
             }
         }
     }

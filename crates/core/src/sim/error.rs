@@ -17,7 +17,10 @@ pub struct ScenarioError {
 impl ScenarioError {
     /// An error for `field` with `value` and the accepted range `accepted`.
     pub fn new(field: impl Into<String>, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
-        Self { field: field.into(), value: value.to_string(), accepted: accepted.into() }
+        // A number shows in exponent form where plain digits would run long.
+        let value = value.to_string();
+        let value = value.parse::<f64>().map_or(value, |x| crate::spec::Num(x).to_string());
+        Self { field: field.into(), value, accepted: accepted.into() }
     }
 }
 

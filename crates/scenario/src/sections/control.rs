@@ -149,7 +149,7 @@ pub(crate) fn read_controller(t: &Table<'_>) -> Result<Controller<f64>, InputErr
     }
     c.check().map_err(|e| match e {
         ParamError::OutOfRange { name, value, accepted } => {
-            t.fail(name, format!("{value} is not accepted: expected {accepted}"))
+            t.fail(name, format!("{} is not accepted: expected {accepted}", waylay_core::spec::Num(value)))
         }
         other => t.fail_here(other.to_string()),
     })?;

@@ -4,6 +4,7 @@ use crate::key::{num, opt_num, point, Key};
 use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::Limits;
+use waylay_core::spec::Num;
 use waylay_core::{paper, Accepted, Pose, RobotParams, Velocity};
 
 const HALF_TRACK: Key =
@@ -89,7 +90,11 @@ pub(crate) fn read(t: &Table<'_>) -> Result<Robot, InputError> {
     if platform_mass > mass {
         return Err(t.fail(
             PLATFORM_MASS.name,
-            format!("{platform_mass} is not accepted: expected 0 < platform_mass <= mass ({mass} kg)"),
+            format!(
+                "{} is not accepted: expected 0 < platform_mass <= mass ({} kg)",
+                Num(platform_mass),
+                Num(mass)
+            ),
         ));
     }
     let model = RobotParams {

@@ -6,6 +6,7 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::{CommandBound, Thresholds};
 use waylay_core::sim::MAX_STEPS;
+use waylay_core::spec::Num;
 use waylay_core::{paper, Accepted};
 
 /// The largest trace a run may record (rows of about 500 bytes: half a gigabyte).
@@ -64,15 +65,20 @@ pub(crate) struct Run {
 pub(crate) fn read_simulation(t: &Table<'_>) -> Result<Run, InputError> {
     let (dt, horizon) = (t.num(&DT)?, t.num(&HORIZON)?);
     if dt > horizon {
-        return Err(
-            t.fail(DT.name, format!("{dt} is not accepted: expected at most the horizon ({horizon} s)"))
-        );
+        return Err(t.fail(
+            DT.name,
+            format!("{} is not accepted: expected at most the horizon ({} s)", Num(dt), Num(horizon)),
+        ));
     }
     let steps = horizon / dt;
     if steps > MAX_STEPS {
         return Err(t.fail(
             HORIZON.name,
-            format!("{horizon} is not accepted: expected at most {MAX_STEPS:e} steps of dt = {dt} s (here {steps:.3e})"),
+            format!(
+                "{} is not accepted: expected at most {MAX_STEPS:e} steps of dt = {} s (here {steps:.3e})",
+                Num(horizon),
+                Num(dt)
+            ),
         ));
     }
     let trace_decimation = t.size(&TRACE_DECIMATION)?;
@@ -81,9 +87,11 @@ pub(crate) fn read_simulation(t: &Table<'_>) -> Result<Run, InputError> {
         return Err(t.fail(
             HORIZON.name,
             format!(
-                "{horizon} is not accepted: expected a horizon whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
-                 {rows:.3e} rows of dt = {dt} s every {trace_decimation} steps; raise simulation.trace_decimation \
-                 or shorten the horizon)"
+                "{} is not accepted: expected a horizon whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
+                 {rows:.3e} rows of dt = {} s every {trace_decimation} steps; raise simulation.trace_decimation \
+                 or shorten the horizon)",
+                Num(horizon),
+                Num(dt)
             ),
         ));
     }

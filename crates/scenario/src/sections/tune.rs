@@ -5,6 +5,7 @@ use crate::key::{choice, int, num, opt_int, opt_num, Dv, Key, Ty};
 use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::CommandBound;
+use waylay_core::spec::Num;
 use waylay_core::tune::{Aggregate, InertiaRule, Metric, SwarmOptions, TunedParam};
 use waylay_core::{Accepted, Controller, KinematicController, Pose};
 
@@ -195,13 +196,17 @@ fn read_param(
     let [lo, hi] = waylay_core::paper::GAIN_BOUNDS;
     let (min, max) = (p.opt_num(&MIN)?.unwrap_or(lo), p.opt_num(&MAX)?.unwrap_or(hi));
     if min > max {
-        return Err(p.fail(MAX.name, format!("{max} is not accepted: expected max >= min ({min})")));
+        return Err(
+            p.fail(MAX.name, format!("{} is not accepted: expected max >= min ({})", Num(max), Num(min)))
+        );
     }
     let spec = controller.specs().iter().find(|s| s.name == name || (name == "bd" && s.name == "b"));
     if let Some(s) = spec {
         for (key, v) in [(&MIN, min), (&MAX, max)] {
             if !s.accepted.contains(v) {
-                return Err(p.fail(key.name, format!("{v} is not accepted: {name} must be {}", s.accepted)));
+                return Err(
+                    p.fail(key.name, format!("{} is not accepted: {name} must be {}", Num(v), s.accepted))
+                );
             }
         }
     }
