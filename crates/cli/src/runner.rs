@@ -236,7 +236,7 @@ pub fn tune_scenario(
         scenario: file.title(),
         controller: scenario.controller.name().into(),
         strategy: scenario.strategy.name().into(),
-        cost_metric: file.tune.cost.name().into(),
+        cost_metric: file.tune.cost.describe(),
         aggregate: file.tune.aggregate.name().into(),
         scenarios: objective.scenarios().len(),
         params: objective

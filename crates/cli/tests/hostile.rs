@@ -492,3 +492,32 @@ fn ctrl_c_stops_a_long_evaluation_at_once() {
     assert!(stderr(&o).contains("interrupted while the initial swarm was evaluated"), "{}", stderr(&o));
     assert!(!ck.exists(), "no checkpoint of a swarm that was never evaluated");
 }
+
+#[test]
+fn a_weighted_cost_with_a_constraint_is_what_the_tuned_run_costs() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("w.toml");
+    let text = paper().replace("horizon = 10.0", "horizon = 1.0").replace(
+        "cost = \"itse_control\"",
+        "cost = { itse_tracking = 1.0, torque_energy = 1e-5 }\nconstraint_weight = 2.0",
+    )
+        + "\n[tune.constraints]\npeak_torque = 100.0\n\n[tune.swarm]\nmax_iterations = 2\nswarm_size = 4\n";
+    std::fs::write(&f, text).unwrap();
+    let out = dir.path().join("t");
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    assert!(
+        r["cost_metric"].as_str().unwrap().contains("subject to peak_torque <= 100"),
+        "{}",
+        r["cost_metric"]
+    );
+    let o = run(&["simulate", out.join("tuned.toml").to_str().unwrap(), "--json"]);
+    let s: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let f = |k: &str| s[k].as_f64().unwrap();
+    let expected = f("itse_tracking")
+        + 1e-5 * f("torque_energy")
+        + 2.0 * ((f("peak_torque_nm") - 100.0).max(0.0) / 100.0);
+    let best = r["best_cost"].as_f64().unwrap();
+    assert!((best - expected).abs() <= 1e-12 * expected.max(1.0), "tuned {best} vs the run's {expected}");
+}

@@ -78,6 +78,19 @@ pub fn get_value(text: &str, path: &str) -> Option<String> {
     item.as_value().map(|v| v.to_string().trim().to_string())
 }
 
+/// Whether the text spells out `path`, as a value or as a table.
+pub fn has(text: &str, path: &str) -> bool {
+    let Ok(doc) = text.parse::<DocumentMut>() else { return false };
+    let mut item = doc.as_item();
+    for k in path.split('.') {
+        match item.get(k) {
+            Some(next) => item = next,
+            None => return false,
+        }
+    }
+    true
+}
+
 /// `text` without the key at `path` (its default applies again).
 pub fn remove_value(text: &str, path: &str) -> Result<String, EditError> {
     let mut doc = parse(text)?;

@@ -60,7 +60,7 @@ pub fn filled(file: &str, text: &str) -> Result<String, InputError> {
     let loaded = crate::load_str(file, text)?;
     let mut out = text.to_string();
     for (path, key) in candidates(text) {
-        if edit::get_value(&out, &path).is_some() {
+        if edit::has(&out, &path) {
             continue;
         }
         let Some(value) = default_text(&key) else { continue };

@@ -108,8 +108,9 @@ impl ScenarioFile {
         base.command_bound.get_or_insert(t.command_bound);
         let mut set = vec![base.clone()];
         set.extend(t.starts.iter().map(|p| Scenario { initial_pose: *p, ..base.clone() }));
-        let mut o = GainObjective::new(set, self.tuned_params(&scenario.controller), t.cost, t.aggregate)
-            .map_err(|e| self.error("tune", e.to_string()))?;
+        let mut o =
+            GainObjective::new(set, self.tuned_params(&scenario.controller), t.cost.clone(), t.aggregate)
+                .map_err(|e| self.error("tune", e.to_string()))?;
         o.penalty = t.penalty;
         Ok(o)
     }

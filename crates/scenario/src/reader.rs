@@ -102,6 +102,11 @@ impl<'a> Table<'a> {
         self.table.is_some_and(|t| t.contains_key(name))
     }
 
+    /// Whether `name` holds a table (`[a.name]` or `name = { ... }`) rather than a value.
+    pub(crate) fn holds_table(&self, name: &str) -> bool {
+        self.table.and_then(|t| t.get(name)).is_some_and(|i| i.as_table_like().is_some())
+    }
+
     /// Where `name`'s value starts, or the table.
     pub(crate) fn offset_of(&self, name: &str) -> Option<usize> {
         self.table

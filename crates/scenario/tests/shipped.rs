@@ -24,3 +24,35 @@ fn the_example_validates_and_is_the_defaults() {
     assert_eq!(f.scenario, empty.scenario);
     assert_eq!(f.tune, empty.tune);
 }
+
+#[test]
+fn a_weighted_cost_and_constraints_are_read_and_refused_when_meaningless() {
+    let text = "[tune]\ncost = { itse_tracking = 1.0, torque_energy = 1e-5 }\nconstraint_weight = 4.0\n\
+                [tune.constraints]\npeak_torque = 2.0\nconvergence_tracking = 3.0\n";
+    let f = waylay_scenario::load_str("c.toml", text).unwrap_or_else(|e| panic!("{e}"));
+    use waylay_core::tune::{Constraint, Metric};
+    assert_eq!(f.tune.cost.terms, vec![(Metric::ItseTracking, 1.0), (Metric::TorqueEnergy, 1e-5)]);
+    assert_eq!(
+        f.tune.cost.constraints,
+        vec![
+            Constraint { metric: Metric::ConvergenceTracking, max: 3.0 },
+            Constraint { metric: Metric::PeakTorque, max: 2.0 }
+        ]
+    );
+    assert_eq!(f.tune.cost.constraint_weight, 4.0);
+    // The filled-in file keeps the weights as they are.
+    let filled = waylay_scenario::fill::filled("c.toml", text).unwrap();
+    assert!(filled.contains("cost = { itse_tracking = 1.0, torque_energy = 1e-5 }"), "{filled}");
+    for (bad, names) in [
+        ("[tune]\ncost = {}\n", "tune.cost"),
+        ("[tune]\ncost = { bogus = 1.0 }\n", "tune.cost.bogus: unknown key"),
+        ("[tune]\ncost = { itse_tracking = -1.0 }\n", "tune.cost.itse_tracking: -1 is not accepted"),
+        ("[tune]\ncost = \"fast\"\n", "tune.cost: \"fast\" is not accepted"),
+        ("[tune.constraints]\npeak_torque = nan\n", "tune.constraints.peak_torque: NaN is not accepted"),
+        ("[tune.constraints]\npeak_torquee = 1.0\n", "tune.constraints.peak_torquee: unknown key"),
+        ("[tune]\nconstraint_weight = 0\n", "tune.constraint_weight: 0 is not accepted"),
+    ] {
+        let e = waylay_scenario::load_str("c.toml", bad).unwrap_err().to_string();
+        assert!(e.contains(names), "{bad:?}: {e}");
+    }
+}

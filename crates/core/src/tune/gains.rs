@@ -1,6 +1,6 @@
 //! The objective that tunes named controller parameters on one scenario or a set of them.
 
-use super::{Bounds, Metric, Objective, TuneError};
+use super::{Bounds, Cost, Objective, TuneError};
 use crate::sim::{Scenario, Simulation};
 use crate::KinematicController;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -56,7 +56,7 @@ pub fn default_params(controller: &crate::Controller<f64>) -> Vec<TunedParam> {
     controller.default_tuned().iter().map(|n| TunedParam { name: (*n).into(), min, max }).collect()
 }
 
-/// Tunes controller parameters: the cost of a position is the chosen metric of each scenario
+/// Tunes controller parameters: the cost of a position is the [`Cost`] of each scenario
 /// run with those parameters, combined by `aggregate`. A run that fails (non-finite state, or a
 /// command beyond the scenario's bound) costs `penalty`, and is counted.
 ///
@@ -73,7 +73,7 @@ pub fn default_params(controller: &crate::Controller<f64>) -> Vec<TunedParam> {
 pub struct GainObjective {
     scenarios: Vec<Scenario<f64>>,
     params: Vec<TunedParam>,
-    metric: Metric,
+    cost: Cost,
     aggregate: Aggregate,
     /// The cost of a failed run.
     pub penalty: f64,
@@ -91,9 +91,10 @@ impl GainObjective {
     pub fn new(
         scenarios: Vec<Scenario<f64>>,
         params: Vec<TunedParam>,
-        metric: Metric,
+        cost: impl Into<Cost>,
         aggregate: Aggregate,
     ) -> Result<Self, TuneError> {
+        let cost = cost.into();
         if scenarios.is_empty() {
             return Err(TuneError::new("tune: at least one scenario is needed"));
         }
@@ -124,7 +125,7 @@ impl GainObjective {
         Ok(Self {
             scenarios,
             params,
-            metric,
+            cost,
             aggregate,
             penalty: DEFAULT_PENALTY,
             runs: AtomicU64::new(0),
@@ -139,6 +140,11 @@ impl GainObjective {
             Ok(b) => b,
             Err(_) => unreachable_bounds(),
         }
+    }
+
+    /// What each run costs.
+    pub fn run_cost(&self) -> &Cost {
+        &self.cost
     }
 
     /// The tuned parameters.
@@ -184,7 +190,7 @@ impl GainObjective {
                 return None;
             }
         }
-        let c = self.metric.value(&sim.metrics(), horizon);
+        let c = self.cost.value(&sim.metrics(), horizon);
         c.is_finite().then_some(c)
     }
 

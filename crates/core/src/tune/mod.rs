@@ -10,6 +10,7 @@
 //! assert!(result.best_cost < 1e-6);
 //! ```
 
+mod cost;
 mod gains;
 mod metric;
 mod objective;
@@ -17,6 +18,7 @@ mod options;
 mod report;
 mod swarm;
 
+pub use cost::{Constraint, Cost};
 pub use gains::{default_params, Aggregate, GainObjective, TunedParam};
 pub use metric::Metric;
 pub use objective::Objective;

@@ -6,7 +6,7 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::CommandBound;
 use waylay_core::spec::Num;
-use waylay_core::tune::{Aggregate, InertiaRule, Metric, SwarmOptions, TunedParam};
+use waylay_core::tune::{Aggregate, Constraint, Cost, InertiaRule, Metric, SwarmOptions, TunedParam};
 use waylay_core::{Accepted, Controller, KinematicController, Pose};
 
 /// Most particles a swarm may have.
@@ -28,7 +28,14 @@ const COST: Key = choice(
     "cost",
     &Metric::NAMES,
     "itse_tracking",
-    "the metric minimised (docs/CONVENTIONS.md, convention 5)",
+    "the metric minimised (docs/CONVENTIONS.md, convention 5), or a weighted sum: { itse_tracking = 1.0, torque_energy = 1e-5 }",
+);
+const CONSTRAINT_WEIGHT: Key = num(
+    "constraint_weight",
+    "",
+    1.0,
+    Accepted::Positive,
+    "cost of a run 100 % beyond a bound of [tune.constraints] (the penalty grows in proportion)",
 );
 const AGGREGATE: Key = choice("aggregate", &Aggregate::NAMES, "mean", "how the costs of the starts combine");
 const SEED: Key = int("seed", 1, 0, i64::MAX, "seed of the swarm");
@@ -57,7 +64,23 @@ const STARTS: Key = Key {
 };
 
 /// The keys of `[tune]` (with its section `swarm`).
-pub const TUNE_KEYS: &[Key] = &[PARAMS, COST, AGGREGATE, SEED, PENALTY, BOUND_V, BOUND_W, STARTS];
+pub const TUNE_KEYS: &[Key] =
+    &[PARAMS, COST, CONSTRAINT_WEIGHT, AGGREGATE, SEED, PENALTY, BOUND_V, BOUND_W, STARTS];
+
+/// A metric's key in a weighted cost (`weight`) or in `[tune.constraints]` (`bound`).
+fn metric_key(m: Metric, bound: bool) -> Key {
+    let (a, doc) = if bound {
+        (Accepted::Finite, "the largest value a run may reach; beyond, its cost grows by constraint_weight times the relative excess")
+    } else {
+        (Accepted::NonNegative, "its weight in the cost")
+    };
+    Key { name: m.name(), ty: Ty::Num(a), default: Dv::None, unit: "", doc }
+}
+
+/// The keys of `[tune.constraints]` (and of a weighted `cost`): one per metric.
+pub fn metric_keys(bound: bool) -> Vec<Key> {
+    Metric::ALL.iter().map(|m| metric_key(*m, bound)).collect()
+}
 
 const NAME: Key = Key {
     name: "name",
@@ -135,8 +158,8 @@ pub const SWARM_KEYS: &[Key] = &[
 pub struct TuneSettings {
     /// The tuned parameters as the file lists them (empty: the controller's defaults).
     pub params: Vec<TunedParam>,
-    /// The cost.
-    pub cost: Metric,
+    /// The cost: a metric, or a weighted sum of them, with the constraints.
+    pub cost: Cost,
     /// How the starts' costs combine.
     pub aggregate: Aggregate,
     /// Seed of the swarm.
@@ -158,7 +181,7 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
     }
     let settings = TuneSettings {
         params,
-        cost: Metric::from_name(t.choice(&COST)?).unwrap_or_default(),
+        cost: read_cost(t)?,
         aggregate: Aggregate::from_name(t.choice(&AGGREGATE)?).unwrap_or_default(),
         seed: t.uint(&SEED)?,
         penalty: t.num(&PENALTY)?,
@@ -168,6 +191,34 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
     };
     t.finish(TUNE_KEYS)?;
     Ok(settings)
+}
+
+fn read_cost(t: &Table<'_>) -> Result<Cost, InputError> {
+    let terms = if t.holds_table(COST.name) {
+        let w = t.section("cost")?;
+        let mut terms = Vec::new();
+        for m in Metric::ALL {
+            if let Some(v) = w.opt_num(&metric_key(m, false))? {
+                terms.push((m, v));
+            }
+        }
+        w.finish(&metric_keys(false))?;
+        if terms.is_empty() {
+            return Err(w.fail_here("{} is not accepted: expected at least one metric with its weight"));
+        }
+        terms
+    } else {
+        vec![(Metric::from_name(t.choice(&COST)?).unwrap_or_default(), 1.0)]
+    };
+    let c = t.section("constraints")?;
+    let mut constraints = Vec::new();
+    for m in Metric::ALL {
+        if let Some(max) = c.opt_num(&metric_key(m, true))? {
+            constraints.push(Constraint { metric: m, max });
+        }
+    }
+    c.finish(&metric_keys(true))?;
+    Ok(Cost { terms, constraints, constraint_weight: t.num(&CONSTRAINT_WEIGHT)? })
 }
 
 fn read_param(
