@@ -9,7 +9,7 @@ use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use waylay_core::sim::{RunResult, Scenario, Simulation, Trace};
-use waylay_core::tune::{GainObjective, IterationInfo, StopReason, Swarm, SwarmResult};
+use waylay_core::tune::{polish, GainObjective, IterationInfo, StopReason, Swarm, SwarmResult};
 use waylay_scenario::ScenarioFile;
 
 /// Runs `scenario` with a trace kept every `decimation` steps.
@@ -105,8 +105,13 @@ pub struct TuneReport {
     pub scenarios: usize,
     /// Tuned values.
     pub params: Vec<TunedValue>,
-    /// Best cost.
+    /// Best cost: after the polish, when there was one.
     pub best_cost: f64,
+    /// The swarm's best cost, before the polish.
+    pub swarm_best_cost: f64,
+    /// What the local polish did, if it ran.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub polish: Option<PolishSummary>,
     /// Iterations.
     pub iterations: usize,
     /// Objective evaluations (each runs every scenario of the set).
@@ -178,24 +183,31 @@ impl Start {
     }
 }
 
-/// Tunes `scenario` with `objective` from `start`; after every iteration `save` sees the swarm
-/// and the counters. When `cancel` is set the interrupted iteration is discarded, so that the
-/// swarm returned (stop reason `Cancelled`) resumes exactly.
-pub fn tune_scenario(
+/// What the local polish after the swarm did (`result.json`'s `polish`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PolishSummary {
+    /// `nelder_mead`.
+    pub method: String,
+    /// Objective evaluations it spent (each runs every scenario of the set).
+    pub evaluations: usize,
+    /// The swarm's best cost, where it started.
+    pub start_cost: f64,
+    /// The cost it ended with (never above `start_cost`).
+    pub cost: f64,
+}
+
+/// A new swarm of the seed, or the checkpoint's, with the counters it carries.
+fn start_swarm(
     file: &ScenarioFile,
-    scenario: &Scenario<f64>,
     objective: &GainObjective,
     start: Start,
     cancel: &AtomicBool,
-    bar: &ProgressBar,
-    save: &mut dyn FnMut(&Swarm, u64, u64, f64) -> CliResult<()>,
-) -> CliResult<Tuned> {
-    let clock = Instant::now();
-    let (mut swarm, seed, runs0, failures0, seconds0) = match start {
+) -> CliResult<(Swarm, u64, (u64, u64, f64))> {
+    match start {
         Start::Resume(c) => {
             let mut s = c.swarm;
             s.resume();
-            (s, c.seed, c.runs, c.failures, c.seconds)
+            Ok((s, c.seed, (c.runs, c.failures, c.seconds)))
         }
         Start::Seed(seed) => {
             let s = Swarm::new(file.tune.swarm.clone(), objective.bounds(), seed, objective)
@@ -206,9 +218,26 @@ pub fn tune_scenario(
                         .into(),
                 ));
             }
-            (s, seed, 0, 0, 0.0)
+            Ok((s, seed, (0, 0, 0.0)))
         }
-    };
+    }
+}
+
+/// Tunes `scenario` with `objective` from `start`; after every iteration `save` sees the swarm
+/// and the counters. When `cancel` is set the interrupted iteration is discarded, so that the
+/// swarm returned (stop reason `Cancelled`) resumes exactly. A stopped swarm's best point is then
+/// polished (`[tune] polish`), unless that too is interrupted.
+pub fn tune_scenario(
+    file: &ScenarioFile,
+    scenario: &Scenario<f64>,
+    objective: &GainObjective,
+    start: Start,
+    cancel: &AtomicBool,
+    bar: &ProgressBar,
+    save: &mut dyn FnMut(&Swarm, u64, u64, f64) -> CliResult<()>,
+) -> CliResult<Tuned> {
+    let clock = Instant::now();
+    let (mut swarm, seed, (runs0, failures0, seconds0)) = start_swarm(file, objective, start, cancel)?;
     bar.set_length(file.tune.swarm.max_iterations_for(objective.params().len()) as u64);
     let mut show = |i: &IterationInfo<'_>| {
         bar.set_position(i.iteration as u64);
@@ -230,8 +259,23 @@ pub fn tune_scenario(
         save(&swarm, counters.0, counters.1, seconds0 + clock.elapsed().as_secs_f64())?;
     }
     bar.finish_and_clear();
-    let result = swarm.result();
-    let tuned = objective.apply(scenario, &result.best_position);
+    let mut result = swarm.result();
+    let polished = match (swarm.stopped(), file.tune.polish) {
+        (Some(StopReason::Cancelled), _) | (_, None) => None,
+        (_, Some(opts)) => {
+            let p = polish(objective, &objective.bounds(), &result.best_position, result.best_cost, opts);
+            if cancel.load(Ordering::Relaxed) {
+                // Cut short: keep the swarm's result, report the run as interrupted.
+                result.stop_reason = StopReason::Cancelled;
+                None
+            } else {
+                Some(p)
+            }
+        }
+    };
+    let all_runs = (runs0 + objective.runs(), failures0 + objective.failures());
+    let position = polished.as_ref().map_or(&result.best_position, |p| &p.position).clone();
+    let best_cost = polished.as_ref().map_or(result.best_cost, |p| p.cost);
     let report = TuneReport {
         scenario: file.title(),
         controller: scenario.controller.name().into(),
@@ -242,15 +286,22 @@ pub fn tune_scenario(
         params: objective
             .params()
             .iter()
-            .zip(&result.best_position)
+            .zip(&position)
             .map(|(p, v)| TunedValue { name: p.name.clone(), min: p.min, max: p.max, value: *v })
             .collect(),
-        best_cost: result.best_cost,
+        best_cost,
+        swarm_best_cost: result.best_cost,
+        polish: polished.map(|p| PolishSummary {
+            method: "nelder_mead".into(),
+            evaluations: p.evaluations,
+            start_cost: p.start_cost,
+            cost: p.cost,
+        }),
         iterations: result.iterations,
         evaluations: result.evaluations,
         stop_reason: result.stop_reason,
-        runs: counters.0,
-        failed_runs: counters.1,
+        runs: all_runs.0,
+        failed_runs: all_runs.1,
         swarm_size: swarm.size(),
         seed,
         seconds: seconds0 + clock.elapsed().as_secs_f64(),
@@ -258,5 +309,5 @@ pub fn tune_scenario(
         best_history: result.best_history.clone(),
         mean_history: result.mean_history.clone(),
     };
-    Ok(Tuned { result, report, scenario: tuned, swarm, counters })
+    Ok(Tuned { scenario: objective.apply(scenario, &position), result, report, swarm, counters })
 }

@@ -49,6 +49,12 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
         say!("  {} = {:.6}   (bounds [{}, {}])", p.name, p.value, p.min, p.max);
     }
     say!("best cost {:.6}", r.best_cost);
+    if let Some(p) = &r.polish {
+        say!(
+            "polish: {}, {} evaluations, from the swarm's {:.6} to {:.6}",
+            p.method, p.evaluations, p.start_cost, p.cost
+        );
+    }
     say!(
         "{} iterations, {} evaluations, {} runs ({} failed), {:.2} s on {} threads",
         r.iterations,

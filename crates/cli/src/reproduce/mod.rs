@@ -34,6 +34,8 @@ fn base_file(quick: bool) -> CliResult<ScenarioFile> {
         .map_err(|e| CliError::Run(format!("the shipped paper scenario: {e}")))?;
     // Each controller's own defaults: (g1, g2) or (A, B = D), both in [0.1, 100].
     f.tune.params.clear();
+    // The paper ran MATLAB's particleswarm, whose default has no local polish (HybridFcn).
+    f.tune.polish = None;
     if quick {
         f.scenario.horizon = 4.0;
         f.tune.swarm.swarm_size = Some(8);

@@ -15,6 +15,7 @@ mod gains;
 mod metric;
 mod objective;
 mod options;
+mod polish;
 mod report;
 mod swarm;
 
@@ -23,5 +24,6 @@ pub use gains::{default_params, Aggregate, GainObjective, TunedParam};
 pub use metric::Metric;
 pub use objective::Objective;
 pub use options::{Bounds, InertiaRule, SwarmOptions, TuneError};
+pub use polish::{polish, PolishOptions, PolishResult};
 pub use report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
 pub use swarm::Swarm;

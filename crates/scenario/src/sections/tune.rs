@@ -6,7 +6,9 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::CommandBound;
 use waylay_core::spec::Num;
-use waylay_core::tune::{Aggregate, Constraint, Cost, InertiaRule, Metric, SwarmOptions, TunedParam};
+use waylay_core::tune::{
+    Aggregate, Constraint, Cost, InertiaRule, Metric, PolishOptions, SwarmOptions, TunedParam,
+};
 use waylay_core::{Accepted, Controller, KinematicController, Pose};
 
 /// Most particles a swarm may have.
@@ -36,6 +38,19 @@ const CONSTRAINT_WEIGHT: Key = num(
     1.0,
     Accepted::Positive,
     "cost of a run 100 % beyond a bound of [tune.constraints] (the penalty grows in proportion)",
+);
+const POLISH: Key = choice(
+    "polish",
+    &["nelder_mead", "none"],
+    "nelder_mead",
+    "a local search from the swarm's best point (MATLAB's HybridFcn): a bounded Nelder-Mead simplex, or none",
+);
+const POLISH_EVALUATIONS: Key = int(
+    "polish_evaluations",
+    200,
+    2,
+    100_000,
+    "most objective evaluations of the polish (polish = \"nelder_mead\")",
 );
 const AGGREGATE: Key = choice("aggregate", &Aggregate::NAMES, "mean", "how the costs of the starts combine");
 const SEED: Key = int("seed", 1, 0, i64::MAX, "seed of the swarm");
@@ -172,6 +187,8 @@ pub struct TuneSettings {
     pub starts: Vec<Pose<f64>>,
     /// The swarm's options.
     pub swarm: SwarmOptions,
+    /// The local polish after the swarm, if any.
+    pub polish: Option<PolishOptions>,
 }
 
 pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSettings, InputError> {
@@ -188,9 +205,18 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
         command_bound: CommandBound { v: t.num(&BOUND_V)?, w: t.num(&BOUND_W)? },
         starts: t.points::<3>(&STARTS)?.into_iter().map(|[x, y, th]| Pose::new(x, y, th)).collect(),
         swarm: read_swarm(&t.section("swarm")?)?,
+        polish: read_polish(t)?,
     };
     t.finish(TUNE_KEYS)?;
     Ok(settings)
+}
+
+fn read_polish(t: &Table<'_>) -> Result<Option<PolishOptions>, InputError> {
+    if t.choice(&POLISH)? == "none" {
+        t.forbid(&POLISH_EVALUATIONS, "with polish = \"none\"")?;
+        return Ok(None);
+    }
+    Ok(Some(PolishOptions { max_evaluations: t.size(&POLISH_EVALUATIONS)?, ..PolishOptions::default() }))
 }
 
 fn read_cost(t: &Table<'_>) -> Result<Cost, InputError> {

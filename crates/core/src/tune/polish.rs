@@ -1,0 +1,194 @@
+//! A local polish after the swarm, as MATLAB's `particleswarm` offers with `HybridFcn`: a
+//! bounded Nelder-Mead simplex search from the swarm's best point. Deterministic, and never
+//! worse than where it starts.
+
+use super::{Bounds, Objective};
+use serde::{Deserialize, Serialize};
+use std::vec::Vec;
+
+/// Options of the polish.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolishOptions {
+    /// Most objective evaluations.
+    pub max_evaluations: usize,
+    /// Stop once the simplex's costs differ by at most this, relative to the best.
+    pub tolerance: f64,
+    /// The initial simplex's edge, as a fraction of each variable's range.
+    pub initial_step: f64,
+}
+
+impl Default for PolishOptions {
+    /// 200 evaluations, a relative tolerance of 1e-9, an edge of 5 % of each range.
+    fn default() -> Self {
+        Self { max_evaluations: 200, tolerance: 1e-9, initial_step: 0.05 }
+    }
+}
+
+/// What the polish did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolishResult {
+    /// The best point found (the start if nothing better was).
+    pub position: Vec<f64>,
+    /// Its cost.
+    pub cost: f64,
+    /// The cost it started from.
+    pub start_cost: f64,
+    /// Objective evaluations spent.
+    pub evaluations: usize,
+}
+
+fn clamp(x: &mut [f64], b: &Bounds) {
+    for ((v, lo), hi) in x.iter_mut().zip(b.lower()).zip(b.upper()) {
+        *v = v.clamp(*lo, *hi);
+    }
+}
+
+fn toward(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
+}
+
+fn cost_of(objective: &(impl Objective + ?Sized), x: &[f64]) -> f64 {
+    let c = objective.cost(x);
+    if c.is_finite() {
+        c
+    } else {
+        f64::MAX
+    }
+}
+
+/// Nelder-Mead (reflection 1, expansion 2, contraction 1/2, shrink 1/2) from `start` (cost
+/// `start_cost`), every point clamped into `bounds`.
+///
+/// ```
+/// use waylay_core::tune::{polish, Bounds, PolishOptions};
+/// let f = |x: &[f64]| (x[0] - 1.0).powi(2) + 10.0 * (x[1] + 2.0).powi(2);
+/// let b = Bounds::new(vec![(-5.0, 5.0), (-5.0, 5.0)]).unwrap();
+/// let r = polish(&f, &b, &[3.0, 3.0], f(&[3.0, 3.0]), PolishOptions::default());
+/// assert!(r.cost < 1e-8 && r.cost <= r.start_cost && r.evaluations <= 200);
+/// ```
+pub fn polish(
+    objective: &(impl Objective + ?Sized),
+    bounds: &Bounds,
+    start: &[f64],
+    start_cost: f64,
+    opts: PolishOptions,
+) -> PolishResult {
+    let n = start.len();
+    let evaluations = core::cell::Cell::new(0usize);
+    let eval = |x: &[f64]| {
+        evaluations.set(evaluations.get() + 1);
+        cost_of(objective, x)
+    };
+    let mut simplex: Vec<(Vec<f64>, f64)> = std::vec![(start.to_vec(), start_cost)];
+    for (i, (lo, hi)) in bounds.lower().iter().zip(bounds.upper()).enumerate().take(n) {
+        let mut x = start.to_vec();
+        let step = (hi - lo) * opts.initial_step;
+        if let Some(v) = x.get_mut(i) {
+            // Step inwards when the start sits on the upper bound.
+            *v = if *v + step <= *hi { *v + step } else { *v - step };
+        }
+        clamp(&mut x, bounds);
+        let c = eval(&x);
+        simplex.push((x, c));
+    }
+    while evaluations.get() + 2 <= opts.max_evaluations {
+        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let (Some(best), Some(worst), Some(second)) = (
+            simplex.first().cloned(),
+            simplex.last().cloned(),
+            simplex.len().checked_sub(2).and_then(|k| simplex.get(k).map(|p| p.1)),
+        ) else {
+            break;
+        };
+        if (worst.1 - best.1).abs() <= opts.tolerance * best.1.abs().max(1e-300) {
+            break;
+        }
+        let centroid: Vec<f64> = (0..n)
+            .map(|d| simplex.iter().take(n).filter_map(|p| p.0.get(d)).sum::<f64>() / n as f64)
+            .collect();
+        let mut reflected = toward(&centroid, &worst.0, -1.0);
+        clamp(&mut reflected, bounds);
+        let fr = eval(&reflected);
+        let replacement = if fr < best.1 {
+            let mut expanded = toward(&centroid, &worst.0, -2.0);
+            clamp(&mut expanded, bounds);
+            let fe = eval(&expanded);
+            Some(if fe < fr { (expanded, fe) } else { (reflected, fr) })
+        } else if fr < second {
+            Some((reflected, fr))
+        } else {
+            let contracted = toward(&centroid, &worst.0, 0.5);
+            let fc = eval(&contracted);
+            (fc < worst.1).then_some((contracted, fc))
+        };
+        match replacement {
+            Some(p) => {
+                if let Some(last) = simplex.last_mut() {
+                    *last = p;
+                }
+            }
+            None => {
+                // Shrink towards the best point.
+                for p in simplex.iter_mut().skip(1) {
+                    if evaluations.get() >= opts.max_evaluations {
+                        break;
+                    }
+                    p.0 = toward(&best.0, &p.0, 0.5);
+                    p.1 = eval(&p.0);
+                }
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let (position, cost) = match simplex.first() {
+        Some((x, c)) if *c < start_cost => (x.clone(), *c),
+        _ => (start.to_vec(), start_cost),
+    };
+    PolishResult { position, cost, start_cost, evaluations: evaluations.get() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn never_worse_than_the_start_and_always_within_the_bounds() {
+        let b = Bounds::new(std::vec![(0.1, 100.0), (0.1, 100.0)]).unwrap();
+        let seen = std::sync::Mutex::new(Vec::new());
+        // A cliff: the cost jumps up just right of the start, and is lowest at the bounds' corner.
+        let f = |x: &[f64]| {
+            seen.lock().unwrap().push(x.to_vec());
+            if x[0] > 50.0001 {
+                10.0
+            } else {
+                (x[0] - 0.1).abs() + (x[1] - 100.0).abs()
+            }
+        };
+        let start = [50.0, 50.0];
+        let r = polish(&f, &b, &start, f(&start), PolishOptions::default());
+        assert!(r.cost <= r.start_cost);
+        assert!(seen
+            .lock()
+            .unwrap()
+            .iter()
+            .all(|x| x.iter().zip([0.1, 0.1]).all(|(v, lo)| *v >= lo) && x.iter().all(|v| *v <= 100.0)));
+        // A start that is already the best stays.
+        let flat = |_: &[f64]| 1.0;
+        let r = polish(&flat, &b, &start, 1.0, PolishOptions::default());
+        assert_eq!((r.position.as_slice(), r.cost), (&start[..], 1.0));
+    }
+
+    #[test]
+    fn finds_the_minimum_of_a_bowl_on_a_bound() {
+        let b = Bounds::new(std::vec![(0.0, 1.0), (0.0, 1.0), (0.0, 1.0)]).unwrap();
+        let f = |x: &[f64]| (x[0] - 2.0).powi(2) + (x[1] - 0.5).powi(2) + (x[2] - 0.25).powi(2);
+        let r = polish(
+            &f,
+            &b,
+            &[0.2, 0.2, 0.2],
+            f(&[0.2, 0.2, 0.2]),
+            PolishOptions { max_evaluations: 400, ..Default::default() },
+        );
+        assert!((r.position[0] - 1.0).abs() < 1e-4 && (r.position[1] - 0.5).abs() < 1e-4, "{:?}", r.position);
+    }
+}
