@@ -123,6 +123,22 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// The cost over a grid of the two tuned parameters, with the swarm's path over it.
+    ///
+    /// Example: waylay landscape scenarios/paper-circle.toml --grid 200x200 --out runs/landscape
+    Landscape {
+        /// The scenario file (TOML); its `[tune]` section names the two parameters.
+        file: PathBuf,
+        /// Grid points along each parameter, NxM.
+        #[arg(long, default_value = "100x100")]
+        grid: String,
+        /// Where to write landscape.svg, landscape.csv and landscape.json.
+        #[arg(long, default_value = "landscape")]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Redraws the figures of a saved trace.
     ///
     /// Example: waylay plot runs/circle/trace.csv --out runs/circle/figures
@@ -146,6 +162,7 @@ fn start_pool(threads: Option<usize>, command: &Command) -> CliResult<()> {
             | Command::Compare { tune: true, .. }
             | Command::Reproduce { .. }
             | Command::Sweep { .. }
+            | Command::Landscape { .. }
     );
     let Some(n) = threads.filter(|_| parallel) else { return Ok(()) };
     rayon::ThreadPoolBuilder::new()
@@ -183,6 +200,9 @@ fn run(cli: Cli) -> CliResult<()> {
             commands::sweep::run(&file, out.as_deref(), json, quiet, format)
         }
         Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref(), format),
+        Command::Landscape { file, grid, out, quiet } => {
+            commands::landscape::run(&file, &grid, &out, quiet, format)
+        }
     }
 }
 

@@ -18,7 +18,15 @@ fn texts(svg: &str) -> Vec<String> {
     svg.split("<text")
         .skip(1)
         .filter_map(|t| t.split_once('>'))
-        .map(|(_, rest)| rest.split('<').next().unwrap_or("").trim().to_string())
+        .map(|(_, rest)| {
+            let raw = rest.split('<').next().unwrap_or("").trim();
+            // XML's entities, decoded.
+            raw.replace("&apos;", "'")
+                .replace("&quot;", "\"")
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&amp;", "&")
+        })
         .collect()
 }
 
@@ -127,4 +135,68 @@ fn the_cost_figure_labels_its_axes_and_series() {
     for label in ["iteration", "best cost", "best"] {
         assert!(t.iter().any(|x| x == label), "convergence.svg lacks {label:?}: {t:?}");
     }
+}
+
+#[test]
+fn the_landscape_maps_the_cost_with_the_swarms_path_and_refuses_what_it_cannot_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("l.toml");
+    let text = std::fs::read_to_string(root().join("scenarios/paper-circle.toml")).unwrap();
+    std::fs::write(
+        &f,
+        text.replace("horizon = 10.0", "horizon = 0.5")
+            + "\n[tune.swarm]\nmax_iterations = 3\nswarm_size = 4\n",
+    )
+    .unwrap();
+    let out = dir.path().join("land");
+    waylay(&["landscape", f.to_str().unwrap(), "--grid", "6x5", "--quiet", "--out", out.to_str().unwrap()]);
+    let csv = read(&out, "landscape.csv");
+    assert_eq!(csv.lines().next(), Some("g1,g2,cost"));
+    assert_eq!(csv.lines().count(), 1 + 6 * 5);
+    let j: serde_json::Value = serde_json::from_str(&read(&out, "landscape.json")).unwrap();
+    assert_eq!(j["grid"], serde_json::json!([6, 5]));
+    assert_eq!(j["swarm_path"].as_array().unwrap().len(), 4, "the initial swarm and three iterations");
+    // The grid's best is the least cost of the CSV.
+    let least = csv
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.rsplit(',').next()?.parse::<f64>().ok())
+        .fold(f64::MAX, f64::min);
+    assert_eq!(j["grid_best"][2].as_f64().unwrap(), least);
+    let t = texts(&read(&out, "landscape.svg"));
+    for label in [
+        "g1",
+        "g2",
+        "failed run (costs the penalty)",
+        "the swarm's best point, iteration by iteration",
+        "the grid's least cost",
+    ] {
+        assert!(t.iter().any(|x| x == label), "landscape.svg lacks {label:?}");
+    }
+    for (args, message) in [
+        (vec!["--grid", "1x5"], "--grid \"1x5\" is not accepted"),
+        (vec!["--grid", "2000x2000"], "is not accepted"),
+        (vec!["--grid", "ten"], "is not accepted"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_waylay"))
+            .args(["landscape", f.to_str().unwrap(), "--out", dir.path().join("x").to_str().unwrap()])
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(message),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let three = dir.path().join("k.toml");
+    std::fs::write(&three, "[controller]\nkind = \"kanayama\"\n[simulation]\nhorizon = 0.5\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_waylay"))
+        .args(["landscape", three.to_str().unwrap(), "--out", dir.path().join("y").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr)
+        .contains("a landscape maps two tuned parameters; this scenario tunes 3: kx, ky, ktheta"));
 }

@@ -52,7 +52,10 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
     if let Some(p) = &r.polish {
         say!(
             "polish: {}, {} evaluations, from the swarm's {:.6} to {:.6}",
-            p.method, p.evaluations, p.start_cost, p.cost
+            p.method,
+            p.evaluations,
+            p.start_cost,
+            p.cost
         );
     }
     say!(

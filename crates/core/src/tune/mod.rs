@@ -12,6 +12,7 @@
 
 mod cost;
 mod gains;
+mod landscape;
 mod metric;
 mod objective;
 mod options;
@@ -21,6 +22,7 @@ mod swarm;
 
 pub use cost::{Constraint, Cost};
 pub use gains::{default_params, Aggregate, GainObjective, TunedParam};
+pub use landscape::{landscape, Landscape};
 pub use metric::Metric;
 pub use objective::Objective;
 pub use options::{Bounds, InertiaRule, SwarmOptions, TuneError};

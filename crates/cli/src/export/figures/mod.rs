@@ -5,11 +5,13 @@
 
 mod campaign;
 mod cost;
+mod landscape;
 mod time;
 mod xy;
 
 pub use campaign::{box_figure, start_map_figure};
 pub use cost::cost_figure;
+pub use landscape::{landscape_figure, LandscapeMarks};
 pub use time::{controls_figure, errors_figure};
 pub use xy::xy_figure;
 
