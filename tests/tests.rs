@@ -1,6 +1,7 @@
 //! Cross-crate, property and end-to-end tests of the waylay workspace, one module per area.
 
 mod core_properties;
+mod estimation;
 mod firmware;
 mod heading_rates;
 mod simulator;

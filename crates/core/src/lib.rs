@@ -10,8 +10,9 @@
 //! eq. 8), the posture error ([`PostureError`], eqs. 4-7), the desired-heading strategies
 //! ([`HeadingStrategy`], eqs. 9-18), the kinematic controllers ([`SlidingMode`], eqs. 19-21;
 //! [`Backstepping`], eqs. 22-23; [`Kanayama`]), the dynamic controller
-//! ([`DynamicController`]), the whole control tick ([`Tracker`]) and analytic reference
-//! trajectories ([`trajectory`]).
+//! ([`DynamicController`]), the whole control tick ([`Tracker`]), analytic reference
+//! trajectories ([`trajectory`]), wheel-encoder odometry ([`Odometry`]) and a pose filter
+//! ([`estimation::PoseEkf`]).
 //!
 //! The `std` feature (default) adds the closed-loop simulator and metrics (`sim`) and the
 //! parallel particle swarm tuner (`tune`).
@@ -49,6 +50,7 @@ extern crate std;
 mod angle;
 pub mod closed_loop;
 pub mod control;
+pub mod estimation;
 pub mod heading;
 pub mod model;
 pub mod paper;
