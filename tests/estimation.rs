@@ -118,3 +118,28 @@ fn f32_and_f64_agree() {
     let d = ((a.pose.x - b.pose.x as f64).powi(2) + (a.pose.y - b.pose.y as f64).powi(2)).sqrt();
     assert!(d < 1e-3 && (a.pose.theta - b.pose.theta as f64).abs() < 1e-3, "{d} m apart");
 }
+
+/// In the simulator: under 1 cm and 0.01 rad of pose noise, the sliding mode with theta_TVR
+/// converges when it sees the filter's estimate; run to run the same.
+#[test]
+fn the_filter_in_the_loop_lets_the_noisy_interception_converge() {
+    use waylay_core::sim::{Estimator, Noise, Scenario, Simulation};
+    let noisy = Scenario::<f64> {
+        noise: Some(Noise { position: 0.01, heading: 0.01, seed: 3 }),
+        ..Scenario::paper()
+    };
+    let filtered = Scenario {
+        estimator: Some(Estimator { wheel_speed_std: 0.05, fix_every: 50, initial_std: [0.01, 0.01] }),
+        ..noisy.clone()
+    };
+    let run = |s: &Scenario<f64>| Simulation::new(s.clone()).unwrap().run(&mut ()).unwrap().metrics;
+    let (raw, ekf) = (run(&noisy), run(&filtered));
+    let t = ekf.tracking.convergence_time.expect("converges through the filter");
+    assert!(t < 2.0, "{t} s");
+    assert!(
+        raw.tracking.convergence_time.is_none_or(|r| r > t),
+        "raw {:?} vs filtered {t}",
+        raw.tracking.convergence_time
+    );
+    assert_eq!(run(&filtered), ekf);
+}

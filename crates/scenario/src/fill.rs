@@ -27,6 +27,7 @@ pub fn candidates(text: &str) -> Vec<(String, Key)> {
     add("robot", robot::KEYS);
     add("plant", plant::KEYS);
     add("reference", reference::keys(&kind("reference.kind", "circle")));
+    add("estimator", crate::sections::estimator::KEYS);
     add("heading", &control::heading_keys());
     add("controller", &control::controller_keys(controller));
     add("simulation", run::SIMULATION_KEYS);

@@ -33,7 +33,7 @@ pub use sections::sweep::SweepSettings;
 pub use sections::tune::TuneSettings;
 
 use reader::{Source, Table};
-use sections::{control, plant, reference, robot, run, sweep, tune};
+use sections::{control, estimator, plant, reference, robot, run, sweep, tune};
 use std::io::Read;
 use std::path::Path;
 use waylay_core::sim::Scenario;
@@ -155,6 +155,7 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     let robot = robot::read(&root.section("robot")?)?;
     let plant = plant::read(&root.section("plant")?, &robot.model)?;
     let reference = reference::read(&root.section("reference")?, sim.horizon, sim.dt)?;
+    let estimator = estimator::read(&root.section("estimator")?)?;
     let heading = control::read_heading(&root.section("heading")?)?;
     let controller = control::read_controller(&root.section("controller")?)?;
     let thresholds = run::read_metrics(&root.section("metrics")?)?;
@@ -175,6 +176,7 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
         horizon: sim.horizon,
         control_every: sim.control_every,
         noise: plant.noise,
+        estimator,
         disturbance: plant.disturbance,
         command_bound: sim.command_bound,
         thresholds,

@@ -56,3 +56,26 @@ fn a_weighted_cost_and_constraints_are_read_and_refused_when_meaningless() {
         assert!(e.contains(names), "{bad:?}: {e}");
     }
 }
+
+#[test]
+fn the_estimator_section_is_read_and_its_keys_refused_without_it() {
+    let f = waylay_scenario::load_str(
+        "e.toml",
+        "[estimator]\nkind = \"ekf\"\nwheel_speed_std = 3.0\nfix_every = 10\n[plant]\nnoise_position_std = 0.01\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let e = f.scenario.estimator.expect("an estimator");
+    assert_eq!((e.wheel_speed_std, e.fix_every, e.initial_std), (3.0, 10, [0.01, 0.01]));
+    assert!(waylay_scenario::load_str("n.toml", "").unwrap().scenario.estimator.is_none());
+    for (bad, names) in [
+        (
+            "[estimator]\nwheel_speed_std = 1.0\n",
+            "estimator.wheel_speed_std: has no effect with kind = \"none\"",
+        ),
+        ("[estimator]\nkind = \"ekf\"\nfix_every = 0\n", "estimator.fix_every: 0 is not accepted"),
+        ("[estimator]\nkind = \"kalman\"\n", "estimator.kind: \"kalman\" is not accepted"),
+    ] {
+        let err = waylay_scenario::load_str("e.toml", bad).unwrap_err().to_string();
+        assert!(err.contains(names), "{bad:?}: {err}");
+    }
+}

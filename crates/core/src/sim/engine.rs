@@ -1,9 +1,10 @@
 //! The simulator: the no_std closed loop with seeded noise on the measured pose and seeded
 //! disturbance torques, over any reference trajectory.
 
-use super::{Disturbance, Reference, Scenario, ScenarioError, Trace};
+use super::{Disturbance, Estimator, Reference, Scenario, ScenarioError, Trace};
 use crate::closed_loop::{ClosedLoop, LoopConfig, Metrics, Observer, SimError, StepRecord};
-use crate::{DynamicController, DynamicState, Pose, Real, Torques};
+use crate::estimation::{EkfNoise, PoseEkf};
+use crate::{DynamicController, DynamicState, Pose, Real, Torques, WheelSpeeds};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -27,6 +28,16 @@ pub struct Simulation<T: Real> {
     noise_rng: ChaCha8Rng,
     disturbance_rng: ChaCha8Rng,
     disturbance: Torques<T>,
+    filter: Option<Filter<T>>,
+}
+
+/// The estimator's state in a run: the filter, its encoder noise and the ticks taken.
+#[derive(Clone, Debug)]
+struct Filter<T> {
+    ekf: PoseEkf<T>,
+    spec: Estimator<T>,
+    rng: ChaCha8Rng,
+    ticks: u64,
 }
 
 impl<T: Real> Simulation<T> {
@@ -54,8 +65,15 @@ impl<T: Real> Simulation<T> {
             Disturbance::Random { seed, .. } => seed,
             _ => 0,
         };
+        let filter = scenario.estimator.map(|spec| Filter {
+            ekf: Self::new_filter(&scenario, &spec),
+            spec,
+            rng: ChaCha8Rng::seed_from_u64(noise_seed ^ 0x5EED_E5F1_17E2_0001),
+            ticks: 0,
+        });
         Ok(Self {
             run: ClosedLoop::new(config, scenario.reference.clone()),
+            filter,
             scenario,
             noise_rng: ChaCha8Rng::seed_from_u64(noise_seed),
             disturbance_rng: ChaCha8Rng::seed_from_u64(dist_seed),
@@ -88,6 +106,43 @@ impl<T: Real> Simulation<T> {
         self.run.dynamic_controller()
     }
 
+    /// The filter at the start: the initial pose as the estimate, with the fixes' noise (floored
+    /// at 1 mm and 1 mrad, so that exact fixes keep the covariance invertible).
+    fn new_filter(s: &Scenario<T>, spec: &Estimator<T>) -> PoseEkf<T> {
+        let (p, h) = s.noise.map_or((T::ZERO, T::ZERO), |n| (n.position, n.heading));
+        let noise = EkfNoise {
+            wheel_speed: spec.wheel_speed_std.max(T::lit(1e-4)),
+            fix_position: p.max(T::lit(1e-3)),
+            fix_heading: h.max(T::lit(1e-3)),
+        };
+        let [sp, sh] = spec.initial_std;
+        let var = [sp.sq().max(T::lit(1e-12)), sp.sq().max(T::lit(1e-12)), sh.sq().max(T::lit(1e-12))];
+        PoseEkf::new(s.initial_pose, var, s.model.half_track, s.model.wheel_radius, noise)
+    }
+
+    /// The pose the controller sees at this control tick through the filter: the encoders
+    /// predict, a fix (the noisy pose) corrects every `fix_every` ticks.
+    fn filtered(&mut self, noisy: Option<Pose<T>>) -> Option<Pose<T>> {
+        let truth = *self.run.state();
+        let plant = self.scenario.plant;
+        let period = self.scenario.dt * T::lit(f64::from(self.scenario.control_every.max(1)));
+        let f = self.filter.as_mut()?;
+        if f.ticks > 0 {
+            let w = truth.velocity.to_wheels(plant.half_track, plant.wheel_radius);
+            let std = f.spec.wheel_speed_std;
+            let measured = WheelSpeeds {
+                right: w.right + Self::gauss(&mut f.rng, std),
+                left: w.left + Self::gauss(&mut f.rng, std),
+            };
+            f.ekf.predict(measured, period);
+        }
+        if f.ticks % u64::from(f.spec.fix_every.max(1)) == 0 {
+            let _ = f.ekf.update(&noisy.unwrap_or(truth.pose));
+        }
+        f.ticks += 1;
+        Some(f.ekf.pose)
+    }
+
     fn gauss(rng: &mut ChaCha8Rng, std: T) -> T {
         let z: f64 = StandardNormal.sample(rng);
         std * T::lit(z)
@@ -105,6 +160,9 @@ impl<T: Real> Simulation<T> {
                     pose.y + Self::gauss(&mut self.noise_rng, n.position),
                     pose.theta + Self::gauss(&mut self.noise_rng, n.heading),
                 ));
+            }
+            if self.filter.is_some() {
+                measured = self.filtered(measured);
             }
             self.disturbance = match self.scenario.disturbance {
                 Disturbance::None => Torques::default(),

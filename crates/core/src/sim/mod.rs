@@ -27,7 +27,7 @@ pub use engine::{RunResult, Simulation};
 pub use error::ScenarioError;
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
-pub use scenario::{Disturbance, Noise, Scenario, MAX_STEPS};
+pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
 pub use spline::SplinePath;
 pub use summary::{trace_row, RunSummary, TRACE_COLUMNS};
 pub use trace::Trace;

@@ -19,6 +19,21 @@ pub struct Noise<T> {
     pub seed: u64,
 }
 
+/// A pose filter between the sensors and the controller: the controller and the heading see the
+/// estimate of an [`crate::estimation::PoseEkf`] fed by noisy wheel-encoder speeds every control
+/// tick and by pose fixes (the measured pose, with the scenario's [`Noise`]) every `fix_every`
+/// ticks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimator<T> {
+    /// Standard deviation of each measured wheel speed (rad/s), in the simulation and as the
+    /// filter assumes it.
+    pub wheel_speed_std: T,
+    /// Control ticks between pose fixes (>= 1).
+    pub fix_every: u32,
+    /// Standard deviations of the initial estimate's position (m) and heading (rad).
+    pub initial_std: [T; 2],
+}
+
 /// A disturbance torque added to each wheel by the plant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Disturbance<T> {
@@ -73,8 +88,10 @@ pub struct Scenario<T> {
     pub horizon: T,
     /// The controller runs every this many integration steps (>= 1).
     pub control_every: u32,
-    /// Measurement noise.
+    /// Measurement noise (of the pose fixes, when there is an estimator).
     pub noise: Option<Noise<T>>,
+    /// A pose filter between the sensors and the controller, if any.
+    pub estimator: Option<Estimator<T>>,
     /// Disturbance torque.
     pub disturbance: Disturbance<T>,
     /// Command bound (a failed run beyond it).
@@ -111,6 +128,7 @@ impl<T: Real> Scenario<T> {
             horizon: T::lit(crate::paper::HORIZON_S),
             control_every: 1,
             noise: None,
+            estimator: None,
             disturbance: Disturbance::None,
             command_bound: None,
             thresholds: Thresholds::default(),
@@ -217,6 +235,16 @@ impl<T: Real> Scenario<T> {
                 if !(x.is_finite() && x >= T::ZERO) {
                     return Err(ScenarioError::new(f, x, "finite and >= 0"));
                 }
+            }
+        }
+        if let Some(e) = &self.estimator {
+            let ok = |x: T| x.is_finite() && x >= T::ZERO;
+            if !(ok(e.wheel_speed_std) && e.initial_std.iter().all(|s| ok(*s)) && e.fix_every >= 1) {
+                return Err(ScenarioError::new(
+                    "estimator",
+                    format!("{e:?}"),
+                    "finite standard deviations >= 0 and fix_every >= 1",
+                ));
             }
         }
         match self.disturbance {

@@ -1,0 +1,58 @@
+//! `[estimator]`: a pose filter between the sensors and the controller (`kind = "ekf"`): wheel
+//! encoders every control tick, pose fixes (the measured pose, with `[plant]`'s noise) every
+//! `fix_every` ticks.
+
+use crate::key::{choice, int, num, Key};
+use crate::reader::Table;
+use crate::InputError;
+use waylay_core::sim::Estimator;
+use waylay_core::Accepted;
+
+const KIND: Key = choice(
+    "kind",
+    &["none", "ekf"],
+    "none",
+    "\"none\": the controller sees each measured pose; \"ekf\": the estimate of a pose EKF",
+);
+const WHEEL_SPEED_STD: Key = num(
+    "wheel_speed_std",
+    "rad/s",
+    0.05,
+    Accepted::NonNegative,
+    "standard deviation of each measured wheel speed (the encoders' noise, as the filter assumes it)",
+);
+const FIX_EVERY: Key = int("fix_every", 50, 1, 1_000_000, "control ticks between pose fixes");
+const INITIAL_POSITION_STD: Key = num(
+    "initial_position_std",
+    "m",
+    0.01,
+    Accepted::NonNegative,
+    "standard deviation of the initial estimate's x and y",
+);
+const INITIAL_HEADING_STD: Key = num(
+    "initial_heading_std",
+    "rad",
+    0.01,
+    Accepted::NonNegative,
+    "standard deviation of the initial estimate's heading",
+);
+
+/// The keys of `[estimator]`.
+pub const KEYS: &[Key] = &[KIND, WHEEL_SPEED_STD, FIX_EVERY, INITIAL_POSITION_STD, INITIAL_HEADING_STD];
+
+pub(crate) fn read(t: &Table<'_>) -> Result<Option<Estimator<f64>>, InputError> {
+    if t.choice(&KIND)? == "none" {
+        for k in &KEYS[1..] {
+            t.forbid(k, "with kind = \"none\"")?;
+        }
+        t.finish(KEYS)?;
+        return Ok(None);
+    }
+    let e = Estimator {
+        wheel_speed_std: t.num(&WHEEL_SPEED_STD)?,
+        fix_every: u32::try_from(t.int(&FIX_EVERY)?).map_err(|_| t.fail_here("fix_every"))?,
+        initial_std: [t.num(&INITIAL_POSITION_STD)?, t.num(&INITIAL_HEADING_STD)?],
+    };
+    t.finish(KEYS)?;
+    Ok(Some(e))
+}
