@@ -103,6 +103,8 @@ pub struct TuneReport {
     pub aggregate: String,
     /// Scenarios in the set.
     pub scenarios: usize,
+    /// The plant and actuator limits the gains were tuned on.
+    pub plant: PlantUsed,
     /// Tuned values.
     pub params: Vec<TunedValue>,
     /// Best cost: after the polish, when there was one.
@@ -181,6 +183,20 @@ impl Start {
             Self::Resume(c) => c.seed,
         }
     }
+}
+
+/// The plant the tuned gains were judged on (`result.json`'s `plant`): tuned gains hold for the
+/// actuators they were tuned with.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PlantUsed {
+    /// `dynamic` or `kinematic`.
+    pub model: String,
+    /// The wheel torque limit in the loop (N m), if any.
+    pub torque_limit_nm: Option<f64>,
+    /// The wheel speed limit in the loop (rad/s), if any.
+    pub wheel_speed_limit_radps: Option<f64>,
+    /// Whether the controller saw a pose filter's estimate.
+    pub estimator: bool,
 }
 
 /// What the local polish after the swarm did (`result.json`'s `polish`).
@@ -283,6 +299,15 @@ pub fn tune_scenario(
         cost_metric: file.tune.cost.describe(),
         aggregate: file.tune.aggregate.name().into(),
         scenarios: objective.scenarios().len(),
+        plant: PlantUsed {
+            model: match scenario.plant_kind {
+                waylay_core::closed_loop::PlantKind::Dynamic => "dynamic".into(),
+                waylay_core::closed_loop::PlantKind::Kinematic => "kinematic".into(),
+            },
+            torque_limit_nm: scenario.limits.torque,
+            wheel_speed_limit_radps: scenario.limits.wheel_speed,
+            estimator: scenario.estimator.is_some(),
+        },
         params: objective
             .params()
             .iter()

@@ -45,6 +45,14 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
         r.aggregate,
         r.scenarios
     );
+    let limit = |v: Option<f64>, unit: &str| v.map_or("none".to_string(), |v| format!("{v} {unit}"));
+    say!(
+        "on the {} plant, torque limit {}, wheel-speed limit {}{}",
+        r.plant.model,
+        limit(r.plant.torque_limit_nm, "N m"),
+        limit(r.plant.wheel_speed_limit_radps, "rad/s"),
+        if r.plant.estimator { ", through the pose filter" } else { "" }
+    );
     for p in &r.params {
         say!("  {} = {:.6}   (bounds [{}, {}])", p.name, p.value, p.min, p.max);
     }
