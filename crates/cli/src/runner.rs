@@ -9,7 +9,7 @@ use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use waylay_core::sim::{RunResult, Scenario, Simulation, Trace};
-use waylay_core::tune::{polish, GainObjective, IterationInfo, StopReason, Swarm, SwarmResult};
+use waylay_core::tune::{polish, GainObjective, IterationInfo, PolishResult, StopReason, Swarm, SwarmResult};
 use waylay_scenario::ScenarioFile;
 
 /// Runs `scenario` with a trace kept every `decimation` steps.
@@ -212,6 +212,64 @@ pub struct PolishSummary {
     pub cost: f64,
 }
 
+/// The polish of a stopped swarm's best point (`[tune] polish`); when it is interrupted, the
+/// swarm's result stands and the run is reported as interrupted.
+fn polish_stage(
+    file: &ScenarioFile,
+    objective: &GainObjective,
+    swarm: &Swarm,
+    result: &mut SwarmResult,
+    cancel: &AtomicBool,
+) -> Option<PolishResult> {
+    let opts = file.tune.polish?;
+    if swarm.stopped() == Some(StopReason::Cancelled) {
+        return None;
+    }
+    let p = polish(objective, &objective.bounds(), &result.best_position, result.best_cost, opts);
+    if cancel.load(Ordering::Relaxed) {
+        result.stop_reason = StopReason::Cancelled;
+        return None;
+    }
+    Some(p)
+}
+
+/// The report's description of what was tuned, on which plant, for which cost (the numbers left
+/// empty).
+fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjective) -> TuneReport {
+    TuneReport {
+        scenario: file.title(),
+        controller: scenario.controller.name().into(),
+        strategy: scenario.strategy.name().into(),
+        cost_metric: file.tune.cost.describe(),
+        aggregate: file.tune.aggregate.name().into(),
+        scenarios: objective.scenarios().len(),
+        plant: PlantUsed {
+            model: match scenario.plant_kind {
+                waylay_core::closed_loop::PlantKind::Dynamic => "dynamic".into(),
+                waylay_core::closed_loop::PlantKind::Kinematic => "kinematic".into(),
+            },
+            torque_limit_nm: scenario.limits.torque,
+            wheel_speed_limit_radps: scenario.limits.wheel_speed,
+            estimator: scenario.estimator.is_some(),
+        },
+        params: Vec::new(),
+        best_cost: f64::NAN,
+        swarm_best_cost: f64::NAN,
+        polish: None,
+        iterations: 0,
+        evaluations: 0,
+        stop_reason: StopReason::Cancelled,
+        runs: 0,
+        failed_runs: 0,
+        swarm_size: 0,
+        seed: 0,
+        seconds: 0.0,
+        threads: 0,
+        best_history: Vec::new(),
+        mean_history: Vec::new(),
+    }
+}
+
 /// A new swarm of the seed, or the checkpoint's, with the counters it carries.
 fn start_swarm(
     file: &ScenarioFile,
@@ -276,45 +334,16 @@ pub fn tune_scenario(
     }
     bar.finish_and_clear();
     let mut result = swarm.result();
-    let polished = match (swarm.stopped(), file.tune.polish) {
-        (Some(StopReason::Cancelled), _) | (_, None) => None,
-        (_, Some(opts)) => {
-            let p = polish(objective, &objective.bounds(), &result.best_position, result.best_cost, opts);
-            if cancel.load(Ordering::Relaxed) {
-                // Cut short: keep the swarm's result, report the run as interrupted.
-                result.stop_reason = StopReason::Cancelled;
-                None
-            } else {
-                Some(p)
-            }
-        }
-    };
-    let all_runs = (runs0 + objective.runs(), failures0 + objective.failures());
+    let polished = polish_stage(file, objective, &swarm, &mut result, cancel);
     let position = polished.as_ref().map_or(&result.best_position, |p| &p.position).clone();
-    let best_cost = polished.as_ref().map_or(result.best_cost, |p| p.cost);
     let report = TuneReport {
-        scenario: file.title(),
-        controller: scenario.controller.name().into(),
-        strategy: scenario.strategy.name().into(),
-        cost_metric: file.tune.cost.describe(),
-        aggregate: file.tune.aggregate.name().into(),
-        scenarios: objective.scenarios().len(),
-        plant: PlantUsed {
-            model: match scenario.plant_kind {
-                waylay_core::closed_loop::PlantKind::Dynamic => "dynamic".into(),
-                waylay_core::closed_loop::PlantKind::Kinematic => "kinematic".into(),
-            },
-            torque_limit_nm: scenario.limits.torque,
-            wheel_speed_limit_radps: scenario.limits.wheel_speed,
-            estimator: scenario.estimator.is_some(),
-        },
         params: objective
             .params()
             .iter()
             .zip(&position)
             .map(|(p, v)| TunedValue { name: p.name.clone(), min: p.min, max: p.max, value: *v })
             .collect(),
-        best_cost,
+        best_cost: polished.as_ref().map_or(result.best_cost, |p| p.cost),
         swarm_best_cost: result.best_cost,
         polish: polished.map(|p| PolishSummary {
             method: "nelder_mead".into(),
@@ -325,14 +354,15 @@ pub fn tune_scenario(
         iterations: result.iterations,
         evaluations: result.evaluations,
         stop_reason: result.stop_reason,
-        runs: all_runs.0,
-        failed_runs: all_runs.1,
+        runs: runs0 + objective.runs(),
+        failed_runs: failures0 + objective.failures(),
         swarm_size: swarm.size(),
         seed,
         seconds: seconds0 + clock.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         best_history: result.best_history.clone(),
         mean_history: result.mean_history.clone(),
+        ..describe(file, scenario, objective)
     };
     Ok(Tuned { scenario: objective.apply(scenario, &position), result, report, swarm, counters })
 }
