@@ -113,6 +113,25 @@ impl OutDir {
         Ok(Self { target: target.to_path_buf(), staging: Some(staging), lock: Some((lock, lock_path)) })
     }
 
+    /// Refuses (exit 2) a file the command reads or keeps that lies inside `target`, which is
+    /// replaced whole at the end: `what` names it (`--checkpoint`, `the trace`).
+    pub fn refuse_inside(target: &Path, file: &Path, what: &str) -> CliResult<()> {
+        let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let (t, f) = (abs(target), abs(file));
+        let same = |a: &Path, b: &Path| {
+            a.canonicalize().ok().zip(b.canonicalize().ok()).is_some_and(|(x, y)| x == y)
+        };
+        let inside = f.starts_with(&t) || f.parent().is_some_and(|d| same(d, &t) || d.starts_with(&t));
+        if inside {
+            return Err(CliError::Input(format!(
+                "{what} {} is inside --out {}, which is replaced whole when the command ends; put it beside",
+                file.display(),
+                target.display()
+            )));
+        }
+        Ok(())
+    }
+
     /// The folder being written.
     pub fn root(&self) -> PathBuf {
         self.staging.as_ref().map_or_else(|| self.target.clone(), |s| s.path().to_path_buf())

@@ -521,3 +521,33 @@ fn a_weighted_cost_with_a_constraint_is_what_the_tuned_run_costs() {
     let best = r["best_cost"].as_f64().unwrap();
     assert!((best - expected).abs() <= 1e-12 * expected.max(1.0), "tuned {best} vs the run's {expected}");
 }
+
+#[test]
+fn a_file_the_command_reads_or_keeps_inside_out_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper().replace("horizon = 10.0", "horizon = 1.0")).unwrap();
+    let run_dir = dir.path().join("run");
+    assert!(run(&["simulate", p.to_str().unwrap(), "--out", run_dir.to_str().unwrap()]).status.success());
+    let trace = run_dir.join("trace.csv");
+    // Plotting a run's trace into its own folder would replace the folder, trace and all.
+    let o = run(&["plot", trace.to_str().unwrap(), "--out", run_dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is inside --out"), "{}", stderr(&o));
+    assert!(trace.exists());
+    let ck = run_dir.join("ck.json");
+    let o = run(&[
+        "tune",
+        p.to_str().unwrap(),
+        "--out",
+        run_dir.to_str().unwrap(),
+        "--checkpoint",
+        ck.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--checkpoint") && stderr(&o).contains("is inside --out"), "{}", stderr(&o));
+    // Beside it is fine.
+    assert!(run(&["plot", trace.to_str().unwrap(), "--out", dir.path().join("figs").to_str().unwrap()])
+        .status
+        .success());
+}

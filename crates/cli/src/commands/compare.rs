@@ -144,6 +144,9 @@ pub struct CompareArgs {
 pub fn run(path: &Path, out: Option<&Path>, args: CompareArgs) -> CliResult<()> {
     let CompareArgs { tune, json: json_out, quiet, format } = args;
     let file = load(path)?;
+    if let Some(out) = out {
+        OutDir::refuse_inside(out, path, "the scenario")?;
+    }
     let dir = out.map(OutDir::prepare).transpose()?;
     let mut configs = Vec::new();
     for c in ControllerKind::ALL {

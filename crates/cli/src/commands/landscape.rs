@@ -73,6 +73,7 @@ pub fn run(path: &Path, grid: &str, out: &Path, quiet: bool, format: Format) -> 
             )
             .into());
     };
+    OutDir::refuse_inside(out, path, "the scenario")?;
     let dir = OutDir::prepare(out)?;
     let bar = progress_bar(1, quiet, "landscape");
     let (path_points, swarm_best_cost) = swarm_path(&file, &objective)?;

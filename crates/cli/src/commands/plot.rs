@@ -10,6 +10,9 @@ use std::path::Path;
 /// The command: figures next to the trace, or in the folder `out`.
 pub fn run(trace: &Path, out: Option<&Path>, format: Format) -> CliResult<()> {
     let table = TraceTable::read(trace)?;
+    if let Some(out) = out {
+        OutDir::refuse_inside(out, trace, "the trace")?;
+    }
     let dir = out.map(OutDir::prepare).transpose()?;
     let title = trace.file_stem().map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
     let run = Run { label: title.clone(), table: &table, convergence: None };

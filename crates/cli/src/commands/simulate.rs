@@ -33,6 +33,9 @@ fn write_run(
 /// The command.
 pub fn run(path: &Path, out: Option<&Path>, json_out: bool, format: Format) -> CliResult<()> {
     let file = load(path)?;
+    if let Some(out) = out {
+        OutDir::refuse_inside(out, path, "the scenario")?;
+    }
     let dir = out.map(OutDir::prepare).transpose()?;
     let (result, trace) = run_traced(&file.scenario, file.trace_decimation)?;
     let summary = RunSummary::new(&file.title(), &file.scenario, &result.metrics);

@@ -230,6 +230,9 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format:
             .error("sweep", "the scenario has no [sweep] section; see scenarios/sweep-paper-circle.toml")
             .into());
     };
+    if let Some(out) = out {
+        OutDir::refuse_inside(out, path, "the scenario")?;
+    }
     let dir = out.map(OutDir::prepare).transpose()?;
     let cases = sweep.spec.case_count(sweep.references.len());
     let bar = progress_bar(cases as u64, quiet, "sweep");

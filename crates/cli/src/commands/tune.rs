@@ -140,6 +140,14 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
         Some(p) => Start::Resume(Box::new(read_checkpoint(p, &file, &objective, args.seed)?)),
         None => Start::Seed(args.seed.unwrap_or(file.tune.seed)),
     };
+    if let Some(out) = &args.out {
+        OutDir::refuse_inside(out, path, "the scenario")?;
+        for (what, p) in [("--checkpoint", &args.checkpoint), ("--resume", &args.resume)] {
+            if let Some(p) = p {
+                OutDir::refuse_inside(out, p, what)?;
+            }
+        }
+    }
     let dir = args.out.as_deref().map(OutDir::prepare).transpose()?;
     let checkpoint = args.checkpoint.clone().unwrap_or_else(|| fallback_checkpoint(args));
     probe_writable(&checkpoint, "--checkpoint")?;
