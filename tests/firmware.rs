@@ -22,6 +22,7 @@ fn build_and_run() -> String {
         .args(["build", "--release", "--quiet"])
         .current_dir(&dir)
         .env_remove("RUSTFLAGS")
+        .env_remove("CARGO_TARGET_DIR")
         .status()
         .expect("cargo runs");
     assert!(build.success(), "the firmware does not build (rustup target add thumbv7em-none-eabihf)");
