@@ -76,3 +76,32 @@ fn degenerate_geometry_gives_no_nan() {
         }
     }
 }
+
+/// With no interception (the target is faster across the bearing), the line-of-sight fallback
+/// jumps by about pi/2 as eq. 15's argument crosses 1; the clipped one takes the largest lead
+/// and is continuous there.
+#[test]
+fn the_clip_fallback_is_continuous_where_the_interception_vanishes() {
+    use waylay_core::{Fallback, HeadingInput, InterceptHeading, Pose, TargetState, Velocity};
+    let heading = |fallback, target_speed: f64| {
+        let h = InterceptHeading {
+            nominal_speed: Some(1.0),
+            blend_radius: None,
+            fallback,
+            ..InterceptHeading::default()
+        };
+        let input = HeadingInput {
+            robot: Pose::new(0.0, 0.0, 0.0),
+            robot_velocity: Velocity::new(1.0, 0.0),
+            // 10 m east, moving north: beta = pi/2, the argument is the speed ratio.
+            target: TargetState::new(Pose::new(10.0, 0.0, core::f64::consts::FRAC_PI_2), target_speed, 0.0),
+        };
+        h.desired(&input).theta
+    };
+    let (below, above) = (0.9999, 1.0001);
+    let jump = |f| (heading(f, above) - heading(f, below)).abs();
+    assert!(jump(Fallback::LineOfSight) > 1.5, "the line of sight jumps");
+    assert!(jump(Fallback::Clip) < 0.03, "the clip is continuous: {}", jump(Fallback::Clip));
+    assert!((heading(Fallback::Clip, 3.0) - core::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert_eq!(heading(Fallback::LineOfSight, 3.0), 0.0);
+}

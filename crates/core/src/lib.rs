@@ -73,7 +73,7 @@ pub use control::{
     KinematicController, Lambda2, ParamError, ShuntingModel, SlidingMode, SlidingModeTerms,
 };
 pub use heading::{
-    smoothstep_blend, solve_interception, Bearing, DesiredHeading, HeadingInput, HeadingKind,
+    smoothstep_blend, solve_interception, Bearing, DesiredHeading, Fallback, HeadingInput, HeadingKind,
     HeadingStrategy, InterceptHeading, InterceptStatus, Interception, LineOfSight, RateSource, TargetState,
 };
 pub use model::{

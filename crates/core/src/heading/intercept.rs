@@ -157,12 +157,37 @@ pub struct InterceptHeading<T> {
     pub nominal_speed: Option<T>,
     /// Radius `eps` of the close-range blend to `theta_r` (m); `None` for none.
     pub blend_radius: Option<T>,
+    /// What the heading does when eq. 15's asin argument leaves [-1, 1] (no interception).
+    pub fallback: Fallback,
+}
+
+/// The interception heading's course when eq. 15 has no solution (`|v_d sin(beta) / v_i| > 1`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Fallback {
+    /// The line of sight `theta_TR` (the default): `theta_d` jumps by up to pi/2 as the argument
+    /// crosses 1.
+    #[default]
+    LineOfSight,
+    /// The argument clipped to +-1, `theta_p = +-pi/2`: the largest lead the robot can take,
+    /// continuous where the argument crosses 1.
+    Clip,
+}
+
+impl Fallback {
+    /// Both, by name.
+    pub const NAMES: [&'static str; 2] = ["line_of_sight", "clip"];
 }
 
 impl<T: Real> Default for InterceptHeading<T> {
-    /// `v_min = 0.1 m/s`, measured speed, `eps = 0.05 m` (docs/CONVENTIONS.md, conventions 3-4).
+    /// `v_min = 0.1 m/s`, measured speed, `eps = 0.05 m` (docs/CONVENTIONS.md, conventions 3-4), the
+    /// line of sight when no interception exists.
     fn default() -> Self {
-        Self { min_speed: T::lit(MIN_SPEED), nominal_speed: None, blend_radius: Some(T::lit(BLEND_RADIUS)) }
+        Self {
+            min_speed: T::lit(MIN_SPEED),
+            nominal_speed: None,
+            blend_radius: Some(T::lit(BLEND_RADIUS)),
+            fallback: Fallback::LineOfSight,
+        }
     }
 }
 
@@ -228,6 +253,11 @@ impl<T: Real> InterceptHeading<T> {
         let (raw, raw_rate) = match status {
             InterceptStatus::Predicted(i) => (b.theta + i.theta_p, lead(i.second_branch)),
             InterceptStatus::Outrun { theta_p } => (b.theta + theta_p, lead(false)),
+            InterceptStatus::Unreachable if self.fallback == Fallback::Clip => {
+                // The argument clipped to +-1: the lead +-pi/2 on the side the target moves to.
+                let side = target.v * (target.pose.theta - b.theta).sin();
+                (b.theta + T::FRAC_PI_2 * side.sign_or_one(), b.theta_rate)
+            }
             _ => (b.theta, b.theta_rate),
         };
         let (theta, rate, blended) = match self.blend_radius {

@@ -13,7 +13,7 @@ mod intercept;
 mod line_of_sight;
 
 pub use geometry::{Bearing, TargetState};
-pub use intercept::{solve_interception, InterceptHeading, InterceptStatus, Interception};
+pub use intercept::{solve_interception, Fallback, InterceptHeading, InterceptStatus, Interception};
 pub use line_of_sight::{smoothstep_blend, LineOfSight};
 
 use crate::{Pose, Real, Velocity};

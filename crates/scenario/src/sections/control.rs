@@ -6,8 +6,8 @@ use crate::key::{choice, Key};
 use crate::reader::Table;
 use crate::InputError;
 use waylay_core::{
-    Controller, ControllerKind, HeadingKind, HeadingStrategy, InterceptHeading, KinematicController,
-    LineOfSight, ParamError, RateSource,
+    Controller, ControllerKind, Fallback, HeadingKind, HeadingStrategy, InterceptHeading,
+    KinematicController, LineOfSight, ParamError, RateSource,
 };
 
 const STRATEGY: Key = choice("strategy", &HeadingKind::NAMES, "intercept", "\"reference\" (theta_r, eq. 9), \"line_of_sight\" (theta_TR, eq. 12) or \"intercept\" (theta_TVR, eqs. 14-16)");
@@ -16,6 +16,12 @@ const RATE: Key = choice(
     &["reference", "heading"],
     "reference",
     "the w_d fed to the controller: the reference's (the paper) or the desired heading's own rate",
+);
+const FALLBACK: Key = choice(
+    "fallback",
+    &Fallback::NAMES,
+    "line_of_sight",
+    "theta_TVR's course when eq. 15 has no solution: the line of sight, or the asin argument clipped to +-1 (the largest lead, continuous)",
 );
 const KIND: Key = choice("kind", &ControllerKind::NAMES, "sliding_mode", "the kinematic controller");
 const LAMBDA2_MODE: Key = choice(
@@ -27,7 +33,7 @@ const LAMBDA2_MODE: Key = choice(
 
 /// The keys of `[heading]`.
 pub fn heading_keys() -> Vec<Key> {
-    let mut keys = vec![STRATEGY, RATE];
+    let mut keys = vec![STRATEGY, RATE, FALLBACK];
     keys.extend(InterceptHeading::<f64>::SPECS.iter().map(Key::of_param));
     keys
 }
@@ -51,6 +57,8 @@ pub struct HeadingParams {
     pub nominal_speed: Option<f64>,
     /// The blend radius (m) if the file gives one (0 for none); else each strategy's default.
     pub blend_radius: Option<f64>,
+    /// The interception heading's course when no interception exists.
+    pub fallback: Fallback,
 }
 
 impl HeadingParams {
@@ -72,6 +80,7 @@ impl HeadingParams {
                     min_speed: self.min_speed,
                     nominal_speed: self.nominal_speed,
                     blend_radius: blend(d.blend_radius),
+                    fallback: self.fallback,
                 })
             }
         }
@@ -98,10 +107,12 @@ pub(crate) fn read_heading(t: &Table<'_>) -> Result<Heading, InputError> {
     else {
         return Err(t.fail_here("the heading's specs lack a parameter"));
     };
+    let fallback = if t.choice(&FALLBACK)? == "clip" { Fallback::Clip } else { Fallback::LineOfSight };
     let params = HeadingParams {
         min_speed: t.num(&min)?,
         nominal_speed: t.opt_num(&nominal)?,
         blend_radius: t.opt_num(&blend)?,
+        fallback,
     };
     if rate == RateSource::Heading
         && kind == HeadingKind::LineOfSight
