@@ -551,3 +551,35 @@ fn a_file_the_command_reads_or_keeps_inside_out_is_refused() {
         .status
         .success());
 }
+
+#[test]
+fn a_robust_tuning_runs_its_drawn_cases_and_is_the_same_on_any_number_of_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("r.toml");
+    let text = paper().replace("horizon = 10.0", "horizon = 1.0").replace("seed = 1", "seed = 1\naggregate = \"cvar\"\ncvar_fraction = 0.5")
+        + "\n[tune.robust]\ncases = 3\nseed = 4\nmass_scale = [0.8, 1.3]\nnoise_position_std = [0.0, 0.01]\n\n[tune.swarm]\nmax_iterations = 2\nswarm_size = 4\n";
+    std::fs::write(&f, text).unwrap();
+    let tune = |threads: &str| -> Value {
+        let o = run(&["--threads", threads, "tune", f.to_str().unwrap(), "--quiet", "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let (one, two) = (tune("1"), tune("2"));
+    assert_eq!(one["scenarios"], 4, "the scenario and its 3 drawn cases");
+    assert_eq!(one["aggregate"], "cvar");
+    for key in ["best_cost", "params", "best_history", "mean_history", "runs", "failed_runs"] {
+        assert_eq!(one[key], two[key], "{key}");
+    }
+    for (bad, message) in [
+        ("[tune.robust]\ncases = 3\n", "tune.robust: varies nothing"),
+        ("[tune.robust]\ncases = 0\nmass_scale = [0.9, 1.1]\n", "tune.robust.cases: 0 is not accepted"),
+        ("[tune]\ncvar_fraction = 0.2\n", "tune.cvar_fraction: has no effect unless aggregate = \"cvar\""),
+        ("[tune]\naggregate = \"cvar\"\ncvar_fraction = 1.5\n", "tune.cvar_fraction: 1.5 is not accepted"),
+        ("[tune.robust]\nmass = [0.9, 1.1]\n", "tune.robust.mass: unknown key"),
+    ] {
+        std::fs::write(&f, bad).unwrap();
+        let o = run(&["validate", f.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
+    }
+}

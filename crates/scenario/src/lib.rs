@@ -108,10 +108,19 @@ impl ScenarioFile {
         base.command_bound.get_or_insert(t.command_bound);
         let mut set = vec![base.clone()];
         set.extend(t.starts.iter().map(|p| Scenario { initial_pose: *p, ..base.clone() }));
+        if let Some(spec) = &t.robust {
+            // Each start with every perturbed case, drawn once from the seed.
+            let cases = spec.cases(1);
+            let starts = set.clone();
+            for s in &starts {
+                set.extend(cases.iter().map(|c| waylay_core::sweep::apply(s, &[], c)));
+            }
+        }
         let mut o =
             GainObjective::new(set, self.tuned_params(&scenario.controller), t.cost.clone(), t.aggregate)
                 .map_err(|e| self.error("tune", e.to_string()))?;
         o.penalty = t.penalty;
+        o.cvar_fraction = t.cvar_fraction;
         Ok(o)
     }
 

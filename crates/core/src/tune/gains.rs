@@ -29,23 +29,27 @@ pub enum Aggregate {
     Mean,
     /// The worst scenario.
     Worst,
+    /// The mean of the worst fraction of the scenarios (conditional value at risk; the fraction
+    /// is [`GainObjective::cvar_fraction`]).
+    Cvar,
 }
 
 impl Aggregate {
-    /// Both, by name.
-    pub const NAMES: [&'static str; 2] = ["mean", "worst"];
+    /// Every aggregate, by name.
+    pub const NAMES: [&'static str; 3] = ["mean", "worst", "cvar"];
 
     /// The name used in scenario files.
     pub const fn name(self) -> &'static str {
         match self {
             Self::Mean => "mean",
             Self::Worst => "worst",
+            Self::Cvar => "cvar",
         }
     }
 
     /// The aggregate named `name`.
     pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Mean, Self::Worst].into_iter().find(|a| a.name() == name)
+        [Self::Mean, Self::Worst, Self::Cvar].into_iter().find(|a| a.name() == name)
     }
 }
 
@@ -77,6 +81,9 @@ pub struct GainObjective {
     aggregate: Aggregate,
     /// The cost of a failed run.
     pub penalty: f64,
+    /// The worst fraction of the scenarios that [`Aggregate::Cvar`] averages (0 to 1; at least one
+    /// scenario).
+    pub cvar_fraction: f64,
     runs: AtomicU64,
     failures: AtomicU64,
     cancel: Option<Arc<AtomicBool>>,
@@ -128,6 +135,7 @@ impl GainObjective {
             cost,
             aggregate,
             penalty: DEFAULT_PENALTY,
+            cvar_fraction: 0.1,
             runs: AtomicU64::new(0),
             failures: AtomicU64::new(0),
             cancel: None,
@@ -213,23 +221,36 @@ fn unreachable_bounds() -> Bounds {
     }
 }
 
+/// The mean of the worst `fraction` of `costs` (at least one), the conditional value at risk.
+///
+/// ```
+/// assert_eq!(waylay_core::tune::cvar(&mut [1.0, 10.0, 2.0, 4.0, 3.0], 0.4), 7.0);
+/// assert_eq!(waylay_core::tune::cvar(&mut [1.0, 2.0], 0.0), 2.0);
+/// ```
+pub fn cvar(costs: &mut [f64], fraction: f64) -> f64 {
+    costs.sort_by(|a, b| b.total_cmp(a));
+    let n = ((fraction.clamp(0.0, 1.0) * costs.len() as f64).ceil() as usize).clamp(1, costs.len().max(1));
+    let worst = costs.iter().take(n);
+    worst.sum::<f64>() / n as f64
+}
+
 impl Objective for GainObjective {
     fn cost(&self, x: &[f64]) -> f64 {
-        let mut acc = match self.aggregate {
-            Aggregate::Mean => 0.0,
-            Aggregate::Worst => f64::MIN,
-        };
-        for s in &self.scenarios {
-            self.runs.fetch_add(1, Ordering::Relaxed);
-            let c = self.scenario_cost(s, x).unwrap_or_else(|| {
-                self.failures.fetch_add(1, Ordering::Relaxed);
-                self.penalty
-            });
-            match self.aggregate {
-                Aggregate::Mean => acc += c / self.scenarios.len() as f64,
-                Aggregate::Worst => acc = acc.max(c),
-            }
+        let mut costs: Vec<f64> = self
+            .scenarios
+            .iter()
+            .map(|s| {
+                self.runs.fetch_add(1, Ordering::Relaxed);
+                self.scenario_cost(s, x).unwrap_or_else(|| {
+                    self.failures.fetch_add(1, Ordering::Relaxed);
+                    self.penalty
+                })
+            })
+            .collect();
+        match self.aggregate {
+            Aggregate::Mean => costs.iter().map(|c| c / costs.len() as f64).sum(),
+            Aggregate::Worst => costs.iter().copied().fold(f64::MIN, f64::max),
+            Aggregate::Cvar => cvar(&mut costs, self.cvar_fraction),
         }
-        acc
     }
 }

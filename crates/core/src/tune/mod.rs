@@ -21,7 +21,7 @@ mod report;
 mod swarm;
 
 pub use cost::{Constraint, Cost};
-pub use gains::{default_params, Aggregate, GainObjective, TunedParam};
+pub use gains::{cvar, default_params, Aggregate, GainObjective, TunedParam};
 pub use landscape::{landscape, Landscape};
 pub use metric::Metric;
 pub use objective::Objective;

@@ -6,6 +6,7 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::CommandBound;
 use waylay_core::spec::Num;
+use waylay_core::sweep::SweepSpec;
 use waylay_core::tune::{
     Aggregate, Constraint, Cost, InertiaRule, Metric, PolishOptions, SwarmOptions, TunedParam,
 };
@@ -52,6 +53,29 @@ const POLISH_EVALUATIONS: Key = int(
     100_000,
     "most objective evaluations of the polish (polish = \"nelder_mead\")",
 );
+const CVAR_FRACTION: Key = num(
+    "cvar_fraction",
+    "",
+    0.1,
+    Accepted::Between(0.0, 1.0),
+    "the worst fraction of the scenarios that aggregate = \"cvar\" averages",
+);
+const ROBUST_CASES: Key = int(
+    "cases",
+    20,
+    1,
+    10_000,
+    "perturbed scenarios, drawn once with the seed: every evaluation sees the same",
+);
+const ROBUST_SEED: Key = int("seed", 1, 0, i64::MAX, "seed of the draws");
+
+/// The keys of `[tune.robust]`: the cases, their seed, and the `[sweep]` dimensions.
+pub fn robust_keys() -> Vec<Key> {
+    let mut k = vec![ROBUST_CASES, ROBUST_SEED];
+    k.extend(waylay_core::sweep::Dimension::ALL.map(super::sweep::dimension_key));
+    k
+}
+
 const AGGREGATE: Key = choice("aggregate", &Aggregate::NAMES, "mean", "how the costs of the starts combine");
 const SEED: Key = int("seed", 1, 0, i64::MAX, "seed of the swarm");
 const PENALTY: Key =
@@ -79,8 +103,20 @@ const STARTS: Key = Key {
 };
 
 /// The keys of `[tune]` (with its section `swarm`).
-pub const TUNE_KEYS: &[Key] =
-    &[PARAMS, COST, CONSTRAINT_WEIGHT, AGGREGATE, SEED, PENALTY, BOUND_V, BOUND_W, STARTS];
+pub const TUNE_KEYS: &[Key] = &[
+    PARAMS,
+    COST,
+    CONSTRAINT_WEIGHT,
+    AGGREGATE,
+    CVAR_FRACTION,
+    SEED,
+    PENALTY,
+    BOUND_V,
+    BOUND_W,
+    STARTS,
+    POLISH,
+    POLISH_EVALUATIONS,
+];
 
 /// A metric's key in a weighted cost (`weight`) or in `[tune.constraints]` (`bound`).
 fn metric_key(m: Metric, bound: bool) -> Key {
@@ -189,6 +225,10 @@ pub struct TuneSettings {
     pub swarm: SwarmOptions,
     /// The local polish after the swarm, if any.
     pub polish: Option<PolishOptions>,
+    /// The worst fraction `aggregate = "cvar"` averages.
+    pub cvar_fraction: f64,
+    /// Robust tuning: perturbed copies of the scenario, drawn once, that every evaluation runs.
+    pub robust: Option<SweepSpec>,
 }
 
 pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSettings, InputError> {
@@ -206,9 +246,39 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
         starts: t.points::<3>(&STARTS)?.into_iter().map(|[x, y, th]| Pose::new(x, y, th)).collect(),
         swarm: read_swarm(&t.section("swarm")?)?,
         polish: read_polish(t)?,
+        cvar_fraction: 0.1,
+        robust: if t.has("robust") { Some(read_robust(&t.section("robust")?)?) } else { None },
     };
+    let mut settings = settings;
+    if settings.aggregate == Aggregate::Cvar {
+        settings.cvar_fraction = t.num(&CVAR_FRACTION)?;
+    } else {
+        t.forbid(&CVAR_FRACTION, "unless aggregate = \"cvar\"")?;
+    }
     t.finish(TUNE_KEYS)?;
     Ok(settings)
+}
+
+fn read_robust(t: &Table<'_>) -> Result<SweepSpec, InputError> {
+    use waylay_core::sweep::{Dimension, Range, SweepMode, DIMENSION_COUNT};
+    let mut ranges = [None; DIMENSION_COUNT];
+    for (slot, d) in ranges.iter_mut().zip(Dimension::ALL) {
+        *slot = t.opt_interval(&super::sweep::dimension_key(d))?.map(|[lo, hi]| Range::new(lo, hi));
+    }
+    let spec = SweepSpec {
+        mode: SweepMode::MonteCarlo,
+        cases: t.size(&ROBUST_CASES)?,
+        grid_points: 1,
+        seed: t.uint(&ROBUST_SEED)?,
+        ranges,
+    };
+    t.finish(&robust_keys())?;
+    if spec.ranges.iter().all(Option::is_none) {
+        return Err(t.fail_here(
+            "varies nothing: expected at least one [min, max] of a sweep dimension (mass_scale = [0.8, 1.3], ...)",
+        ));
+    }
+    Ok(spec)
 }
 
 fn read_polish(t: &Table<'_>) -> Result<Option<PolishOptions>, InputError> {
