@@ -366,3 +366,17 @@ pub fn tune_scenario(
     };
     Ok(Tuned { scenario: objective.apply(scenario, &position), result, report, swarm, counters })
 }
+
+/// Tunes `scenario` once, from the file's seed, with no checkpoint and no interruption: the
+/// tuning inside `compare` and `reproduce`, which keep nothing to resume.
+pub fn tune_once(
+    file: &ScenarioFile,
+    scenario: &Scenario<f64>,
+    objective: &GainObjective,
+    bar: &ProgressBar,
+) -> CliResult<Tuned> {
+    let never = AtomicBool::new(false);
+    tune_scenario(file, scenario, objective, Start::Seed(file.tune.seed), &never, bar, &mut |_, _, _, _| {
+        Ok(())
+    })
+}

@@ -34,9 +34,7 @@ pub fn candidates(text: &str) -> Vec<(String, Key)> {
     add("metrics", run::METRICS_KEYS);
     add("tune", tune::TUNE_KEYS);
     add("tune.swarm", tune::SWARM_KEYS);
-    if edit::get_value(text, "sweep").is_some()
-        || text.parse::<DocumentMut>().is_ok_and(|d| d.contains_key("sweep"))
-    {
+    if edit::has(text, "sweep") {
         add("sweep", &sweep::keys());
     }
     out

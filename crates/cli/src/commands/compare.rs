@@ -7,11 +7,10 @@ use crate::export::figures::{run_figures, Format, Run};
 use crate::export::json;
 use crate::export::table::{markdown, num, summary_table};
 use crate::output::OutDir;
-use crate::runner::{progress_bar, run_traced, tune_scenario, Start};
+use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
 use serde::Serialize;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 use waylay_core::sim::{time_reduction, RunSummary};
 use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::{load, ScenarioFile};
@@ -64,17 +63,7 @@ fn run_one(
         // Each controller over its own parameters: the file's tune.params for its own kind.
         let obj = file.objective(&scenario)?;
         let bar = progress_bar(0, quiet, &format!("{} {}", c.name(), h.symbol()));
-        let cancel = AtomicBool::new(false);
-        scenario = tune_scenario(
-            file,
-            &scenario,
-            &obj,
-            Start::Seed(file.tune.seed),
-            &cancel,
-            &bar,
-            &mut |_, _, _, _| Ok(()),
-        )?
-        .scenario;
+        scenario = tune_once(file, &scenario, &obj, &bar)?.scenario;
     }
     let (result, trace) = run_traced(&scenario, file.trace_decimation)?;
     Ok(Config {

@@ -14,14 +14,13 @@ use crate::error::{CliError, CliResult};
 use crate::export::csv::TraceTable;
 use crate::export::json;
 use crate::output::{write_atomic, OutDir};
-use crate::runner::{progress_bar, run_traced, tune_scenario, Start};
+use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
 use figures::{write_figures, Traces};
 use paper::{conventions, paper_row};
 use results::{plant_name, reductions, Config, ConfigResult, Results, TuneOutcome, CONTROLLERS, PLANTS};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 use waylay_core::sim::{relative_difference, RunSummary, Scenario};
 use waylay_core::{Controller, HeadingKind, KinematicController};
 use waylay_scenario::{load_str, ScenarioFile};
@@ -54,16 +53,7 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
     at_paper.strategy = file.strategy(heading);
     let obj = file.objective(&at_paper)?;
     let hidden = indicatif::ProgressBar::hidden();
-    let cancel = AtomicBool::new(false);
-    let tuned = tune_scenario(
-        file,
-        &at_paper,
-        &obj,
-        Start::Seed(file.tune.seed),
-        &cancel,
-        &hidden,
-        &mut |_, _, _, _| Ok(()),
-    )?;
+    let tuned = tune_once(file, &at_paper, &obj, &hidden)?;
     let (ours, trace) = run_traced(&tuned.scenario, file.trace_decimation)?;
     let (theirs, _) = run_traced(&at_paper, file.trace_decimation)?;
     let with_our_gains = RunSummary::new(&file.title(), &tuned.scenario, &ours.metrics);
