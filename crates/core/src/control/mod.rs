@@ -107,7 +107,9 @@ impl ControllerKind {
     /// Every kind.
     pub const ALL: [ControllerKind; 3] = [Self::SlidingMode, Self::Backstepping, Self::Kanayama];
     /// Their names, in the order of [`ControllerKind::ALL`].
-    pub const NAMES: [&'static str; 3] = ["sliding_mode", "backstepping", "kanayama"];
+    // Evaluated at compile time: an index out of range fails the build, it cannot panic.
+    #[allow(clippy::indexing_slicing)]
+    pub const NAMES: [&'static str; 3] = [Self::ALL[0].name(), Self::ALL[1].name(), Self::ALL[2].name()];
 
     /// The name in scenario files.
     pub const fn name(self) -> &'static str {

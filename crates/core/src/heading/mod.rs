@@ -68,7 +68,9 @@ impl HeadingKind {
     /// Every kind, in the paper's order.
     pub const ALL: [HeadingKind; 3] = [Self::Reference, Self::LineOfSight, Self::Intercept];
     /// Their names, in the order of [`HeadingKind::ALL`].
-    pub const NAMES: [&'static str; 3] = ["reference", "line_of_sight", "intercept"];
+    // Evaluated at compile time: an index out of range fails the build, it cannot panic.
+    #[allow(clippy::indexing_slicing)]
+    pub const NAMES: [&'static str; 3] = [Self::ALL[0].name(), Self::ALL[1].name(), Self::ALL[2].name()];
 
     /// The name in scenario files: `reference`, `line_of_sight` or `intercept`.
     pub const fn name(self) -> &'static str {

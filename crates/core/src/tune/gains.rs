@@ -35,8 +35,12 @@ pub enum Aggregate {
 }
 
 impl Aggregate {
-    /// Every aggregate, by name.
-    pub const NAMES: [&'static str; 3] = ["mean", "worst", "cvar"];
+    /// Every aggregate.
+    pub const ALL: [Aggregate; 3] = [Self::Mean, Self::Worst, Self::Cvar];
+    /// Their names, in the order of [`Aggregate::ALL`].
+    // Evaluated at compile time: an index out of range fails the build, it cannot panic.
+    #[allow(clippy::indexing_slicing)]
+    pub const NAMES: [&'static str; 3] = [Self::ALL[0].name(), Self::ALL[1].name(), Self::ALL[2].name()];
 
     /// The name used in scenario files.
     pub const fn name(self) -> &'static str {
@@ -49,7 +53,7 @@ impl Aggregate {
 
     /// The aggregate named `name`.
     pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Mean, Self::Worst, Self::Cvar].into_iter().find(|a| a.name() == name)
+        Self::ALL.into_iter().find(|a| a.name() == name)
     }
 }
 
