@@ -2,6 +2,7 @@
 
 mod core_properties;
 mod estimation;
+mod evolution;
 mod firmware;
 mod heading_rates;
 mod simulator;

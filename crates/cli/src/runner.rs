@@ -103,6 +103,8 @@ pub struct TuneReport {
     pub aggregate: String,
     /// Scenarios in the set.
     pub scenarios: usize,
+    /// The optimizer: `particleswarm` or `differential_evolution`.
+    pub optimizer: String,
     /// The plant and actuator limits the gains were tuned on.
     pub plant: PlantUsed,
     /// Tuned values.
@@ -124,7 +126,7 @@ pub struct TuneReport {
     pub runs: u64,
     /// Simulations that failed (diverged or left the command bound) and cost the penalty.
     pub failed_runs: u64,
-    /// Swarm size.
+    /// Particles in the swarm, or members of the population.
     pub swarm_size: usize,
     /// Seed.
     pub seed: u64,
@@ -243,6 +245,7 @@ fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjec
         cost_metric: file.tune.cost.describe(),
         aggregate: file.tune.aggregate.name().into(),
         scenarios: objective.scenarios().len(),
+        optimizer: file.tune.swarm.optimizer.name().into(),
         plant: PlantUsed {
             model: match scenario.plant_kind {
                 waylay_core::closed_loop::PlantKind::Dynamic => "dynamic".into(),

@@ -583,3 +583,49 @@ fn a_robust_tuning_runs_its_drawn_cases_and_is_the_same_on_any_number_of_threads
         assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn differential_evolution_tunes_from_the_file_and_its_sections_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("de.toml");
+    let text = paper()
+        .replace("horizon = 10.0", "horizon = 1.0")
+        .replace("seed = 1", "seed = 1\noptimizer = \"differential_evolution\"\npolish = \"none\"")
+        + "\n[tune.evolution]\nmax_iterations = 3\npopulation = 6\nmutation = \"rand1bin\"\n";
+    std::fs::write(&f, text).unwrap();
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        (v["optimizer"].as_str(), v["iterations"].as_u64(), v["evaluations"].as_u64()),
+        (Some("differential_evolution"), Some(3), Some(24))
+    );
+    for (bad, message) in [
+        (
+            "[tune]\noptimizer = \"differential_evolution\"\n[tune.swarm]\nswarm_size = 10\n",
+            "tune.swarm: [tune.swarm] has no effect with optimizer = \"differential_evolution\"",
+        ),
+        (
+            "[tune.evolution]\ncrossover = 0.5\n",
+            "tune.evolution: [tune.evolution] has no effect with optimizer = \"particleswarm\"",
+        ),
+        (
+            "[tune]\noptimizer = \"differential_evolution\"\n[tune.evolution]\ncrossover = 1.5\n",
+            "tune.evolution.crossover: 1.5 is not accepted",
+        ),
+        (
+            "[tune]\noptimizer = \"differential_evolution\"\n[tune.evolution]\npopulation = 3\n",
+            "tune.evolution.population: 3 is not accepted",
+        ),
+        (
+            "[tune]\noptimizer = \"differential_evolution\"\n[tune.evolution]\ninertia_range = [0.1, 1.1]\n",
+            "tune.evolution.inertia_range: unknown key",
+        ),
+        ("[tune]\noptimizer = \"genetic\"\n", "tune.optimizer: \"genetic\" is not accepted"),
+    ] {
+        std::fs::write(&f, bad).unwrap();
+        let o = run(&["validate", f.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
+    }
+}

@@ -27,6 +27,14 @@ pub fn text() -> String {
             for (path, key) in keys.iter().filter(|(p, _)| p.starts_with("tune.swarm.")) {
                 out.push_str(&line(&out, path, key));
             }
+            out.push_str(
+                "\n# [tune.evolution]  # with optimizer = \"differential_evolution\", instead of [tune.swarm] (SciPy's defaults)\n",
+            );
+            for key in crate::sections::optimizer::EVOLUTION_KEYS {
+                let value = crate::fill::default_text(key).unwrap_or_default();
+                let unit = if key.unit.is_empty() { String::new() } else { format!("{}; ", key.unit) };
+                out.push_str(&format!("{:<32} # {unit}{}\n", format!("# {} = {value}", key.name), key.doc));
+            }
         }
     }
     out.push_str("\n# [sweep]  # a robustness campaign: see scenarios/sweep-paper-circle.toml\n");

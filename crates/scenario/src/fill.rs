@@ -6,7 +6,7 @@
 
 use crate::edit;
 use crate::key::{Dv, Key, Ty};
-use crate::sections::{control, plant, reference, robot, run, sweep, tune};
+use crate::sections::{control, optimizer, plant, reference, robot, run, sweep, tune};
 use crate::InputError;
 use toml_edit::{DocumentMut, Item, Value};
 use waylay_core::tune::default_params;
@@ -33,7 +33,11 @@ pub fn candidates(text: &str) -> Vec<(String, Key)> {
     add("simulation", run::SIMULATION_KEYS);
     add("metrics", run::METRICS_KEYS);
     add("tune", tune::TUNE_KEYS);
-    add("tune.swarm", tune::SWARM_KEYS);
+    if kind("tune.optimizer", "particleswarm") == "differential_evolution" {
+        add("tune.evolution", optimizer::EVOLUTION_KEYS);
+    } else {
+        add("tune.swarm", optimizer::SWARM_KEYS);
+    }
     if edit::has(text, "sweep") {
         add("sweep", &sweep::keys());
     }

@@ -136,6 +136,6 @@ pub fn specs_json() -> serde_json::Value {
         "simulation": keys(run::SIMULATION_KEYS),
         "metrics": keys(run::METRICS_KEYS),
         "tune": keys(tune::TUNE_KEYS),
-        "swarm": keys(tune::SWARM_KEYS),
+        "swarm": keys(crate::sections::optimizer::SWARM_KEYS),
     })
 }

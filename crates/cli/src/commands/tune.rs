@@ -59,7 +59,7 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
     say!("best cost {:.6}", r.best_cost);
     if let Some(p) = &r.polish {
         say!(
-            "polish: {}, {} evaluations, from the swarm's {:.6} to {:.6}",
+            "polish: {}, {} evaluations, from the optimizer's {:.6} to {:.6}",
             p.method,
             p.evaluations,
             p.start_cost,
@@ -67,8 +67,10 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
         );
     }
     say!(
-        "{} iterations, {} evaluations, {} runs ({} failed), {:.2} s on {} threads",
+        "{}: {} iterations of {}, {} evaluations, {} runs ({} failed), {:.2} s on {} threads",
+        r.optimizer,
         r.iterations,
+        r.swarm_size,
         r.evaluations,
         r.runs,
         r.failed_runs,

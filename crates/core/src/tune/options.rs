@@ -71,6 +71,65 @@ pub struct SwarmOptions {
     pub max_time: Option<f64>,
     /// When the adaptive inertia rule applies.
     pub inertia_rule: InertiaRule,
+    /// The algorithm that moves the population: the particle swarm (the paper's) or
+    /// differential evolution. The stops above apply to both; the inertia, the weights and the
+    /// neighbourhood only to the swarm.
+    pub optimizer: Optimizer,
+}
+
+/// The algorithm that moves the population between evaluations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Optimizer {
+    /// MATLAB's `particleswarm` (the default, and the paper's).
+    #[default]
+    ParticleSwarm,
+    /// Storn and Price's differential evolution, with SciPy's defaults.
+    DifferentialEvolution(Evolution),
+}
+
+impl Optimizer {
+    /// Its name in a scenario file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::ParticleSwarm => "particleswarm",
+            Self::DifferentialEvolution(_) => "differential_evolution",
+        }
+    }
+}
+
+/// Options of differential evolution (Storn and Price 1997): each member `i` of the population
+/// gets a trial point, the mutant `b + F (p_r1 - p_r2)` (`b` the best member for
+/// [`Mutation::Best1Bin`], a random one for [`Mutation::Rand1Bin`]) crossed with `p_i`
+/// component by component with probability `crossover`; the trial replaces `p_i` if it costs
+/// less. The defaults are SciPy's `differential_evolution`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Evolution {
+    /// Which member the mutant starts from.
+    pub mutation: Mutation,
+    /// The range of the differential weight `F`, drawn anew each generation (SciPy's dither:
+    /// [0.5, 1]).
+    pub differential_weight: (f64, f64),
+    /// The crossover probability `CR` (SciPy: 0.7).
+    pub crossover: f64,
+}
+
+impl Default for Evolution {
+    fn default() -> Self {
+        Self { mutation: Mutation::Best1Bin, differential_weight: (0.5, 1.0), crossover: 0.7 }
+    }
+}
+
+/// Where a differential-evolution mutant starts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mutation {
+    /// From the best member (SciPy's default, `best1bin`).
+    #[default]
+    Best1Bin,
+    /// From a random member (`rand1bin`: slower, less greedy on many minima).
+    Rand1Bin,
 }
 
 /// When the adaptive inertia rule (`c < 2` doubles `W`, `c > 5` halves it) is applied.
@@ -111,11 +170,17 @@ impl SwarmOptions {
         objective_limit: None,
         max_time: None,
         inertia_rule: InertiaRule::EveryIteration,
+        optimizer: Optimizer::ParticleSwarm,
     };
 
-    /// The swarm size for `nvars` variables.
+    /// The population for `nvars` variables: MATLAB's `min(100, 10 nvars)` particles, or
+    /// SciPy's `15 nvars` members for differential evolution, unless `swarm_size` is given.
     pub fn swarm_size_for(&self, nvars: usize) -> usize {
-        self.swarm_size.unwrap_or_else(|| (10 * nvars).min(100))
+        let default = match self.optimizer {
+            Optimizer::ParticleSwarm => (10 * nvars).min(100),
+            Optimizer::DifferentialEvolution(_) => (15 * nvars).max(4),
+        };
+        self.swarm_size.unwrap_or(default)
     }
     /// The iteration limit for `nvars` variables.
     pub fn max_iterations_for(&self, nvars: usize) -> usize {
@@ -159,6 +224,9 @@ impl SwarmOptions {
                 return Err(TuneError::new(format!("max_time = {t}: expected > 0 s")));
             }
         }
+        if let Optimizer::DifferentialEvolution(e) = self.optimizer {
+            e.check(self.swarm_size)?;
+        }
         Ok(())
     }
 }
@@ -181,3 +249,27 @@ impl fmt::Display for TuneError {
 }
 
 impl core::error::Error for TuneError {}
+
+impl Evolution {
+    /// Checks the options against the population (`None`: the default, always enough).
+    pub fn check(&self, population: Option<usize>) -> Result<(), TuneError> {
+        let (lo, hi) = self.differential_weight;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi && hi <= 2.0) {
+            return Err(TuneError::new(format!(
+                "differential_weight = [{lo}, {hi}]: expected 0 < lower <= upper <= 2"
+            )));
+        }
+        if !(0.0..=1.0).contains(&self.crossover) {
+            return Err(TuneError::new(format!(
+                "crossover = {}: expected a probability in [0, 1]",
+                self.crossover
+            )));
+        }
+        if let Some(n) = population.filter(|n| *n < 4) {
+            return Err(TuneError::new(format!(
+                "a population of {n}: differential evolution needs at least 4 members"
+            )));
+        }
+        Ok(())
+    }
+}

@@ -1,5 +1,7 @@
-//! A local polish after the swarm, as MATLAB's `particleswarm` offers with `HybridFcn`: a
-//! bounded Nelder-Mead simplex search from the swarm's best point. Deterministic, and never
+//! A local polish after the optimizer, as MATLAB's `particleswarm` offers with `HybridFcn`: a
+//! bounded Nelder-Mead simplex search from the best point, restarted from its result with a
+//! simplex five times smaller each time a run finds nothing better (the paper's costs are rugged
+//! at small scales, where one simplex collapses on the first step). Deterministic, and never
 //! worse than where it starts.
 
 use super::{Bounds, Objective};
@@ -13,14 +15,18 @@ pub struct PolishOptions {
     pub max_evaluations: usize,
     /// Stop once the simplex's costs differ by at most this, relative to the best.
     pub tolerance: f64,
-    /// The initial simplex's edge, as a fraction of each variable's range.
+    /// The first simplex's edge, as a fraction of each variable's range.
     pub initial_step: f64,
+    /// The smallest edge a restart may use: a run that finds nothing better than the best so far
+    /// restarts from it with an edge five times smaller, down to this.
+    pub smallest_step: f64,
 }
 
 impl Default for PolishOptions {
-    /// 200 evaluations, a relative tolerance of 1e-9, an edge of 5 % of each range.
+    /// 200 evaluations, a relative tolerance of 1e-9, an edge of 5 % of each range, restarts
+    /// down to 0.01 % of it.
     fn default() -> Self {
-        Self { max_evaluations: 200, tolerance: 1e-9, initial_step: 0.05 }
+        Self { max_evaluations: 200, tolerance: 1e-9, initial_step: 0.05, smallest_step: 1e-4 }
     }
 }
 
@@ -73,6 +79,31 @@ pub fn polish(
     start_cost: f64,
     opts: PolishOptions,
 ) -> PolishResult {
+    let mut best = PolishResult { position: start.to_vec(), cost: start_cost, start_cost, evaluations: 0 };
+    let mut step = opts.initial_step;
+    while best.evaluations + start.len() + 3 <= opts.max_evaluations && step >= opts.smallest_step {
+        let budget = PolishOptions { max_evaluations: opts.max_evaluations - best.evaluations, ..opts };
+        let r = nelder_mead(objective, bounds, &best.position, best.cost, budget, step);
+        best.evaluations += r.evaluations;
+        if r.cost < best.cost {
+            (best.position, best.cost) = (r.position, r.cost);
+        } else {
+            step /= 5.0;
+        }
+    }
+    best
+}
+
+/// One Nelder-Mead run from `start` with an initial simplex of edge `step` (a fraction of each
+/// range), until the simplex collapses or the evaluations run out.
+fn nelder_mead(
+    objective: &(impl Objective + ?Sized),
+    bounds: &Bounds,
+    start: &[f64],
+    start_cost: f64,
+    opts: PolishOptions,
+    step: f64,
+) -> PolishResult {
     let n = start.len();
     let evaluations = core::cell::Cell::new(0usize);
     let eval = |x: &[f64]| {
@@ -82,7 +113,7 @@ pub fn polish(
     let mut simplex: Vec<(Vec<f64>, f64)> = std::vec![(start.to_vec(), start_cost)];
     for (i, (lo, hi)) in bounds.lower().iter().zip(bounds.upper()).enumerate().take(n) {
         let mut x = start.to_vec();
-        let step = (hi - lo) * opts.initial_step;
+        let step = (hi - lo) * step;
         if let Some(v) = x.get_mut(i) {
             // Step inwards when the start sits on the upper bound.
             *v = if *v + step <= *hi { *v + step } else { *v - step };

@@ -1,7 +1,8 @@
-//! MATLAB's documented `particleswarm` algorithm, one iteration at a time.
+//! MATLAB's documented `particleswarm` algorithm, one iteration at a time; differential
+//! evolution moves the same population in its own way (`evolution.rs`).
 
 use super::report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
-use super::{Bounds, InertiaRule, Objective, SwarmOptions, TuneError};
+use super::{Bounds, InertiaRule, Objective, Optimizer, SwarmOptions, TuneError};
 use core::sync::atomic::{AtomicBool, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -38,6 +39,7 @@ impl Clock {
 }
 use std::vec::Vec;
 
+mod evolution;
 mod verify;
 
 /// The swarm: its whole state serializes, so that a run can be checkpointed and resumed
@@ -212,14 +214,71 @@ impl Swarm {
         }
     }
 
-    /// One iteration (MATLAB's steps: velocity with a random neighbourhood's best, position,
-    /// bounds, evaluation, then the adaptive inertia and neighbourhood). Returns why the swarm
-    /// stopped, if it now has.
+    /// One iteration: the population moves (MATLAB's particle swarm: velocity with a random
+    /// neighbourhood's best, position, bounds; or differential evolution's trial points), is
+    /// evaluated, and each member keeps the better of its best and its new point; then the
+    /// swarm's inertia and neighbourhood adapt. Returns why it stopped, if it now has.
     pub fn step(&mut self, objective: &(impl Objective + ?Sized)) -> Option<StopReason> {
         if self.stopped.is_some() {
             return self.stopped;
         }
         let started = Clock::start();
+        let n = self.x.len();
+        match self.options.optimizer {
+            Optimizer::ParticleSwarm => self.fly(),
+            Optimizer::DifferentialEvolution(e) => self.evolve(&e),
+        }
+        let f = evaluate(objective, &self.x);
+        self.evaluations += n as u64;
+        let mut improved = false;
+        for (((&c, x), p), pf) in f.iter().zip(&self.x).zip(self.p.iter_mut()).zip(self.pf.iter_mut()) {
+            if c < *pf {
+                *pf = c;
+                p.clone_from(x);
+            }
+            if c < self.best_cost {
+                self.best_cost = c;
+                self.best.clone_from(x);
+                improved = true;
+            }
+        }
+        self.stall_counter =
+            if improved { self.stall_counter.saturating_sub(1) } else { self.stall_counter + 1 };
+        if self.options.optimizer == Optimizer::ParticleSwarm {
+            self.adapt(improved);
+        }
+        self.iteration += 1;
+        self.best_history.push(self.best_cost);
+        self.mean_history.push(mean_of(&f));
+        self.elapsed += started.seconds();
+        self.stopped = self.stop_check();
+        self.stopped
+    }
+
+    /// MATLAB's adaptation after an iteration: the neighbourhood back to its least after an
+    /// improvement, wider otherwise; the inertia doubled after fewer than 2 stalls, halved after
+    /// more than 5, within its range.
+    fn adapt(&mut self, improved: bool) {
+        let n = self.x.len();
+        let opts = &self.options;
+        self.neighborhood = if improved {
+            self.min_neighborhood
+        } else {
+            (self.neighborhood + self.min_neighborhood).min(n.saturating_sub(1).max(1))
+        };
+        if improved || opts.inertia_rule == InertiaRule::EveryIteration {
+            if self.stall_counter < 2 {
+                self.inertia *= 2.0;
+            } else if self.stall_counter > 5 {
+                self.inertia /= 2.0;
+            }
+            self.inertia = self.inertia.clamp(opts.inertia_range.0, opts.inertia_range.1);
+        }
+    }
+
+    /// MATLAB's move: each particle's velocity from its inertia, its own best and the best of a
+    /// random neighbourhood; the position clamped to the bounds.
+    fn fly(&mut self) {
         let n = self.x.len();
         let opts = &self.options;
         let (lo, hi) = (self.bounds.lower(), self.bounds.upper());
@@ -260,42 +319,6 @@ impl Swarm {
                 *vel = nv;
             }
         }
-        let f = evaluate(objective, &self.x);
-        self.evaluations += n as u64;
-        let mut improved = false;
-        for (((&c, x), p), pf) in f.iter().zip(&self.x).zip(self.p.iter_mut()).zip(self.pf.iter_mut()) {
-            if c < *pf {
-                *pf = c;
-                p.clone_from(x);
-            }
-            if c < self.best_cost {
-                self.best_cost = c;
-                self.best.clone_from(x);
-                improved = true;
-            }
-        }
-        let (w_lo, w_hi) = opts.inertia_range;
-        if improved {
-            self.stall_counter = self.stall_counter.saturating_sub(1);
-            self.neighborhood = self.min_neighborhood;
-        } else {
-            self.stall_counter += 1;
-            self.neighborhood = (self.neighborhood + self.min_neighborhood).min(n.saturating_sub(1).max(1));
-        }
-        if improved || opts.inertia_rule == InertiaRule::EveryIteration {
-            if self.stall_counter < 2 {
-                self.inertia *= 2.0;
-            } else if self.stall_counter > 5 {
-                self.inertia /= 2.0;
-            }
-            self.inertia = self.inertia.clamp(w_lo, w_hi);
-        }
-        self.iteration += 1;
-        self.best_history.push(self.best_cost);
-        self.mean_history.push(mean_of(&f));
-        self.elapsed += started.seconds();
-        self.stopped = self.stop_check();
-        self.stopped
     }
 
     fn stop_check(&self) -> Option<StopReason> {

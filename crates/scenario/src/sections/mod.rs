@@ -3,6 +3,7 @@
 
 pub mod control;
 pub mod estimator;
+pub mod optimizer;
 pub mod plant;
 pub mod reference;
 pub mod robot;
@@ -31,6 +32,6 @@ pub const SECTIONS: [Key; 10] = [
     section("controller", "the kinematic controller (eqs. 19-23)"),
     section("simulation", "step, horizon, control period (docs/CONVENTIONS.md, convention 2)"),
     section("metrics", "thresholds of convergence and reach (convention 6)"),
-    section("tune", "the particle swarm's tuning (convention 8)"),
+    section("tune", "the tuning: parameters, cost, starts, the optimizer (convention 8)"),
     section("sweep", "a robustness campaign (waylay sweep); none unless given"),
 ];

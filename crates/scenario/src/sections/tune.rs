@@ -1,25 +1,18 @@
-//! `[tune]` (what the particle swarm tunes, on which cost, over which starts) and `[tune.swarm]`
-//! (MATLAB's `particleswarm` options; docs/CONVENTIONS.md, convention 8).
+//! `[tune]`: what the optimizer tunes, on which cost, over which starts and cases; the
+//! optimizer's own sections are in `optimizer.rs`.
 
-use crate::key::{choice, int, num, opt_int, opt_num, Dv, Key, Ty};
+use crate::key::{choice, int, num, opt_num, Dv, Key, Ty};
 use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::CommandBound;
 use waylay_core::spec::Num;
 use waylay_core::sweep::SweepSpec;
-use waylay_core::tune::{
-    Aggregate, Constraint, Cost, InertiaRule, Metric, PolishOptions, SwarmOptions, TunedParam,
-};
+use waylay_core::tune::{Aggregate, Constraint, Cost, Metric, PolishOptions, SwarmOptions, TunedParam};
 use waylay_core::{Accepted, Controller, KinematicController, Pose};
 
-/// Most particles a swarm may have.
-pub const MAX_SWARM: i64 = 10_000;
-/// Most iterations a swarm may run.
-pub const MAX_ITERATIONS: i64 = 1_000_000;
 /// Most extra starts of a tuning.
 pub const MAX_STARTS: usize = 1_000;
 
-const M: SwarmOptions = SwarmOptions::MATLAB;
 const PARAMS: Key = Key {
     name: "params",
     ty: Ty::Tables { max: 16 },
@@ -44,7 +37,7 @@ const POLISH: Key = choice(
     "polish",
     &["nelder_mead", "none"],
     "nelder_mead",
-    "a local search from the swarm's best point (MATLAB's HybridFcn): a bounded Nelder-Mead simplex, or none",
+    "a local search from the optimizer's best point (MATLAB's HybridFcn): a bounded Nelder-Mead simplex, restarted smaller when it stalls, or none",
 );
 const POLISH_EVALUATIONS: Key = int(
     "polish_evaluations",
@@ -116,6 +109,7 @@ pub const TUNE_KEYS: &[Key] = &[
     STARTS,
     POLISH,
     POLISH_EVALUATIONS,
+    super::optimizer::OPTIMIZER,
 ];
 
 /// A metric's key in a weighted cost (`weight`) or in `[tune.constraints]` (`bound`).
@@ -144,66 +138,6 @@ const MIN: Key = opt_num("min", "", Accepted::Finite, "lower bound");
 const MAX: Key = opt_num("max", "", Accepted::Finite, "upper bound");
 const PARAM_KEYS: &[Key] = &[NAME, MIN, MAX];
 
-const SWARM_SIZE: Key = opt_int("swarm_size", 2, MAX_SWARM, "particles; default: min(100, 10 nvars)");
-const INERTIA_RANGE: Key = Key {
-    name: "inertia_range",
-    ty: Ty::Interval(Accepted::NonNegative),
-    default: Dv::Nums(&[M.inertia_range.0, M.inertia_range.1]),
-    unit: "",
-    doc: "range of the adaptive inertia W",
-};
-const SELF_WEIGHT: Key =
-    num("self_weight", "", M.self_weight, Accepted::NonNegative, "self adjustment weight y_1 of eq. 25");
-const SOCIAL_WEIGHT: Key = num(
-    "social_weight",
-    "",
-    M.social_weight,
-    Accepted::NonNegative,
-    "social adjustment weight y_2 of eq. 25",
-);
-const MIN_NEIGHBORS: Key = num(
-    "min_neighbors_fraction",
-    "",
-    M.min_neighbors_fraction,
-    Accepted::Between(0.0, 1.0),
-    "smallest neighbourhood, as a fraction of the swarm",
-);
-const STALL: Key =
-    int("max_stall_iterations", M.max_stall_iterations as i64, 1, 100_000, "iterations of the stall window");
-const TOLERANCE: Key = num(
-    "function_tolerance",
-    "",
-    M.function_tolerance,
-    Accepted::NonNegative,
-    "relative change over the stall window that counts as a stall",
-);
-const ITERATIONS: Key = opt_int("max_iterations", 1, MAX_ITERATIONS, "most iterations; default: 200 nvars");
-const OBJECTIVE_LIMIT: Key =
-    opt_num("objective_limit", "", Accepted::Finite, "stop once the best cost is at most this");
-const MAX_TIME: Key =
-    opt_num("max_time", "s", Accepted::Positive, "stop after this much wall-clock time (breaks determinism)");
-const INERTIA_RULE: Key = choice(
-    "inertia_rule",
-    &["every_iteration", "on_improvement"],
-    "every_iteration",
-    "when the adaptive inertia rule applies (README, \"Conventions worth knowing\")",
-);
-
-/// The keys of `[tune.swarm]`.
-pub const SWARM_KEYS: &[Key] = &[
-    SWARM_SIZE,
-    INERTIA_RANGE,
-    SELF_WEIGHT,
-    SOCIAL_WEIGHT,
-    MIN_NEIGHBORS,
-    STALL,
-    TOLERANCE,
-    ITERATIONS,
-    OBJECTIVE_LIMIT,
-    MAX_TIME,
-    INERTIA_RULE,
-];
-
 /// What `[tune]` says.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TuneSettings {
@@ -221,7 +155,7 @@ pub struct TuneSettings {
     pub command_bound: CommandBound<f64>,
     /// Further starts.
     pub starts: Vec<Pose<f64>>,
-    /// The swarm's options.
+    /// The optimizer's options (the particle swarm's or differential evolution's).
     pub swarm: SwarmOptions,
     /// The local polish after the swarm, if any.
     pub polish: Option<PolishOptions>,
@@ -244,7 +178,7 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
         penalty: t.num(&PENALTY)?,
         command_bound: CommandBound { v: t.num(&BOUND_V)?, w: t.num(&BOUND_W)? },
         starts: t.points::<3>(&STARTS)?.into_iter().map(|[x, y, th]| Pose::new(x, y, th)).collect(),
-        swarm: read_swarm(&t.section("swarm")?)?,
+        swarm: super::optimizer::read(t)?,
         polish: read_polish(t)?,
         cvar_fraction: 0.1,
         robust: if t.has("robust") { Some(read_robust(&t.section("robust")?)?) } else { None },
@@ -364,28 +298,4 @@ fn read_param(
 /// Whether two of backstepping's names set the same value (`bd` is `b` and `d`).
 fn overlaps(a: &str, b: &str) -> bool {
     matches!((a, b), ("bd", "b" | "d") | ("b" | "d", "bd"))
-}
-
-fn read_swarm(t: &Table<'_>) -> Result<SwarmOptions, InputError> {
-    let [lo, hi] = t.opt_interval(&INERTIA_RANGE)?.unwrap_or([M.inertia_range.0, M.inertia_range.1]);
-    let to_usize = |v: Option<i64>| v.and_then(|v| usize::try_from(v).ok());
-    let o = SwarmOptions {
-        swarm_size: to_usize(t.opt_int(&SWARM_SIZE)?),
-        inertia_range: (lo, hi),
-        self_weight: t.num(&SELF_WEIGHT)?,
-        social_weight: t.num(&SOCIAL_WEIGHT)?,
-        min_neighbors_fraction: t.num(&MIN_NEIGHBORS)?,
-        max_stall_iterations: t.size(&STALL)?,
-        function_tolerance: t.num(&TOLERANCE)?,
-        max_iterations: to_usize(t.opt_int(&ITERATIONS)?),
-        objective_limit: t.opt_num(&OBJECTIVE_LIMIT)?,
-        max_time: t.opt_num(&MAX_TIME)?,
-        inertia_rule: match t.choice(&INERTIA_RULE)? {
-            "on_improvement" => InertiaRule::OnImprovement,
-            _ => InertiaRule::EveryIteration,
-        },
-    };
-    o.check().map_err(|e| t.fail_here(e.to_string()))?;
-    t.finish(SWARM_KEYS)?;
-    Ok(o)
 }
