@@ -16,6 +16,11 @@ const ELSEWHERE: &[(&str, &str)] = &[
     ("./web/build.sh", ".ci/run builds the playground with it before the browser tests"),
     ("./web/serve.sh", "tests/browser/playground.test.mjs serves web/ the same way"),
     ("cd examples/firmware && cargo run --release", "tests/firmware.rs builds and runs the firmware on QEMU"),
+    (
+        "tune scenarios/real-robot.toml",
+        "crates/cli/tests/real_robot.rs runs it (80 s) and checks docs/real-robot",
+    ),
+    ("sweep runs/real-robot/tuned.toml", "crates/cli/tests/real_robot.rs runs it on the tune it made"),
 ];
 
 /// The commands of the README's `sh` blocks, comments removed, in order.
@@ -45,6 +50,9 @@ fn every_readme_command_runs() {
     std::os::unix::fs::symlink(root().join("scenarios"), scratch.path().join("scenarios")).unwrap();
     let mut ran = 0;
     for command in &commands {
+        if ELSEWHERE.iter().any(|(prefix, _)| command.contains(prefix)) {
+            continue;
+        }
         if let Some(args) = command.strip_prefix("cargo run --release -- ") {
             let (args, into) = match args.split_once(" > ") {
                 Some((a, f)) => (a, Some(f.trim())),
@@ -65,8 +73,7 @@ fn every_readme_command_runs() {
             }
             ran += 1;
         } else {
-            let covered = ELSEWHERE.iter().any(|(prefix, _)| command.contains(prefix));
-            assert!(covered, "README shows `{command}`, which no test runs: add it here or to ELSEWHERE");
+            panic!("README shows `{command}`, which no test runs: add it here or to ELSEWHERE");
         }
     }
     assert!(ran >= 8, "{ran} waylay commands ran");
