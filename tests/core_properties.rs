@@ -59,8 +59,8 @@ proptest! {
         let moved_target = TargetState::new(Pose::new(rxd + tx, ryd + ty, thd + phi), 3.0, 0.7);
         for s in [HeadingStrategy::Reference, HeadingStrategy::line_of_sight(), HeadingStrategy::intercept()] {
             let u = Velocity::new(2.0, 0.1);
-            let h = s.desired(&HeadingInput { robot: Pose::new(x, y, th), robot_velocity: u, target });
-            let hm = s.desired(&HeadingInput { robot: Pose::new(rx + tx, ry + ty, th + phi), robot_velocity: u, target: moved_target });
+            let h = s.desired(&HeadingInput { robot: Pose::new(x, y, th), robot_velocity: u, target, lookahead: None });
+            let hm = s.desired(&HeadingInput { robot: Pose::new(rx + tx, ry + ty, th + phi), robot_velocity: u, target: moved_target, lookahead: None });
             prop_assert!(wrap_angle(h.theta + phi - hm.theta).abs() < 1e-8, "{}", s.name());
         }
     }
@@ -142,6 +142,7 @@ proptest! {
             robot: Pose::new(x, y, 0.0),
             robot_velocity: Velocity::new(v, 0.0),
             target: TargetState::new(Pose::new(xd, yd, thr), v, 0.0),
+            lookahead: None,
         };
         let d = h.desired(&input);
         prop_assert!(wrap_angle(d.theta - thr).abs() < 1e-7, "{} vs {}", d.theta, thr);
@@ -183,10 +184,12 @@ proptest! {
         prop_assume!((6.0 * e64.x + 1.0).abs() > 0.2); // away from the FOSMC singularity
         let mut c64 = Controller::<f64>::sliding_mode();
         let mut c32 = Controller::<f32>::sliding_mode();
-        let o64 = c64.update(&ControlInput { error: e64, v_d: v, w_d: 1.0, dt: 1e-3 }).command;
+        // The law in f64 on the f32 error: its switching term has kinks at |sigma*| = phi, and
+        // the f32 rounding of the error could land on the other side of one; on the same error
+        // the two precisions differ by their arithmetic alone.
+        let seen = PostureError { x: e32.x as f64, y: e32.y as f64, theta: e32.theta as f64 };
+        let o64 = c64.update(&ControlInput { error: seen, v_d: v as f32 as f64, w_d: 1.0, dt: 1e-3 }).command;
         let o32 = c32.update(&ControlInput { error: e32, v_d: v as f32, w_d: 1.0, dt: 1e-3 }).command;
-        // The law is smooth but its switching term has kinks at |sigma*| = phi; f32 rounding of
-        // the error can land on either side, so compare with a tolerance that covers the kink.
         let scale = 1.0 + o64.v.abs() + o64.w.abs();
         prop_assert!((o64.v - o32.v as f64).abs() < 1e-3 * scale, "{o64:?} {o32:?}");
         prop_assert!((o64.w - o32.w as f64).abs() < 1e-3 * scale, "{o64:?} {o32:?}");

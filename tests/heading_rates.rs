@@ -20,7 +20,7 @@ fn check(strategy: HeadingStrategy<f64>, robot: Pose<f64>, u: Velocity<f64>, tar
         let r = advance(robot, u.v, u.w, h);
         let tp = advance(target.pose, target.v + 0.5 * target.accel * h, target.w, h);
         let t = TargetState { pose: tp, v: target.v + target.accel * h, ..target };
-        strategy.desired(&HeadingInput { robot: r, robot_velocity: u, target: t })
+        strategy.desired(&HeadingInput { robot: r, robot_velocity: u, target: t, lookahead: None })
     };
     let h = 1e-6;
     let numeric = waylay_core::wrap_angle(at(h).theta - at(-h).theta) / (2.0 * h);
@@ -67,7 +67,12 @@ fn degenerate_geometry_gives_no_nan() {
         let target = TargetState::new(p, vd, 1.0);
         for s in [HeadingStrategy::Reference, HeadingStrategy::line_of_sight(), HeadingStrategy::intercept()]
         {
-            let d = s.desired(&HeadingInput { robot: p, robot_velocity: Velocity::new(v, 0.0), target });
+            let d = s.desired(&HeadingInput {
+                robot: p,
+                robot_velocity: Velocity::new(v, 0.0),
+                target,
+                lookahead: None,
+            });
             assert!(
                 d.theta.is_finite() && d.rate.is_some_and(|r| r.is_finite()),
                 "{} {v} {vd}: {d:?}",
@@ -95,6 +100,7 @@ fn the_clip_fallback_is_continuous_where_the_interception_vanishes() {
             robot_velocity: Velocity::new(1.0, 0.0),
             // 10 m east, moving north: beta = pi/2, the argument is the speed ratio.
             target: TargetState::new(Pose::new(10.0, 0.0, core::f64::consts::FRAC_PI_2), target_speed, 0.0),
+            lookahead: None,
         };
         h.desired(&input).theta
     };

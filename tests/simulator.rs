@@ -177,7 +177,7 @@ fn paper_six() -> Vec<Scenario<f64>> {
     let strategies =
         [HeadingStrategy::Reference, HeadingStrategy::line_of_sight(), HeadingStrategy::intercept()];
     let mut out = Vec::new();
-    for (heading, s) in waylay_core::HeadingKind::ALL.into_iter().zip(strategies) {
+    for (heading, s) in waylay_core::HeadingKind::PAPER.into_iter().zip(strategies) {
         for kind in [waylay_core::ControllerKind::SlidingMode, waylay_core::ControllerKind::Backstepping] {
             out.push(Scenario {
                 strategy: s,

@@ -1,5 +1,6 @@
 //! Cross-crate, property and end-to-end tests of the waylay workspace, one module per area.
 
+mod anchors;
 mod core_properties;
 mod estimation;
 mod evolution;

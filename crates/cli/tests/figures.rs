@@ -107,14 +107,14 @@ fn a_comparison_has_one_series_and_one_legend_entry_per_heading() {
     for kind in ["sliding_mode", "backstepping", "kanayama"] {
         let xy = read(&out, &format!("{kind}-xy.svg"));
         let t = texts(&xy);
-        for h in ["theta_r", "theta_TR", "theta_TVR"] {
+        for h in ["theta_r", "theta_TR", "theta_TVR", "theta_PP", "theta_PN"] {
             assert!(t.iter().any(|x| x == h), "{kind}-xy.svg lacks the series {h}");
             assert!(t.iter().any(|x| *x == format!("{h} start")), "{kind}-xy.svg lacks the marker {h} start");
         }
         // theta_r and theta_TR predict no interception: only theta_TVR has those markers.
         assert!(t.iter().any(|x| x == "theta_TVR predicted interception"));
         assert!(!t.iter().any(|x| x == "theta_r predicted interception"));
-        assert_eq!(polylines(&xy, "2").len(), 6, "{kind}: three paths and their legend samples");
+        assert_eq!(polylines(&xy, "2").len(), 10, "{kind}: five paths and their legend samples");
     }
 }
 

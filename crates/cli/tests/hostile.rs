@@ -105,7 +105,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[robt]\nmass = 1.0\n", "robt: unknown key \"robt\" in the file", ":1:2"),
     ("name = 5\n", "name: 5 is not accepted", ":1:8"),
     ("name = \"a\\u0007b\"\n", "name: \"a\\u{7}b\" is not accepted", ":1:8"),
-    ("[heading]\nstrategy = \"lineofsight\"\n", "heading.strategy: \"lineofsight\" is not accepted: expected one of \"reference\", \"line_of_sight\" or \"intercept\"", ":2:12"),
+    ("[heading]\nstrategy = \"lineofsight\"\n", "heading.strategy: \"lineofsight\" is not accepted: expected one of \"reference\", \"line_of_sight\", \"intercept\", \"pure_pursuit\" or \"proportional_navigation\"", ":2:12"),
     ("[robot]\nplatform_mass = 9.0\n", "robot.platform_mass: 9 is not accepted: expected 0 < platform_mass <= mass (4.5 kg)", ":2:17"),
     ("[reference]\nkind = \"profile\"\nknots = [[1, 1, 0]]\n", "reference.knots[0].t", ":3:"),
     ("[reference]\nkind = \"profile\"\nknots = [[0, 1, 0], [0, 2, 0]]\n", "reference.knots[1].t", ":3:"),
@@ -451,7 +451,7 @@ fn compare_tune_tunes_each_controller_over_its_own_parameters() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 9);
+    assert_eq!(runs.len(), 15);
     for r in runs {
         let g = &r["gains"];
         match r["controller"].as_str().unwrap() {
@@ -622,6 +622,56 @@ fn differential_evolution_tunes_from_the_file_and_its_sections_are_checked() {
             "tune.evolution.inertia_range: unknown key",
         ),
         ("[tune]\noptimizer = \"genetic\"\n", "tune.optimizer: \"genetic\" is not accepted"),
+    ] {
+        std::fs::write(&f, bad).unwrap();
+        let o = run(&["validate", f.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn the_classical_anchors_run_from_the_file_and_their_parameters_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("a.toml");
+    for (strategy, extra) in [
+        ("pure_pursuit", "lookahead = 0.8\nhorizon = 2.0\n"),
+        ("proportional_navigation", "navigation_constant = 4.0\n"),
+    ] {
+        let text =
+            paper().replace("strategy = \"intercept\"", &format!("strategy = \"{strategy}\"\n{extra}"));
+        std::fs::write(&f, text).unwrap();
+        let o = run(&["simulate", f.to_str().unwrap(), "--json"]);
+        assert!(o.status.success(), "{strategy}: {}", stderr(&o));
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["strategy"], strategy);
+        assert!(
+            v["convergence_tracking_s"].as_f64().is_some(),
+            "{strategy} converges on the paper's circle: {v}"
+        );
+    }
+    // Proportional navigation's rate N lambda' may be fed to the controller.
+    std::fs::write(&f, "[heading]\nstrategy = \"proportional_navigation\"\nrate = \"heading\"\n").unwrap();
+    assert!(run(&["validate", f.to_str().unwrap()]).status.success());
+    for (bad, message) in [
+        (
+            "[heading]\nstrategy = \"pure_pursuit\"\nlookahead = -1.0\n",
+            "heading.lookahead: -1 is not accepted",
+        ),
+        ("[heading]\nstrategy = \"pure_pursuit\"\nhorizon = 100.0\n", "heading.horizon: 100 is not accepted"),
+        (
+            "[heading]\nstrategy = \"intercept\"\nnavigation_constant = 3.0\n",
+            "heading.navigation_constant: has no effect unless strategy = \"proportional_navigation\"",
+        ),
+        (
+            "[heading]\nstrategy = \"proportional_navigation\"\nlookahead = 0.6\n",
+            "heading.lookahead: has no effect unless strategy = \"pure_pursuit\"",
+        ),
+        (
+            "[heading]\nstrategy = \"proportional_navigation\"\nnavigation_constant = 25.0\n",
+            "heading.navigation_constant: 25 is not accepted",
+        ),
+        ("[heading]\nstrategy = \"pursuit\"\n", "heading.strategy: \"pursuit\" is not accepted"),
     ] {
         std::fs::write(&f, bad).unwrap();
         let o = run(&["validate", f.to_str().unwrap()]);

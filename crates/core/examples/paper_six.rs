@@ -16,7 +16,7 @@ fn main() {
             "{:<14} {:<10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>6}",
             "controller", "heading", "J_ctrl", "J_track", "conv_c", "conv_t", "peak_v", "guard"
         );
-        for (heading, (name, strategy)) in HeadingKind::ALL.into_iter().zip(strategies.iter()) {
+        for (heading, (name, strategy)) in HeadingKind::PAPER.into_iter().zip(strategies.iter()) {
             for kind in [ControllerKind::SlidingMode, ControllerKind::Backstepping] {
                 let (ctrl, c) = (kind.name(), Controller::paper_tuned(kind, heading));
                 let s = Scenario {

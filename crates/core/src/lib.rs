@@ -74,7 +74,8 @@ pub use control::{
 };
 pub use heading::{
     smoothstep_blend, solve_interception, Bearing, DesiredHeading, Fallback, HeadingInput, HeadingKind,
-    HeadingStrategy, InterceptHeading, InterceptStatus, Interception, LineOfSight, RateSource, TargetState,
+    HeadingStrategy, InterceptHeading, InterceptStatus, Interception, LineOfSight, Lookahead,
+    ProportionalNavigation, PurePursuit, RateSource, TargetState, MAX_PREVIEW_SAMPLES,
 };
 pub use model::{
     DynamicController, DynamicState, Odometry, Pose, RobotParams, TorqueCommand, Torques, Velocity,

@@ -9,7 +9,7 @@
 //!
 //! ```
 //! use waylay_core::paper::{self, Heading};
-//! assert_eq!(paper::SLIDING_MODE_GAINS.get(Heading::Intercept).gains, [13.1741, 32.7398]);
+//! assert_eq!(paper::SLIDING_MODE_GAINS.get(Heading::Intercept).map(|r| r.gains), Some([13.1741, 32.7398]));
 //! assert_eq!(paper::ROBOT.mass, 4.5);
 //! ```
 
@@ -74,12 +74,13 @@ pub struct ByHeading<R> {
 }
 
 impl<R: Copy> ByHeading<R> {
-    /// The row of `heading`.
-    pub const fn get(&self, heading: Heading) -> R {
+    /// The row of `heading`; `None` for the headings the paper does not have (the anchors).
+    pub const fn get(&self, heading: Heading) -> Option<R> {
         match heading {
-            Heading::Reference => self.reference,
-            Heading::LineOfSight => self.line_of_sight,
-            Heading::Intercept => self.intercept,
+            Heading::Reference => Some(self.reference),
+            Heading::LineOfSight => Some(self.line_of_sight),
+            Heading::Intercept => Some(self.intercept),
+            Heading::PurePursuit | Heading::ProportionalNavigation => None,
         }
     }
 }

@@ -4,8 +4,8 @@
 
 use crate::{
     ControlInput, ControlOutput, Controller, DesiredHeading, DynamicController, HeadingInput,
-    HeadingStrategy, KinematicController, Pose, PostureError, RateSource, Real, TargetState, TorqueCommand,
-    Velocity,
+    HeadingStrategy, KinematicController, Lookahead, Pose, PostureError, RateSource, Real, TargetState,
+    TorqueCommand, Velocity,
 };
 
 /// Everything one tick computed.
@@ -68,9 +68,23 @@ impl<T: Real> Tracker<T> {
         target: &TargetState<T>,
         dt: T,
     ) -> Tick<T> {
+        self.tick_ahead(robot, velocity, target, None, dt)
+    }
+
+    /// As [`Tracker::tick`], with the reference's future for the headings that look ahead
+    /// along its path (pure pursuit); `None` extrapolates it from `target`.
+    #[inline]
+    pub fn tick_ahead(
+        &mut self,
+        robot: &Pose<T>,
+        velocity: Velocity<T>,
+        target: &TargetState<T>,
+        lookahead: Option<Lookahead<'_, T>>,
+        dt: T,
+    ) -> Tick<T> {
         let with_rate = self.rate_source == RateSource::Heading;
-        let input = HeadingInput { robot: *robot, robot_velocity: velocity, target: *target };
-        let heading = self.strategy.evaluate(&input, with_rate);
+        let input = HeadingInput { robot: *robot, robot_velocity: velocity, target: *target, lookahead };
+        let heading = self.strategy.update(&input, with_rate);
         let error = PostureError::new(robot, target.pose.x, target.pose.y, heading.theta);
         let w_d = match self.rate_source {
             RateSource::Reference => target.w,
@@ -81,8 +95,9 @@ impl<T: Real> Tracker<T> {
         Tick { heading, error, control, torque }
     }
 
-    /// Resets the controller's internal state.
+    /// Resets the controller's and the heading strategy's internal state.
     pub fn reset(&mut self) {
         self.controller.reset();
+        self.strategy.reset();
     }
 }

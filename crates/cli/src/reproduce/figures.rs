@@ -56,7 +56,7 @@ pub type Traces = BTreeMap<Config, TraceTable>;
 
 /// The three headings of `controller` on the dynamic plant, for overlaid figures.
 fn runs_of<'a>(r: &Results, controller: ControllerKind, set: &'a Traces) -> Vec<Run<'a>> {
-    HeadingKind::ALL
+    HeadingKind::PAPER
         .iter()
         .filter_map(|&heading| {
             let key = Config { plant: PlantKind::Dynamic, controller, heading };

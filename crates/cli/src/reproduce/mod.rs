@@ -46,7 +46,8 @@ fn base_file(quick: bool) -> CliResult<ScenarioFile> {
 /// One configuration: tuned, then run with our gains and with the paper's.
 fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, TraceTable)> {
     let Config { plant, controller: kind, heading } = key;
-    let paper = paper_row(kind, heading);
+    let paper = paper_row(kind, heading)
+        .ok_or_else(|| CliError::run(format!("the paper has no {} with {}", kind.name(), heading.name())))?;
     let mut at_paper: Scenario<f64> = file.scenario.clone();
     at_paper.plant_kind = plant;
     at_paper.controller = Controller::paper_tuned(kind, heading);
@@ -98,7 +99,7 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> CliResult<()> {
     let bar = progress_bar(12, quiet, "reproducing");
     for plant in PLANTS {
         for controller in CONTROLLERS {
-            for heading in HeadingKind::ALL {
+            for heading in HeadingKind::PAPER {
                 let key = Config { plant, controller, heading };
                 let (config, table) = reproduce_one(&file, key)?;
                 traces.insert(key, table);

@@ -23,11 +23,12 @@ impl From<TunedRow> for PaperRow {
     }
 }
 
-/// The paper's published numbers for a controller and heading (`waylay_core::paper`).
-pub fn paper_row(controller: ControllerKind, heading: HeadingKind) -> PaperRow {
+/// The paper's published numbers for a controller and one of its headings
+/// (`waylay_core::paper`); `None` for the anchors.
+pub fn paper_row(controller: ControllerKind, heading: HeadingKind) -> Option<PaperRow> {
     match controller {
-        ControllerKind::SlidingMode => paper::SLIDING_MODE_GAINS.get(heading).into(),
-        _ => paper::BACKSTEPPING_GAINS.get(heading).into(),
+        ControllerKind::SlidingMode => paper::SLIDING_MODE_GAINS.get(heading).map(Into::into),
+        _ => paper::BACKSTEPPING_GAINS.get(heading).map(Into::into),
     }
 }
 

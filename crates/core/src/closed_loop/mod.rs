@@ -25,7 +25,7 @@ pub use record::{Observer, StepRecord};
 
 use crate::trajectory::Trajectory;
 use crate::{
-    wrap_angle, Controller, DynamicController, DynamicState, HeadingInput, HeadingStrategy, Pose,
+    wrap_angle, Controller, DynamicController, DynamicState, HeadingInput, HeadingStrategy, Lookahead, Pose,
     PostureError, RateSource, Real, RobotParams, Tick, Torques, Tracker, Velocity, VelocityLoop,
 };
 
@@ -201,7 +201,8 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         if tick_now {
             let seen = measured.unwrap_or(self.state.pose);
             let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
-            let tick = self.tracker.tick(&seen, self.state.velocity, &target, period);
+            let ahead = Lookahead { path: &self.reference, now: t, period };
+            let tick = self.tracker.tick_ahead(&seen, self.state.velocity, &target, Some(ahead), period);
             let cmd = tick.torque.command;
             if !cmd.is_finite() {
                 return Err(fail("command"));
@@ -243,10 +244,12 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let control_error = if tick_now && measured.is_none() {
             self.held.error
         } else {
+            let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
             let h = self.tracker.strategy.desired_without_rate(&HeadingInput {
                 robot: self.state.pose,
                 robot_velocity: self.state.velocity,
                 target,
+                lookahead: Some(Lookahead { path: &self.reference, now: t, period }),
             });
             PostureError::new(&self.state.pose, target.pose.x, target.pose.y, h.theta)
         };

@@ -177,7 +177,7 @@ impl<T: Real> Controller<T> {
 
     /// The controller of `kind` with the gains the paper's PSO found for `heading`: Table 3's
     /// `(g_1, g_2)` or Table 6's `(A, B = D)`; Kanayama's law, which the paper does not tune, keeps
-    /// its defaults.
+    /// its defaults, and so does any controller with a heading the paper does not have.
     ///
     /// ```
     /// use waylay_core::{Controller, ControllerKind, HeadingKind, KinematicController};
@@ -186,11 +186,12 @@ impl<T: Real> Controller<T> {
     /// ```
     pub fn paper_tuned(kind: ControllerKind, heading: crate::HeadingKind) -> Self {
         let mut c = Self::of_kind(kind);
-        let gains = match kind {
-            ControllerKind::SlidingMode => crate::paper::SLIDING_MODE_GAINS.get(heading).gains,
-            ControllerKind::Backstepping => crate::paper::BACKSTEPPING_GAINS.get(heading).gains,
-            ControllerKind::Kanayama => return c,
+        let row = match kind {
+            ControllerKind::SlidingMode => crate::paper::SLIDING_MODE_GAINS.get(heading),
+            ControllerKind::Backstepping => crate::paper::BACKSTEPPING_GAINS.get(heading),
+            ControllerKind::Kanayama => None,
         };
+        let Some(crate::paper::TunedRow { gains, .. }) = row else { return c };
         for (name, g) in c.default_tuned().iter().zip(gains) {
             // The names are the controller's own.
             let _ = c.set_param(name, T::lit(g));

@@ -5,16 +5,25 @@
 //! - [`HeadingStrategy::LineOfSight`]: the line of sight `theta_TR` (eq. 12).
 //! - [`HeadingStrategy::Intercept`]: the interception heading `theta_TVR` (eqs. 14-16).
 //!
+//! Beside them, the classical anchors the paper does not compare with:
+//!
+//! - [`HeadingStrategy::PurePursuit`]: towards a carrot on the reference's own path ahead.
+//! - [`HeadingStrategy::ProportionalNavigation`]: `theta_d' = N lambda'`, stateful.
+//!
 //! Each strategy also gives the rate of its desired heading (rad/s), so that a controller can be
 //! fed that rate instead of the reference's `w_d` ([`RateSource`]).
 
 mod geometry;
 mod intercept;
 mod line_of_sight;
+mod navigation;
+mod pure_pursuit;
 
 pub use geometry::{Bearing, TargetState};
 pub use intercept::{solve_interception, Fallback, InterceptHeading, InterceptStatus, Interception};
 pub use line_of_sight::{smoothstep_blend, LineOfSight};
+pub use navigation::ProportionalNavigation;
+pub use pure_pursuit::{Lookahead, PurePursuit, MAX_PREVIEW_SAMPLES};
 
 use crate::{Pose, Real, Velocity};
 
@@ -29,14 +38,16 @@ pub enum RateSource {
 }
 
 /// What a heading strategy sees at one control tick.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct HeadingInput<T> {
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HeadingInput<'a, T> {
     /// The robot's (measured) pose.
     pub robot: Pose<T>,
     /// The robot's (measured) body velocity; `v` enters eq. 15.
     pub robot_velocity: Velocity<T>,
     /// The reference robot.
     pub target: TargetState<T>,
+    /// The reference's future, for pure pursuit; `None`: its constant-curvature extrapolation.
+    pub lookahead: Option<Lookahead<'a, T>>,
 }
 
 /// The desired heading `theta_d` and what came with it.
@@ -62,31 +73,55 @@ pub enum HeadingKind {
     LineOfSight,
     /// `theta_TVR` (eqs. 14-16).
     Intercept,
+    /// Pure pursuit of a carrot on the reference's path.
+    PurePursuit,
+    /// Proportional navigation.
+    ProportionalNavigation,
 }
 
 impl HeadingKind {
-    /// Every kind, in the paper's order.
-    pub const ALL: [HeadingKind; 3] = [Self::Reference, Self::LineOfSight, Self::Intercept];
+    /// Every kind: the paper's three, then the classical anchors.
+    pub const ALL: [HeadingKind; 5] = [
+        Self::Reference,
+        Self::LineOfSight,
+        Self::Intercept,
+        Self::PurePursuit,
+        Self::ProportionalNavigation,
+    ];
+    /// The paper's three, in its order (its tables and the reproduction).
+    pub const PAPER: [HeadingKind; 3] = [Self::Reference, Self::LineOfSight, Self::Intercept];
     /// Their names, in the order of [`HeadingKind::ALL`].
     // Evaluated at compile time: an index out of range fails the build, it cannot panic.
     #[allow(clippy::indexing_slicing)]
-    pub const NAMES: [&'static str; 3] = [Self::ALL[0].name(), Self::ALL[1].name(), Self::ALL[2].name()];
+    pub const NAMES: [&'static str; 5] = [
+        Self::ALL[0].name(),
+        Self::ALL[1].name(),
+        Self::ALL[2].name(),
+        Self::ALL[3].name(),
+        Self::ALL[4].name(),
+    ];
 
-    /// The name in scenario files: `reference`, `line_of_sight` or `intercept`.
+    /// The name in scenario files: `reference`, `line_of_sight`, `intercept`, `pure_pursuit` or
+    /// `proportional_navigation`.
     pub const fn name(self) -> &'static str {
         match self {
             Self::Reference => "reference",
             Self::LineOfSight => "line_of_sight",
             Self::Intercept => "intercept",
+            Self::PurePursuit => "pure_pursuit",
+            Self::ProportionalNavigation => "proportional_navigation",
         }
     }
 
-    /// The paper's symbol: `theta_r`, `theta_TR` or `theta_TVR`.
+    /// The paper's symbol: `theta_r`, `theta_TR` or `theta_TVR`; `theta_PP` and `theta_PN` for
+    /// the anchors.
     pub const fn symbol(self) -> &'static str {
         match self {
             Self::Reference => "theta_r",
             Self::LineOfSight => "theta_TR",
             Self::Intercept => "theta_TVR",
+            Self::PurePursuit => "theta_PP",
+            Self::ProportionalNavigation => "theta_PN",
         }
     }
 
@@ -119,6 +154,10 @@ pub enum HeadingStrategy<T> {
     LineOfSight(LineOfSight<T>),
     /// `theta_d = theta_TVR` (eqs. 14-16).
     Intercept(InterceptHeading<T>),
+    /// Towards the pure-pursuit carrot.
+    PurePursuit(PurePursuit<T>),
+    /// Proportional navigation (stateful: advanced by [`HeadingStrategy::update`]).
+    ProportionalNavigation(ProportionalNavigation<T>),
 }
 
 impl<T: Real> HeadingStrategy<T> {
@@ -145,7 +184,8 @@ impl<T: Real> HeadingStrategy<T> {
         self.evaluate(input, false)
     }
 
-    /// The desired heading, with its rate when `with_rate`.
+    /// The desired heading, with its rate when `with_rate`, without advancing a stateful
+    /// strategy (proportional navigation gives the heading of its latest update).
     #[inline]
     pub fn evaluate(&self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
         match self {
@@ -157,6 +197,25 @@ impl<T: Real> HeadingStrategy<T> {
             },
             Self::LineOfSight(los) => los.evaluate(input, with_rate),
             Self::Intercept(i) => i.evaluate(input, with_rate),
+            Self::PurePursuit(p) => p.evaluate(input, with_rate),
+            Self::ProportionalNavigation(n) => n.evaluate(input, with_rate),
+        }
+    }
+
+    /// The desired heading of a control tick: as [`HeadingStrategy::evaluate`], and a stateful
+    /// strategy advances by one tick. Call it once per control tick.
+    #[inline]
+    pub fn update(&mut self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
+        match self {
+            Self::ProportionalNavigation(n) => n.update(input, with_rate),
+            _ => self.evaluate(input, with_rate),
+        }
+    }
+
+    /// Starts a new run: a stateful strategy forgets the last one.
+    pub fn reset(&mut self) {
+        if let Self::ProportionalNavigation(n) = self {
+            n.reset();
         }
     }
 
@@ -166,6 +225,8 @@ impl<T: Real> HeadingStrategy<T> {
             Self::Reference => HeadingKind::Reference,
             Self::LineOfSight(_) => HeadingKind::LineOfSight,
             Self::Intercept(_) => HeadingKind::Intercept,
+            Self::PurePursuit(_) => HeadingKind::PurePursuit,
+            Self::ProportionalNavigation(_) => HeadingKind::ProportionalNavigation,
         }
     }
 
@@ -180,10 +241,13 @@ impl<T: Real> HeadingStrategy<T> {
             Self::Reference => &[],
             Self::LineOfSight(_) => LineOfSight::<T>::SPECS,
             Self::Intercept(_) => InterceptHeading::<T>::SPECS,
+            Self::PurePursuit(_) => PurePursuit::<T>::SPECS,
+            Self::ProportionalNavigation(_) => ProportionalNavigation::<T>::SPECS,
         }
     }
 
-    /// A short name: `reference`, `line_of_sight` or `intercept`.
+    /// A short name: `reference`, `line_of_sight`, `intercept`, `pure_pursuit` or
+    /// `proportional_navigation`.
     pub fn name(&self) -> &'static str {
         self.kind().name()
     }

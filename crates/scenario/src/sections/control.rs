@@ -7,10 +7,10 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::{
     Controller, ControllerKind, Fallback, HeadingKind, HeadingStrategy, InterceptHeading,
-    KinematicController, LineOfSight, ParamError, RateSource,
+    KinematicController, LineOfSight, ParamError, ProportionalNavigation, PurePursuit, RateSource,
 };
 
-const STRATEGY: Key = choice("strategy", &HeadingKind::NAMES, "intercept", "\"reference\" (theta_r, eq. 9), \"line_of_sight\" (theta_TR, eq. 12) or \"intercept\" (theta_TVR, eqs. 14-16)");
+const STRATEGY: Key = choice("strategy", &HeadingKind::NAMES, "intercept", "\"reference\" (theta_r, eq. 9), \"line_of_sight\" (theta_TR, eq. 12), \"intercept\" (theta_TVR, eqs. 14-16), or the classical \"pure_pursuit\" and \"proportional_navigation\"");
 const RATE: Key = choice(
     "rate",
     &["reference", "heading"],
@@ -35,6 +35,8 @@ const LAMBDA2_MODE: Key = choice(
 pub fn heading_keys() -> Vec<Key> {
     let mut keys = vec![STRATEGY, RATE, FALLBACK];
     keys.extend(InterceptHeading::<f64>::SPECS.iter().map(Key::of_param));
+    keys.extend(PurePursuit::<f64>::SPECS.iter().map(Key::of_param));
+    keys.extend(ProportionalNavigation::<f64>::SPECS.iter().map(Key::of_param));
     keys
 }
 
@@ -59,6 +61,10 @@ pub struct HeadingParams {
     pub blend_radius: Option<f64>,
     /// The interception heading's course when no interception exists.
     pub fallback: Fallback,
+    /// Pure pursuit's lookahead (m) and horizon (s).
+    pub pure_pursuit: PurePursuit<f64>,
+    /// Proportional navigation's constant `N`.
+    pub navigation_constant: f64,
 }
 
 impl HeadingParams {
@@ -83,6 +89,17 @@ impl HeadingParams {
                     fallback: self.fallback,
                 })
             }
+            HeadingKind::PurePursuit => HeadingStrategy::PurePursuit(PurePursuit {
+                blend_radius: blend(PurePursuit::<f64>::default().blend_radius),
+                ..self.pure_pursuit
+            }),
+            HeadingKind::ProportionalNavigation => {
+                let d = ProportionalNavigation::<f64>::default();
+                HeadingStrategy::ProportionalNavigation(ProportionalNavigation::new(
+                    self.navigation_constant,
+                    blend(d.blend_radius),
+                ))
+            }
         }
     }
 }
@@ -102,18 +119,38 @@ pub(crate) fn read_heading(t: &Table<'_>) -> Result<Heading, InputError> {
     };
     let keys = heading_keys();
     let key = |name: &str| keys.iter().find(|k| k.name == name).copied();
-    let (Some(min), Some(nominal), Some(blend)) =
-        (key("min_speed"), key("nominal_speed"), key("blend_radius"))
-    else {
+    let (Some(min), Some(nominal), Some(blend), Some(lookahead), Some(horizon), Some(n)) = (
+        key("min_speed"),
+        key("nominal_speed"),
+        key("blend_radius"),
+        key("lookahead"),
+        key("horizon"),
+        key("navigation_constant"),
+    ) else {
         return Err(t.fail_here("the heading's specs lack a parameter"));
     };
     let fallback = if t.choice(&FALLBACK)? == "clip" { Fallback::Clip } else { Fallback::LineOfSight };
-    let params = HeadingParams {
+    let pp = PurePursuit::<f64>::default();
+    let mut params = HeadingParams {
         min_speed: t.num(&min)?,
         nominal_speed: t.opt_num(&nominal)?,
         blend_radius: t.opt_num(&blend)?,
         fallback,
+        pure_pursuit: pp,
+        navigation_constant: 3.0,
     };
+    if kind == HeadingKind::PurePursuit {
+        params.pure_pursuit.lookahead = t.num(&lookahead)?;
+        params.pure_pursuit.horizon = t.num(&horizon)?;
+    } else {
+        t.forbid(&lookahead, "unless strategy = \"pure_pursuit\"")?;
+        t.forbid(&horizon, "unless strategy = \"pure_pursuit\"")?;
+    }
+    if kind == HeadingKind::ProportionalNavigation {
+        params.navigation_constant = t.num(&n)?;
+    } else {
+        t.forbid(&n, "unless strategy = \"proportional_navigation\"")?;
+    }
     if rate == RateSource::Heading
         && kind == HeadingKind::LineOfSight
         && params.strategy(kind) == HeadingStrategy::line_of_sight()

@@ -30,10 +30,10 @@ const GRID_POINTS: Key = int("grid_points", 5, 1, 1_000, "values per varied dime
 const SEED: Key = int("seed", 1, 0, i64::MAX, "seed of the draws");
 const STRATEGIES: Key = Key {
     name: "strategies",
-    ty: Ty::Choices { of: &HeadingKind::NAMES, max: 3 },
+    ty: Ty::Choices { of: &HeadingKind::NAMES, max: 5 },
     default: Dv::None,
     unit: "",
-    doc: "the headings compared; default: all three",
+    doc: "the headings compared; default: the paper's three",
 };
 const CONTROLLERS: Key = Key { name: "controllers", ty: Ty::Choices { of: &ControllerKind::NAMES, max: 3 }, default: Dv::None, unit: "", doc: "the controllers compared (the file's parameters for its own kind, defaults otherwise); default: sliding_mode, backstepping" };
 const REFERENCES: Key = Key {
@@ -113,7 +113,8 @@ pub(crate) fn read(
     for r in t.tables(&REFERENCES)? {
         references.push(reference::read(&r, horizon, dt)?);
     }
-    let strategies = t.opt_choices(&STRATEGIES)?.unwrap_or(HeadingKind::NAMES.to_vec());
+    let strategies =
+        t.opt_choices(&STRATEGIES)?.unwrap_or(HeadingKind::PAPER.map(HeadingKind::name).to_vec());
     let controllers = t.opt_choices(&CONTROLLERS)?.unwrap_or(vec!["sliding_mode", "backstepping"]);
     let mut configs = Vec::new();
     for c in controllers.iter().filter_map(|c| ControllerKind::from_name(c)) {
