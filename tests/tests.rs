@@ -6,6 +6,7 @@ mod estimation;
 mod evolution;
 mod firmware;
 mod heading_rates;
+mod mpc;
 mod simulator;
 mod sweep;
 mod tuner;

@@ -225,12 +225,16 @@ fn compare_covers_every_strategy_and_controller() {
     let file = scenario("paper-circle.toml");
     let v: Value = serde_json::from_str(&ok(&["compare", file.to_str().unwrap(), "--json"])).unwrap();
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 15, "the five headings with the three controllers");
+    assert_eq!(runs.len(), 20, "the five headings with the four controllers");
     for h in ["reference", "line_of_sight", "intercept", "pure_pursuit", "proportional_navigation"] {
-        assert_eq!(runs.iter().filter(|r| r["strategy"] == h).count(), 3, "{h}");
+        assert_eq!(runs.iter().filter(|r| r["strategy"] == h).count(), 4, "{h}");
     }
     let reductions = v["reductions"].as_array().unwrap();
-    assert_eq!(reductions.len(), 6);
+    assert_eq!(
+        reductions.len(),
+        8,
+        "theta_TVR against theta_r and theta_TR with each of the four controllers"
+    );
     // The reductions are the ones of the convergence times in the rows.
     let conv = |c: &str, s: &str| {
         runs.iter().find(|r| r["controller"] == c && r["strategy"] == s).unwrap()["convergence_tracking_s"]

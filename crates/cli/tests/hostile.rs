@@ -451,7 +451,7 @@ fn compare_tune_tunes_each_controller_over_its_own_parameters() {
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 15);
+    assert_eq!(runs.len(), 20);
     for r in runs {
         let g = &r["gains"];
         match r["controller"].as_str().unwrap() {
@@ -462,7 +462,8 @@ fn compare_tune_tunes_each_controller_over_its_own_parameters() {
             "backstepping" => {
                 assert!(g["a"].as_f64().unwrap() != paper::BACKSTEPPING_GAINS.intercept.gains[0])
             }
-            _ => assert!(g["kx"].as_f64().unwrap() != 2.0),
+            "kanayama" => assert!(g["kx"].as_f64().unwrap() != 2.0),
+            _ => assert!(g["q_x"].as_f64().unwrap() != 10.0, "the MPC's weights are tuned"),
         }
     }
 }

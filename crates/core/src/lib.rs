@@ -69,8 +69,9 @@ pub mod tune;
 
 pub use angle::wrap_angle;
 pub use control::{
-    saturate, Backstepping, ControlInput, ControlOutput, Controller, ControllerKind, Kanayama,
-    KinematicController, Lambda2, ParamError, ShuntingModel, SlidingMode, SlidingModeTerms,
+    saturate, Backstepping, CommandLimits, ControlInput, ControlOutput, Controller, ControllerKind, Kanayama,
+    KinematicController, Lambda2, ModelPredictive, ParamError, ShuntingModel, SlidingMode, SlidingModeTerms,
+    MAX_HORIZON,
 };
 pub use heading::{
     smoothstep_blend, solve_interception, Bearing, DesiredHeading, Fallback, HeadingInput, HeadingKind,

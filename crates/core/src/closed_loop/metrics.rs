@@ -47,6 +47,8 @@ pub struct Metrics<T> {
     pub final_distance: T,
     /// Control ticks where the sliding-mode singularity guard acted.
     pub guard_ticks: u64,
+    /// Control ticks where the controller fell back (the MPC's solver failed).
+    pub fallback_ticks: u64,
     /// Control ticks where the interception heading found no interception.
     pub no_interception_ticks: u64,
     /// Control ticks where the torque limit clipped a wheel.
@@ -159,10 +161,11 @@ impl<T: Real> MetricsAccumulator<T> {
         self.last_time = Some(r.time);
     }
 
-    /// Counts a control tick's guard and saturation flags.
+    /// Counts a control tick's guard, fallback and saturation flags.
     #[inline]
-    pub fn add_flags(&mut self, guarded: bool, saturated: bool) {
+    pub fn add_flags(&mut self, guarded: bool, fallback: bool, saturated: bool) {
         self.metrics.guard_ticks += u64::from(guarded);
+        self.metrics.fallback_ticks += u64::from(fallback);
         self.metrics.saturated_ticks += u64::from(saturated);
     }
 

@@ -115,7 +115,12 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             torque_limit: config.limits.torque,
             wheel_speed_limit: config.limits.wheel_speed,
         };
-        let mut tracker = Tracker::new(config.strategy, config.controller, dynamic);
+        let controller = config.controller.with_robot_limits(
+            &config.model,
+            config.limits.torque,
+            config.limits.wheel_speed,
+        );
+        let mut tracker = Tracker::new(config.strategy, controller, dynamic);
         tracker.rate_source = config.rate_source;
         tracker.reset();
         Self {
@@ -236,7 +241,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                 return Err(fail("torque"));
             }
             self.prev_command = cmd;
-            self.metrics.add_flags(tick.control.guarded, tick.torque.torque_saturated);
+            self.metrics.add_flags(tick.control.guarded, tick.control.fallback, tick.torque.torque_saturated);
             self.held = tick;
         }
         // The errors on the true pose. When the controller saw the true pose at this tick, its

@@ -175,6 +175,7 @@ impl<T: Real> KinematicController<T> for Backstepping<T> {
             feedforward,
             feedback,
             guarded: false,
+            fallback: false,
         }
     }
     fn reset(&mut self) {

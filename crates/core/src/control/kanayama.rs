@@ -82,6 +82,7 @@ impl<T: Real> KinematicController<T> for Kanayama<T> {
             feedforward,
             feedback,
             guarded: false,
+            fallback: false,
         }
     }
     fn reset(&mut self) {}

@@ -4,16 +4,20 @@
 //! - [`SlidingMode`]: the first-order sliding-mode controller (eqs. 19-21).
 //! - [`Backstepping`]: backstepping with the biologically-inspired shunting model (eqs. 22-23).
 //! - [`Kanayama`]: the classical Kanayama et al. (1990) tracking law, a baseline.
+//! - [`ModelPredictive`]: linear MPC on the linearised posture error (Kühne et al. 2004), solved
+//!   by OSQP with the `mpc` feature.
 //!
 //! [`Controller`] holds any of them, so that the controller is a run-time choice.
 
 mod backstepping;
 mod kanayama;
+mod mpc;
 mod params;
 mod sliding_mode;
 
 pub use backstepping::{Backstepping, ShuntingModel};
 pub use kanayama::Kanayama;
+pub use mpc::{CommandLimits, ModelPredictive, MAX_HORIZON};
 pub use params::ParamError;
 pub use sliding_mode::{saturate, Lambda2, SlidingMode, SlidingModeTerms};
 
@@ -45,6 +49,9 @@ pub struct ControlOutput<T> {
     pub feedback: Velocity<T>,
     /// Whether a singularity guard changed the law this tick (sliding mode only).
     pub guarded: bool,
+    /// Whether the law could not compute its command and fell back to a simpler one (the MPC
+    /// when its solver fails).
+    pub fallback: bool,
 }
 
 /// A kinematic controller: one call per control tick.
@@ -101,15 +108,18 @@ pub enum ControllerKind {
     Backstepping,
     /// Kanayama's law.
     Kanayama,
+    /// Model-predictive control.
+    Mpc,
 }
 
 impl ControllerKind {
     /// Every kind.
-    pub const ALL: [ControllerKind; 3] = [Self::SlidingMode, Self::Backstepping, Self::Kanayama];
+    pub const ALL: [ControllerKind; 4] = [Self::SlidingMode, Self::Backstepping, Self::Kanayama, Self::Mpc];
     /// Their names, in the order of [`ControllerKind::ALL`].
     // Evaluated at compile time: an index out of range fails the build, it cannot panic.
     #[allow(clippy::indexing_slicing)]
-    pub const NAMES: [&'static str; 3] = [Self::ALL[0].name(), Self::ALL[1].name(), Self::ALL[2].name()];
+    pub const NAMES: [&'static str; 4] =
+        [Self::ALL[0].name(), Self::ALL[1].name(), Self::ALL[2].name(), Self::ALL[3].name()];
 
     /// The name in scenario files.
     pub const fn name(self) -> &'static str {
@@ -117,6 +127,7 @@ impl ControllerKind {
             Self::SlidingMode => "sliding_mode",
             Self::Backstepping => "backstepping",
             Self::Kanayama => "kanayama",
+            Self::Mpc => "mpc",
         }
     }
 
@@ -131,6 +142,7 @@ impl ControllerKind {
             Self::SlidingMode => SlidingMode::<f64>::SPECS,
             Self::Backstepping => Backstepping::<f64>::SPECS,
             Self::Kanayama => Kanayama::<f64>::SPECS,
+            Self::Mpc => ModelPredictive::<f64>::SPECS,
         }
     }
 }
@@ -151,6 +163,8 @@ pub enum Controller<T> {
     Backstepping(Backstepping<T>),
     /// Kanayama's law.
     Kanayama(Kanayama<T>),
+    /// Model-predictive control.
+    Mpc(ModelPredictive<T>),
 }
 
 impl<T: Real> Controller<T> {
@@ -166,12 +180,17 @@ impl<T: Real> Controller<T> {
     pub fn kanayama() -> Self {
         Self::Kanayama(Kanayama::default())
     }
+    /// The MPC with its defaults (unbounded).
+    pub fn mpc() -> Self {
+        Self::Mpc(ModelPredictive::default())
+    }
     /// The controller of `kind` with its defaults.
     pub fn of_kind(kind: ControllerKind) -> Self {
         match kind {
             ControllerKind::SlidingMode => Self::sliding_mode(),
             ControllerKind::Backstepping => Self::backstepping(),
             ControllerKind::Kanayama => Self::kanayama(),
+            ControllerKind::Mpc => Self::mpc(),
         }
     }
 
@@ -189,7 +208,7 @@ impl<T: Real> Controller<T> {
         let row = match kind {
             ControllerKind::SlidingMode => crate::paper::SLIDING_MODE_GAINS.get(heading),
             ControllerKind::Backstepping => crate::paper::BACKSTEPPING_GAINS.get(heading),
-            ControllerKind::Kanayama => None,
+            ControllerKind::Kanayama | ControllerKind::Mpc => None,
         };
         let Some(crate::paper::TunedRow { gains, .. }) = row else { return c };
         for (name, g) in c.default_tuned().iter().zip(gains) {
@@ -199,22 +218,42 @@ impl<T: Real> Controller<T> {
         c
     }
 
+    /// This controller with the bounds a robot's actuators set where it has none (the MPC's
+    /// [`CommandLimits::or_robot`]; the other laws have no bounds).
+    pub fn with_robot_limits(
+        self,
+        robot: &crate::RobotParams<T>,
+        torque: Option<T>,
+        wheel_speed: Option<T>,
+    ) -> Self {
+        match self {
+            Self::Mpc(mut m) => {
+                m.limits = m.limits.or_robot(robot, torque, wheel_speed);
+                Self::Mpc(m)
+            }
+            other => other,
+        }
+    }
+
     /// The kind of controller.
     pub fn kind(&self) -> ControllerKind {
         match self {
             Self::SlidingMode(_) => ControllerKind::SlidingMode,
             Self::Backstepping(_) => ControllerKind::Backstepping,
             Self::Kanayama(_) => ControllerKind::Kanayama,
+            Self::Mpc(_) => ControllerKind::Mpc,
         }
     }
 
-    /// The parameters the paper's PSO tunes (`g1, g2`; `a, bd` for `A, B = D`; Kanayama's three),
+    /// The parameters the paper's PSO tunes (`g1, g2`; `a, bd` for `A, B = D`; Kanayama's three;
+    /// the MPC's state weights),
     /// each searched in [`crate::paper::GAIN_BOUNDS`].
     pub fn default_tuned(&self) -> &'static [&'static str] {
         match self {
             Self::SlidingMode(_) => &["g1", "g2"],
             Self::Backstepping(_) => &["a", "bd"],
             Self::Kanayama(_) => &["kx", "ky", "ktheta"],
+            Self::Mpc(_) => &["q_x", "q_y", "q_theta"],
         }
     }
 
@@ -227,6 +266,7 @@ impl<T: Real> Controller<T> {
             Self::SlidingMode(c) => c,
             Self::Backstepping(c) => c,
             Self::Kanayama(c) => c,
+            Self::Mpc(c) => c,
         }
     }
     fn inner_mut(&mut self) -> &mut dyn KinematicController<T> {
@@ -234,6 +274,7 @@ impl<T: Real> Controller<T> {
             Self::SlidingMode(c) => c,
             Self::Backstepping(c) => c,
             Self::Kanayama(c) => c,
+            Self::Mpc(c) => c,
         }
     }
 }
@@ -245,6 +286,7 @@ impl<T: Real> KinematicController<T> for Controller<T> {
             Self::SlidingMode(c) => c.update(input),
             Self::Backstepping(c) => c.update(input),
             Self::Kanayama(c) => c.update(input),
+            Self::Mpc(c) => c.update(input),
         }
     }
     fn reset(&mut self) {

@@ -179,6 +179,7 @@ impl<T: Real> KinematicController<T> for SlidingMode<T> {
             feedforward: t.equivalent,
             feedback: t.switching,
             guarded: t.guarded,
+            fallback: false,
         }
     }
     fn reset(&mut self) {}

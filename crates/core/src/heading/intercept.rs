@@ -144,6 +144,7 @@ fn solve_on_bearing<T: Real>(
 ///     robot: Pose::new(0.0, 0.0, 0.0),
 ///     robot_velocity: Velocity::new(5.0, 0.0),
 ///     target: TargetState::new(Pose::new(10.0, 0.0, core::f64::consts::FRAC_PI_2), 3.0, 0.0),
+///     lookahead: None,
 /// };
 /// let d = h.desired(&input);
 /// assert!((d.theta - (0.6_f64).asin()).abs() < 1e-12);

@@ -54,6 +54,9 @@ pub struct RunSummary {
     pub final_error_tracking: [f64; 3],
     /// Control ticks where the sliding-mode guard acted.
     pub guard_ticks: u64,
+    /// Control ticks where the controller fell back (the MPC's solver failed); left out when 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub fallback_ticks: u64,
     /// Control ticks without an interception (interception heading).
     pub no_interception_ticks: u64,
     /// Control ticks with a torque limit active.
@@ -98,6 +101,7 @@ impl RunSummary {
                 m.tracking.final_error.theta,
             ],
             guard_ticks: m.guard_ticks,
+            fallback_ticks: m.fallback_ticks,
             no_interception_ticks: m.no_interception_ticks,
             saturated_ticks: m.saturated_ticks,
             steps: m.steps,
@@ -169,4 +173,8 @@ pub fn trace_row(r: &StepRecord<f64>) -> [f64; 27] {
         i.map_or(nan, |i| i.x),
         i.map_or(nan, |i| i.y),
     ]
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }

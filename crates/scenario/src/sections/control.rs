@@ -167,6 +167,12 @@ pub(crate) fn read_heading(t: &Table<'_>) -> Result<Heading, InputError> {
 
 pub(crate) fn read_controller(t: &Table<'_>) -> Result<Controller<f64>, InputError> {
     let kind = ControllerKind::from_name(t.choice(&KIND)?).unwrap_or(ControllerKind::SlidingMode);
+    if kind == ControllerKind::Mpc && !cfg!(feature = "mpc") {
+        return Err(t.fail(
+            KIND.name,
+            "\"mpc\" is not available in this build (no QP solver here, as in the browser): run it with the command line",
+        ));
+    }
     let keys = controller_keys(kind);
     let mut c = Controller::of_kind(kind);
     let state_dependent =

@@ -27,6 +27,7 @@ fn controller_label(c: ControllerKind) -> &'static str {
         ControllerKind::SlidingMode => "FOSMC",
         ControllerKind::Backstepping => "backstepping",
         ControllerKind::Kanayama => "Kanayama",
+        ControllerKind::Mpc => "MPC",
     }
 }
 
