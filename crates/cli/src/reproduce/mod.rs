@@ -5,6 +5,7 @@
 //! `paper` is the paper's side, `results` what we found, `report` the REPORT.md, `figures` the
 //! figures; this module runs the configurations.
 
+pub mod anchors;
 pub mod figures;
 pub mod paper;
 pub mod report;
@@ -109,6 +110,9 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> CliResult<()> {
         }
     }
     bar.finish_and_clear();
+    let bar = progress_bar(12, quiet, "the classical anchors");
+    let anchors = anchors::run(&file, quick, || bar.inc(1))?;
+    bar.finish_and_clear();
     let reductions = reductions(&configs);
     let results = Results {
         command: format!("waylay reproduce{} --out {}", if quick { " --quick" } else { "" }, out.display()),
@@ -119,6 +123,7 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> CliResult<()> {
         conventions: conventions(&file),
         configs,
         reductions,
+        anchors,
     };
     write_figures(&dir.root(), &results, &traces)?;
     json::write(&dir.path("results.json"), &results)?;

@@ -118,6 +118,8 @@ pub struct Results {
     pub configs: Vec<ConfigResult>,
     /// Table 4.
     pub reductions: Vec<ReductionRow>,
+    /// Beyond the paper: theta_TVR against pure pursuit and proportional navigation.
+    pub anchors: Vec<super::anchors::AnchorRow>,
 }
 
 impl Results {

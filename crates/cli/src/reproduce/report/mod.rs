@@ -217,6 +217,11 @@ pub fn render(r: &Results) -> String {
         s,
         "## Why our numbers differ from the paper's\n\nThe paper does not give its dynamic controller, its integration, the interceptor speed it uses in eq. 15 at rest, what it does near the target, nor whether its J uses each heading's own theta_e. Each of these is a convention above, and each moves the numbers: the dynamic and kinematic plants bracket the velocity loop; the control and tracking errors bracket the definition of J; the published gains are run as they are, so the gap between the paper's J and ours at the paper's gains measures the conventions alone, while the gap at our gains adds the tuning (seed, swarm, stall rule). The conventions were fixed before the runs and not tuned to match the paper.\n"
     );
+    let _ = writeln!(
+        s,
+        "## Beyond the paper: theta_TVR against the classical anchors\n\nThe interception heading beside pure pursuit (theta_PP) and proportional navigation (theta_PN), each with each controller, every pair tuned with the same budget (a swarm of 10 for 15 iterations; 4 for 3 when quick) on the same cost, the tracking ITSE, on the dynamic plant. The MPC runs at 50 Hz.\n\n{}",
+        super::anchors::section(&r.anchors)
+    );
     let _ = writeln!(s, "## Figures\n");
     for (n, f, what) in [
         (7, "fig07-sliding_mode-xy.svg", "X-Y plane, FOSMC"),

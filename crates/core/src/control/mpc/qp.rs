@@ -19,7 +19,9 @@ type M3 = [[f64; 3]; 3];
 type G = [[f64; 2]; 3];
 
 fn row_times<const N: usize>(row: &[f64; 3], m: &[[f64; N]; 3]) -> [f64; N] {
-    core::array::from_fn(|c| row.iter().zip(m).map(|(r, m_row)| r * m_row.get(c).copied().unwrap_or(0.0)).sum())
+    core::array::from_fn(|c| {
+        row.iter().zip(m).map(|(r, m_row)| r * m_row.get(c).copied().unwrap_or(0.0)).sum()
+    })
 }
 
 fn times<const N: usize>(a: &M3, m: &[[f64; N]; 3]) -> [[f64; N]; 3] {
@@ -83,7 +85,12 @@ fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (V
 
 /// The constraint rows (row-major, `4n x 2n`) and bounds: `v_k`, `w_k` within their bounds, and
 /// their changes per period (the first from the last command).
-fn constraints(n: usize, t: f64, nominal: [f64; 2], c: &ModelPredictive<f64>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+fn constraints(
+    n: usize,
+    t: f64,
+    nominal: [f64; 2],
+    c: &ModelPredictive<f64>,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (m, rows) = (2 * n, 4 * n);
     let mut a = std::vec![0.0; rows * m];
     let (mut lo, mut hi) = (std::vec![-INF; rows], std::vec![INF; rows]);
