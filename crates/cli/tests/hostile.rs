@@ -680,3 +680,34 @@ fn the_classical_anchors_run_from_the_file_and_their_parameters_are_checked() {
         assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn the_mpc_and_the_anchors_run_in_a_sweep_and_bad_mpc_parameters_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("s.toml");
+    let text = paper().replace("horizon = 10.0", "horizon = 2.0")
+        + "\n[sweep]\ncases = 3\nstrategies = [\"pure_pursuit\", \"proportional_navigation\"]\ncontrollers = [\"mpc\", \"kanayama\"]\nstart_x = [4.0, 8.0]\n";
+    std::fs::write(&f, text).unwrap();
+    let o = run(&["sweep", f.to_str().unwrap(), "--quiet", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!((v["cases"].as_u64(), v["runs"].as_u64()), (Some(3), Some(12)));
+    let groups: Vec<(String, String)> = v["groups"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| (g["controller"].as_str().unwrap().into(), g["strategy"].as_str().unwrap().into()))
+        .collect();
+    assert!(groups.contains(&("mpc".into(), "pure_pursuit".into())), "{groups:?}");
+    for (bad, message) in [
+        ("[controller]\nkind = \"mpc\"\nhorizon = 50.0\n", "controller.horizon: 50 is not accepted"),
+        ("[controller]\nkind = \"mpc\"\nq_x = -1.0\n", "controller.q_x: -1 is not accepted"),
+        ("[controller]\nkind = \"mpc\"\nperiod = 0.0\n", "controller.period: 0 is not accepted"),
+        ("[controller]\nkind = \"kanayama\"\nq_x = 1.0\n", "controller.q_x: unknown key"),
+    ] {
+        std::fs::write(&f, bad).unwrap();
+        let o = run(&["validate", f.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
+    }
+}

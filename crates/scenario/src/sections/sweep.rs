@@ -35,7 +35,7 @@ const STRATEGIES: Key = Key {
     unit: "",
     doc: "the headings compared; default: the paper's three",
 };
-const CONTROLLERS: Key = Key { name: "controllers", ty: Ty::Choices { of: &ControllerKind::NAMES, max: 3 }, default: Dv::None, unit: "", doc: "the controllers compared (the file's parameters for its own kind, defaults otherwise); default: sliding_mode, backstepping" };
+const CONTROLLERS: Key = Key { name: "controllers", ty: Ty::Choices { of: &ControllerKind::NAMES, max: 4 }, default: Dv::None, unit: "", doc: "the controllers compared (the file's parameters for its own kind, defaults otherwise); default: sliding_mode, backstepping" };
 const REFERENCES: Key = Key {
     name: "references",
     ty: Ty::Tables { max: 100 },
