@@ -571,18 +571,22 @@ fn a_robust_tuning_runs_its_drawn_cases_and_is_the_same_on_any_number_of_threads
     for key in ["best_cost", "params", "best_history", "mean_history", "runs", "failed_runs"] {
         assert_eq!(one[key], two[key], "{key}");
     }
-    for (bad, message) in [
-        ("[tune.robust]\ncases = 3\n", "tune.robust: varies nothing"),
-        ("[tune.robust]\ncases = 0\nmass_scale = [0.9, 1.1]\n", "tune.robust.cases: 0 is not accepted"),
-        ("[tune]\ncvar_fraction = 0.2\n", "tune.cvar_fraction: has no effect unless aggregate = \"cvar\""),
-        ("[tune]\naggregate = \"cvar\"\ncvar_fraction = 1.5\n", "tune.cvar_fraction: 1.5 is not accepted"),
-        ("[tune.robust]\nmass = [0.9, 1.1]\n", "tune.robust.mass: unknown key"),
-    ] {
-        std::fs::write(&f, bad).unwrap();
-        let o = run(&["validate", f.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
-    }
+    refused(
+        &f,
+        &[
+            ("[tune.robust]\ncases = 3\n", "tune.robust: varies nothing"),
+            ("[tune.robust]\ncases = 0\nmass_scale = [0.9, 1.1]\n", "tune.robust.cases: 0 is not accepted"),
+            (
+                "[tune]\ncvar_fraction = 0.2\n",
+                "tune.cvar_fraction: has no effect unless aggregate = \"cvar\"",
+            ),
+            (
+                "[tune]\naggregate = \"cvar\"\ncvar_fraction = 1.5\n",
+                "tune.cvar_fraction: 1.5 is not accepted",
+            ),
+            ("[tune.robust]\nmass = [0.9, 1.1]\n", "tune.robust.mass: unknown key"),
+        ],
+    );
 }
 
 #[test]
@@ -601,7 +605,7 @@ fn differential_evolution_tunes_from_the_file_and_its_sections_are_checked() {
         (v["optimizer"].as_str(), v["iterations"].as_u64(), v["evaluations"].as_u64()),
         (Some("differential_evolution"), Some(3), Some(24))
     );
-    for (bad, message) in [
+    refused(&f, &[
         (
             "[tune]\noptimizer = \"differential_evolution\"\n[tune.swarm]\nswarm_size = 10\n",
             "tune.swarm: [tune.swarm] has no effect with optimizer = \"differential_evolution\"",
@@ -623,12 +627,7 @@ fn differential_evolution_tunes_from_the_file_and_its_sections_are_checked() {
             "tune.evolution.inertia_range: unknown key",
         ),
         ("[tune]\noptimizer = \"genetic\"\n", "tune.optimizer: \"genetic\" is not accepted"),
-    ] {
-        std::fs::write(&f, bad).unwrap();
-        let o = run(&["validate", f.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
-    }
+    ]);
 }
 
 #[test]
@@ -654,31 +653,32 @@ fn the_classical_anchors_run_from_the_file_and_their_parameters_are_checked() {
     // Proportional navigation's rate N lambda' may be fed to the controller.
     std::fs::write(&f, "[heading]\nstrategy = \"proportional_navigation\"\nrate = \"heading\"\n").unwrap();
     assert!(run(&["validate", f.to_str().unwrap()]).status.success());
-    for (bad, message) in [
-        (
-            "[heading]\nstrategy = \"pure_pursuit\"\nlookahead = -1.0\n",
-            "heading.lookahead: -1 is not accepted",
-        ),
-        ("[heading]\nstrategy = \"pure_pursuit\"\nhorizon = 100.0\n", "heading.horizon: 100 is not accepted"),
-        (
-            "[heading]\nstrategy = \"intercept\"\nnavigation_constant = 3.0\n",
-            "heading.navigation_constant: has no effect unless strategy = \"proportional_navigation\"",
-        ),
-        (
-            "[heading]\nstrategy = \"proportional_navigation\"\nlookahead = 0.6\n",
-            "heading.lookahead: has no effect unless strategy = \"pure_pursuit\"",
-        ),
-        (
-            "[heading]\nstrategy = \"proportional_navigation\"\nnavigation_constant = 25.0\n",
-            "heading.navigation_constant: 25 is not accepted",
-        ),
-        ("[heading]\nstrategy = \"pursuit\"\n", "heading.strategy: \"pursuit\" is not accepted"),
-    ] {
-        std::fs::write(&f, bad).unwrap();
-        let o = run(&["validate", f.to_str().unwrap()]);
-        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
-        assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
-    }
+    refused(
+        &f,
+        &[
+            (
+                "[heading]\nstrategy = \"pure_pursuit\"\nlookahead = -1.0\n",
+                "heading.lookahead: -1 is not accepted",
+            ),
+            (
+                "[heading]\nstrategy = \"pure_pursuit\"\nhorizon = 100.0\n",
+                "heading.horizon: 100 is not accepted",
+            ),
+            (
+                "[heading]\nstrategy = \"intercept\"\nnavigation_constant = 3.0\n",
+                "heading.navigation_constant: has no effect unless strategy = \"proportional_navigation\"",
+            ),
+            (
+                "[heading]\nstrategy = \"proportional_navigation\"\nlookahead = 0.6\n",
+                "heading.lookahead: has no effect unless strategy = \"pure_pursuit\"",
+            ),
+            (
+                "[heading]\nstrategy = \"proportional_navigation\"\nnavigation_constant = 25.0\n",
+                "heading.navigation_constant: 25 is not accepted",
+            ),
+            ("[heading]\nstrategy = \"pursuit\"\n", "heading.strategy: \"pursuit\" is not accepted"),
+        ],
+    );
 }
 
 #[test]
@@ -699,13 +699,21 @@ fn the_mpc_and_the_anchors_run_in_a_sweep_and_bad_mpc_parameters_are_located() {
         .map(|g| (g["controller"].as_str().unwrap().into(), g["strategy"].as_str().unwrap().into()))
         .collect();
     assert!(groups.contains(&("mpc".into(), "pure_pursuit".into())), "{groups:?}");
-    for (bad, message) in [
-        ("[controller]\nkind = \"mpc\"\nhorizon = 50.0\n", "controller.horizon: 50 is not accepted"),
-        ("[controller]\nkind = \"mpc\"\nq_x = -1.0\n", "controller.q_x: -1 is not accepted"),
-        ("[controller]\nkind = \"mpc\"\nperiod = 0.0\n", "controller.period: 0 is not accepted"),
-        ("[controller]\nkind = \"kanayama\"\nq_x = 1.0\n", "controller.q_x: unknown key"),
-    ] {
-        std::fs::write(&f, bad).unwrap();
+    refused(
+        &f,
+        &[
+            ("[controller]\nkind = \"mpc\"\nhorizon = 50.0\n", "controller.horizon: 50 is not accepted"),
+            ("[controller]\nkind = \"mpc\"\nq_x = -1.0\n", "controller.q_x: -1 is not accepted"),
+            ("[controller]\nkind = \"mpc\"\nperiod = 0.0\n", "controller.period: 0 is not accepted"),
+            ("[controller]\nkind = \"kanayama\"\nq_x = 1.0\n", "controller.q_x: unknown key"),
+        ],
+    );
+}
+
+/// Each `(text, message)`: `validate` refuses the file with exit code 2 and the message.
+fn refused(f: &std::path::Path, cases: &[(&str, &str)]) {
+    for (bad, message) in cases {
+        std::fs::write(f, bad).unwrap();
         let o = run(&["validate", f.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));

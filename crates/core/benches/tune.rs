@@ -5,18 +5,10 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rayon::prelude::*;
 use std::hint::black_box;
-use waylay_core::sim::Scenario;
-use waylay_core::tune::{Aggregate, GainObjective, Metric, Objective, TunedParam};
+use waylay_core::tune::{GainObjective, Objective};
 
 fn bench(c: &mut Criterion) {
-    let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
-    let objective = GainObjective::new(
-        vec![Scenario::paper()],
-        vec![p("g1"), p("g2")],
-        Metric::ItseControl,
-        Aggregate::Mean,
-    )
-    .unwrap();
+    let objective = GainObjective::paper();
     let swarm: Vec<Vec<f64>> = (0..20).map(|i| vec![1.0 + 4.0 * i as f64, 90.0 - 4.0 * i as f64]).collect();
     let mut g = c.benchmark_group("paper_swarm_of_20");
     g.throughput(Throughput::Elements(20));

@@ -4,8 +4,7 @@
 //! a box four grid cells wide (more rounds with an argument). Prints the best of each round:
 //! `cargo run --release -p waylay-core --example dense_search`.
 use std::time::Instant;
-use waylay_core::sim::Scenario;
-use waylay_core::tune::{landscape, Aggregate, Bounds, GainObjective, Metric, TunedParam};
+use waylay_core::tune::{landscape, Bounds, GainObjective};
 
 /// The `k` best finite points of a grid, as `(x, y, cost)`.
 fn best_points(l: &waylay_core::tune::Landscape, k: usize) -> Vec<(f64, f64, f64)> {
@@ -23,14 +22,7 @@ fn best_points(l: &waylay_core::tune::Landscape, k: usize) -> Vec<(f64, f64, f64
 }
 
 fn main() {
-    let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
-    let objective = GainObjective::new(
-        vec![Scenario::paper()],
-        vec![p("g1"), p("g2")],
-        Metric::ItseControl,
-        Aggregate::Mean,
-    )
-    .unwrap();
+    let objective = GainObjective::paper();
     let start = Instant::now();
     let full = objective.bounds();
     let n = 300;

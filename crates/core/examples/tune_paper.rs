@@ -2,18 +2,10 @@
 //! with MATLAB's defaults (swarm of 20 for 2 gains) until the stall stop, and reports the time:
 //! `cargo run --release -p waylay-core --example tune_paper`.
 use std::time::Instant;
-use waylay_core::sim::Scenario;
-use waylay_core::tune::{Aggregate, GainObjective, Metric, Swarm, SwarmOptions, TunedParam};
+use waylay_core::tune::{GainObjective, Swarm, SwarmOptions};
 
 fn main() {
-    let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
-    let objective = GainObjective::new(
-        vec![Scenario::paper()],
-        vec![p("g1"), p("g2")],
-        Metric::ItseControl,
-        Aggregate::Mean,
-    )
-    .unwrap();
+    let objective = GainObjective::paper();
     let start = Instant::now();
     let r = Swarm::new(SwarmOptions::default(), objective.bounds(), 1, &objective)
         .unwrap()

@@ -146,6 +146,24 @@ impl GainObjective {
         })
     }
 
+    /// The paper's tuning problem: FOSMC's `g1, g2` in [0.1, 100] (`paper::GAIN_BOUNDS`) on its
+    /// scenario (interception heading), minimising its J, the ITSE of the control error (eq. 24).
+    pub fn paper() -> Self {
+        let [min, max] = crate::paper::GAIN_BOUNDS;
+        let p = |n: &str| TunedParam { name: n.into(), min, max };
+        Self {
+            scenarios: std::vec![Scenario::paper()],
+            params: std::vec![p("g1"), p("g2")],
+            cost: Cost::from(super::Metric::ItseControl),
+            aggregate: Aggregate::Mean,
+            penalty: DEFAULT_PENALTY,
+            cvar_fraction: 0.1,
+            runs: AtomicU64::new(0),
+            failures: AtomicU64::new(0),
+            cancel: None,
+        }
+    }
+
     /// The swarm's bounds, one pair per parameter.
     pub fn bounds(&self) -> Bounds {
         match Bounds::new(self.params.iter().map(|p| (p.min, p.max)).collect()) {
