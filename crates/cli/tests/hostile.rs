@@ -685,6 +685,23 @@ fn the_classical_anchors_run_from_the_file_and_their_parameters_are_checked() {
 fn the_mpc_and_the_anchors_run_in_a_sweep_and_bad_mpc_parameters_are_located() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("s.toml");
+    // simulate runs the MPC from a file: with theta_r it converges, and nothing falls back.
+    let mpc: String = paper()
+        .lines()
+        .filter(|l| !l.starts_with("g1 =") && !l.starts_with("g2 =") && !l.starts_with("params ="))
+        .map(|l| match l {
+            "kind = \"sliding_mode\"" => "kind = \"mpc\"\nperiod = 0.02\n".to_string(),
+            "strategy = \"intercept\"" => "strategy = \"reference\"\n".to_string(),
+            other => format!("{other}\n"),
+        })
+        .collect();
+    std::fs::write(&f, mpc).unwrap();
+    let o = run(&["simulate", f.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!((v["controller"].as_str(), v["gains"]["period"].as_f64()), (Some("mpc"), Some(0.02)));
+    assert!(v["convergence_tracking_s"].as_f64().is_some_and(|t| t < 2.0), "{v}");
+    assert!(v.get("fallback_ticks").is_none(), "no fallback: {v}");
     let text = paper().replace("horizon = 10.0", "horizon = 2.0")
         + "\n[sweep]\ncases = 3\nstrategies = [\"pure_pursuit\", \"proportional_navigation\"]\ncontrollers = [\"mpc\", \"kanayama\"]\nstart_x = [4.0, 8.0]\n";
     std::fs::write(&f, text).unwrap();
