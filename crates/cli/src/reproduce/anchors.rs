@@ -9,7 +9,7 @@ use crate::runner::{run_traced, tune_once};
 use serde::Serialize;
 use waylay_core::sim::RunSummary;
 use waylay_core::tune::{Cost, Metric};
-use waylay_core::{Controller, ControllerKind, HeadingKind, KinematicController};
+use waylay_core::{Controller, ControllerKind, HeadingKind};
 use waylay_scenario::ScenarioFile;
 
 /// The headings compared: the paper's interception heading and the two anchors.
@@ -56,15 +56,10 @@ pub fn run(file: &ScenarioFile, quick: bool, mut done: impl FnMut()) -> CliResul
             let obj = f.objective(&s).map_err(|e| CliError::Run(e.to_string()))?;
             let tuned = tune_once(&f, &s, &obj, &hidden)?;
             let (run, _) = run_traced(&tuned.scenario, f.trace_decimation)?;
-            let c = &tuned.scenario.controller;
             rows.push(AnchorRow {
                 controller: kind.name().into(),
                 heading: heading.symbol().into(),
-                gains: c
-                    .default_tuned()
-                    .iter()
-                    .filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v)))
-                    .collect(),
+                gains: super::results::gains_of(&tuned.scenario.controller),
                 evaluations: tuned.report.evaluations,
                 run: RunSummary::new(&f.title(), &tuned.scenario, &run.metrics),
             });

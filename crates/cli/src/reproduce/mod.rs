@@ -23,7 +23,7 @@ use results::{plant_name, reductions, Config, ConfigResult, Results, TuneOutcome
 use std::collections::BTreeMap;
 use std::path::Path;
 use waylay_core::sim::{relative_difference, RunSummary, Scenario};
-use waylay_core::{Controller, HeadingKind, KinematicController};
+use waylay_core::{Controller, HeadingKind};
 use waylay_scenario::{load_str, ScenarioFile};
 
 /// The paper's scenario file, shipped in `scenarios/`.
@@ -60,7 +60,6 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
     let (theirs, _) = run_traced(&at_paper, file.trace_decimation)?;
     let with_our_gains = RunSummary::new(&file.title(), &tuned.scenario, &ours.metrics);
     let with_paper_gains = RunSummary::new(&file.title(), &at_paper, &theirs.metrics);
-    let c = &tuned.scenario.controller;
     let result = ConfigResult {
         key,
         plant: plant_name(plant).into(),
@@ -68,11 +67,7 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
         heading: heading.symbol().into(),
         paper,
         tuned: TuneOutcome {
-            gains: c
-                .default_tuned()
-                .iter()
-                .filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v)))
-                .collect(),
+            gains: results::gains_of(&tuned.scenario.controller).into_iter().collect(),
             best_cost: tuned.report.best_cost,
             iterations: tuned.report.iterations,
             evaluations: tuned.report.evaluations,

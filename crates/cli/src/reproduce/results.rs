@@ -166,6 +166,13 @@ pub fn reductions(configs: &[ConfigResult]) -> Vec<ReductionRow> {
     out
 }
 
+/// The values of the parameters `controller` tunes, in its order.
+pub fn gains_of(controller: &waylay_core::Controller<f64>) -> Vec<(String, f64)> {
+    use waylay_core::KinematicController;
+    let c = controller;
+    c.default_tuned().iter().filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v))).collect()
+}
+
 /// The tuned gains of a configuration, in the order the controller tunes them.
 pub fn tuned_gains(c: &ConfigResult) -> Vec<(String, f64)> {
     let names = waylay_core::Controller::<f64>::of_kind(c.key.controller).default_tuned();
