@@ -199,13 +199,13 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let cfg = &self.config;
         let target = self.reference.sample(t);
         let tick_now = self.next_is_control_tick();
+        let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
         let fail = |quantity| SimError::NonFinite { time: t.to_f64(), quantity };
         if !(target.pose.is_finite() && target.v.is_finite() && target.w.is_finite()) {
             return Err(fail("reference"));
         }
         if tick_now {
             let seen = measured.unwrap_or(self.state.pose);
-            let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
             let ahead = Lookahead { path: &self.reference, now: t, period };
             let tick = self.tracker.tick_ahead(&seen, self.state.velocity, &target, Some(ahead), period);
             let cmd = tick.torque.command;
@@ -249,7 +249,6 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let control_error = if tick_now && measured.is_none() {
             self.held.error
         } else {
-            let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
             let h = self.tracker.strategy.desired_without_rate(&HeadingInput {
                 robot: self.state.pose,
                 robot_velocity: self.state.velocity,

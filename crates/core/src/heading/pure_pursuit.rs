@@ -154,9 +154,12 @@ impl<T: Real> PurePursuit<T> {
     pub fn evaluate(&self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
         let (carrot, _) = self.carrot(input);
         let b = Bearing::evaluate(&input.robot, input.robot_velocity, &carrot, with_rate);
-        let near = Bearing::evaluate(&input.robot, input.robot_velocity, &input.target, with_rate);
         let (theta, rate, blended) = match self.blend_radius {
-            Some(eps) => smoothstep_blend(b.theta, b.theta_rate, &near, &input.target, eps),
+            Some(eps) => {
+                // The blend needs the bearing to the reference itself, not to the carrot.
+                let near = Bearing::evaluate(&input.robot, input.robot_velocity, &input.target, with_rate);
+                smoothstep_blend(b.theta, b.theta_rate, &near, &input.target, eps)
+            }
             None => (crate::wrap_angle(b.theta), b.theta_rate, false),
         };
         DesiredHeading { theta, rate, intercept: InterceptStatus::NotPredicted, blended }

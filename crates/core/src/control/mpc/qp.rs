@@ -5,7 +5,7 @@
 //! `H = sum_k G_k' Q G_k + R`, `f = sum_k G_k' Q A^k e_0`; the rows of the constraint matrix are
 //! the speeds and their changes per period.
 
-use super::{ModelPredictive, MAX_HORIZON};
+use super::{CommandLimits, ModelPredictive, MAX_HORIZON};
 use crate::control::ControlInput;
 use crate::{Real, Velocity};
 use osqp::{CscMatrix, Problem, Settings, Status};
@@ -89,15 +89,14 @@ fn constraints(
     n: usize,
     t: f64,
     nominal: [f64; 2],
-    c: &ModelPredictive<f64>,
+    l: &CommandLimits<f64>,
+    prev: Option<[f64; 2]>,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (m, rows) = (2 * n, 4 * n);
     let mut a = std::vec![0.0; rows * m];
     let (mut lo, mut hi) = (std::vec![-INF; rows], std::vec![INF; rows]);
-    let l = &c.limits;
     let bound = [l.v, l.w];
     let rate = [l.accel, l.alpha];
-    let prev = c.last.map(|p| [p.v, p.w]);
     let mut set = |row: usize, lower: f64, upper: f64| {
         if let (Some(x), Some(y)) = (lo.get_mut(row), hi.get_mut(row)) {
             (*x, *y) = (lower, upper);
@@ -164,12 +163,15 @@ pub(super) fn solve<T: Real>(c: &mut ModelPredictive<T>, input: &ControlInput<T>
     let e = &input.error;
     let e0 = [e.x.to_f64(), e.y.to_f64(), e.theta.to_f64()];
     let (q, r) = (c.q.map(Real::to_f64), c.r.map(Real::to_f64));
-    let cf = as_f64(c);
+    let o = |x: Option<T>| x.map(Real::to_f64);
+    let l = &c.limits;
+    let limits = CommandLimits { v: o(l.v), w: o(l.w), accel: o(l.accel), alpha: o(l.alpha) };
+    let prev = c.last.map(|u| [u.v.to_f64(), u.w.to_f64()]);
     if !(t > 0.0) || ![t, v_d, w_d].iter().chain(&e0).chain(&q).chain(&r).all(|x| x.is_finite()) {
         return None;
     }
     let (h, f) = cost(n, model(t, v_d, w_d), e0, q, r);
-    let (a, lo, hi) = constraints(n, t, [v_d, w_d], &cf);
+    let (a, lo, hi) = constraints(n, t, [v_d, w_d], &limits, prev);
     let p = CscMatrix::from_row_iter_dense(m, m, h.iter().map(|x| 2.0 * x)).into_upper_tri();
     let q_lin: Vec<f64> = f.iter().map(|x| 2.0 * x).collect();
     let a = CscMatrix::from_row_iter(4 * n, m, a.iter().copied());
@@ -191,20 +193,4 @@ pub(super) fn solve<T: Real>(c: &mut ModelPredictive<T>, input: &ControlInput<T>
     c.planned = n.min(MAX_HORIZON);
     let (u0, u1) = (x.first().copied()?, x.get(1).copied()?);
     Some(Velocity::new(T::lit(v_d + u0), T::lit(w_d + u1)))
-}
-
-fn as_f64<T: Real>(c: &ModelPredictive<T>) -> ModelPredictive<f64> {
-    let o = |x: Option<T>| x.map(Real::to_f64);
-    let l = &c.limits;
-    ModelPredictive {
-        horizon: c.horizon.to_f64(),
-        period: c.period.to_f64(),
-        q: c.q.map(Real::to_f64),
-        r: c.r.map(Real::to_f64),
-        limits: super::CommandLimits { v: o(l.v), w: o(l.w), accel: o(l.accel), alpha: o(l.alpha) },
-        plan: [0.0; 2 * MAX_HORIZON],
-        planned: 0,
-        last: c.last.map(|v| Velocity::new(v.v.to_f64(), v.w.to_f64())),
-        since: 0.0,
-    }
 }
