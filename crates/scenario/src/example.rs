@@ -30,10 +30,9 @@ pub fn text() -> String {
             out.push_str(
                 "\n# [tune.evolution]  # with optimizer = \"differential_evolution\", instead of [tune.swarm] (SciPy's defaults)\n",
             );
+            // Commented out: with the default optimizer they have no effect.
             for key in crate::sections::optimizer::EVOLUTION_KEYS {
-                let value = crate::fill::default_text(key).unwrap_or_default();
-                let unit = if key.unit.is_empty() { String::new() } else { format!("{}; ", key.unit) };
-                out.push_str(&format!("{:<32} # {unit}{}\n", format!("# {} = {value}", key.name), key.doc));
+                out.push_str(&line(&out, &format!("tune.evolution.{}", key.name), key));
             }
         }
     }

@@ -137,7 +137,7 @@ pub(crate) fn read_heading(t: &Table<'_>) -> Result<Heading, InputError> {
         blend_radius: t.opt_num(&blend)?,
         fallback,
         pure_pursuit: pp,
-        navigation_constant: 3.0,
+        navigation_constant: ProportionalNavigation::<f64>::default().constant,
     };
     if kind == HeadingKind::PurePursuit {
         params.pure_pursuit.lookahead = t.num(&lookahead)?;
