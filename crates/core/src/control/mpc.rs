@@ -82,15 +82,21 @@ pub struct ModelPredictive<T> {
     since: T,
 }
 
+/// The defaults: horizon (periods), period (s), `Q`'s diagonal, `R`'s diagonal.
+const HORIZON: f64 = 20.0;
+const PERIOD: f64 = 0.02;
+const Q: [f64; 3] = [10.0, 10.0, 1.0];
+const R: [f64; 2] = [0.1, 0.1];
+
 impl<T: Real> Default for ModelPredictive<T> {
     /// `N = 20` periods of `T = 0.02` s (50 Hz, a 0.4 s horizon), `Q = diag(10, 10, 1)`,
     /// `R = diag(0.1, 0.1)`, unbounded.
     fn default() -> Self {
         Self {
-            horizon: T::lit(20.0),
-            period: T::lit(0.02),
-            q: [T::lit(10.0), T::lit(10.0), T::ONE],
-            r: [T::lit(0.1), T::lit(0.1)],
+            horizon: T::lit(HORIZON),
+            period: T::lit(PERIOD),
+            q: Q.map(T::lit),
+            r: R.map(T::lit),
             limits: CommandLimits::default(),
             plan: [T::ZERO; 2 * MAX_HORIZON],
             planned: 0,
@@ -109,7 +115,7 @@ impl<T> ModelPredictive<T> {
         spec(
             "horizon",
             "",
-            Some(20.0),
+            Some(HORIZON),
             Accepted::Between(1.0, MAX_HORIZON as f64),
             [1.0, 30.0],
             "horizon N in MPC periods (rounded)",
@@ -117,7 +123,7 @@ impl<T> ModelPredictive<T> {
         spec(
             "period",
             "s",
-            Some(0.02),
+            Some(PERIOD),
             Accepted::Between(1e-4, 1.0),
             [0.005, 0.1],
             "the MPC's own period T: it solves every T (50 Hz by default) and holds its command between",
@@ -125,15 +131,29 @@ impl<T> ModelPredictive<T> {
         spec(
             "q_x",
             "1/m^2",
-            Some(10.0),
+            Some(Q[0]),
             Accepted::NonNegative,
             [0.0, 100.0],
             "weight of x_e^2 in the cost (Q)",
         ),
-        spec("q_y", "1/m^2", Some(10.0), Accepted::NonNegative, [0.0, 100.0], "weight of y_e^2 (Q)"),
-        spec("q_theta", "1/rad^2", Some(1.0), Accepted::NonNegative, [0.0, 100.0], "weight of theta_e^2 (Q)"),
-        spec("r_v", "s^2/m^2", Some(0.1), Accepted::Positive, [0.001, 10.0], "weight of (v_c - v_d)^2 (R)"),
-        spec("r_w", "s^2/rad^2", Some(0.1), Accepted::Positive, [0.001, 10.0], "weight of (w_c - w_d)^2 (R)"),
+        spec("q_y", "1/m^2", Some(Q[1]), Accepted::NonNegative, [0.0, 100.0], "weight of y_e^2 (Q)"),
+        spec(
+            "q_theta",
+            "1/rad^2",
+            Some(Q[2]),
+            Accepted::NonNegative,
+            [0.0, 100.0],
+            "weight of theta_e^2 (Q)",
+        ),
+        spec("r_v", "s^2/m^2", Some(R[0]), Accepted::Positive, [0.001, 10.0], "weight of (v_c - v_d)^2 (R)"),
+        spec(
+            "r_w",
+            "s^2/rad^2",
+            Some(R[1]),
+            Accepted::Positive,
+            [0.001, 10.0],
+            "weight of (w_c - w_d)^2 (R)",
+        ),
         spec(
             "v_max",
             "m/s",

@@ -4,6 +4,9 @@
 use super::{smoothstep_blend, Bearing, DesiredHeading, HeadingInput, InterceptStatus};
 use crate::{wrap_angle, Real};
 
+/// The default navigation constant `N`.
+const CONSTANT: f64 = 3.0;
+
 /// The proportional-navigation heading: `theta_d' = N lambda'`, with `lambda = theta_TR` the line
 /// of sight (eq. 12) and `N` the navigation constant, integrated from the robot's heading at the
 /// first tick of a run (tick by tick, `theta_d += N wrap(lambda_k - lambda_k-1)`). It is stateful:
@@ -38,7 +41,7 @@ pub struct ProportionalNavigation<T> {
 impl<T: Real> Default for ProportionalNavigation<T> {
     /// `N = 3` and `theta_TVR`'s blend (0.05 m).
     fn default() -> Self {
-        Self::new(T::lit(3.0), Some(T::lit(0.05)))
+        Self::new(T::lit(CONSTANT), super::InterceptHeading::<T>::default().blend_radius)
     }
 }
 
@@ -47,7 +50,7 @@ impl<T> ProportionalNavigation<T> {
     pub const SPECS: &'static [crate::ParamSpec] = &[crate::spec::spec(
         "navigation_constant",
         "",
-        Some(3.0),
+        Some(CONSTANT),
         crate::Accepted::Between(0.0, 20.0),
         [1.0, 8.0],
         "proportional navigation: N of theta_d' = N lambda', the desired heading's rate over the line of sight's",

@@ -6,6 +6,11 @@ use super::{smoothstep_blend, Bearing, DesiredHeading, HeadingInput, InterceptSt
 use crate::trajectory::Trajectory;
 use crate::Real;
 
+/// Nav2's `lookahead_dist` (m).
+const LOOKAHEAD: f64 = 0.6;
+/// Nav2's `lookahead_time` (s).
+const HORIZON: f64 = 1.5;
+
 /// Most samples of the path one tick looks at; a longer horizon is sampled more coarsely.
 pub const MAX_PREVIEW_SAMPLES: usize = 10_000;
 
@@ -89,7 +94,8 @@ pub struct PurePursuit<T> {
 impl<T: Real> Default for PurePursuit<T> {
     /// Nav2's lookahead (0.6 m) and lookahead time (1.5 s), and `theta_TVR`'s blend (0.05 m).
     fn default() -> Self {
-        Self { lookahead: T::lit(0.6), horizon: T::lit(1.5), blend_radius: Some(T::lit(0.05)) }
+        let blend = super::InterceptHeading::<T>::default().blend_radius;
+        Self { lookahead: T::lit(LOOKAHEAD), horizon: T::lit(HORIZON), blend_radius: blend }
     }
 }
 
@@ -99,7 +105,7 @@ impl<T> PurePursuit<T> {
         crate::spec::spec(
             "lookahead",
             "m",
-            Some(0.6),
+            Some(LOOKAHEAD),
             crate::Accepted::Positive,
             [0.05, 5.0],
             "pure pursuit: the carrot is the first point of the path at least this far from the robot (Nav2's lookahead_dist)",
@@ -107,7 +113,7 @@ impl<T> PurePursuit<T> {
         crate::spec::spec(
             "horizon",
             "s",
-            Some(1.5),
+            Some(HORIZON),
             crate::Accepted::Between(0.0, 60.0),
             [0.1, 10.0],
             "pure pursuit: how far ahead along the reference's path the carrot is looked for (Nav2's lookahead_time)",
