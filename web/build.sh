@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the playground: the release wasm of crates/wasm and its JavaScript glue in web/pkg/,
-# with wasm-bindgen-cli at exactly the version crates/wasm pins (installed if missing).
+# Builds the playground into web/pkg/: the release wasm of crates/wasm with its JavaScript glue
+# (wasm-bindgen-cli at exactly the version crates/wasm pins, installed if missing), shrunk by
+# binaryen's wasm-opt, the parameter specs the page builds its controls from (specs.json), the
+# paper's scenario, and a gzip and a brotli copy of each file for web/serve.sh to send.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 version=$(sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' crates/wasm/Cargo.toml)
@@ -10,8 +12,33 @@ if [ "$installed" != "$version" ]; then
   # Without --locked: with it, resolution fails against this machine's registry.
   cargo install wasm-bindgen-cli --version "$version"
 fi
+missing=()
+command -v wasm-opt >/dev/null 2>&1 || missing+=(binaryen)
+command -v brotli >/dev/null 2>&1 || missing+=(brotli)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing ${missing[*]} (Debian's packages)" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq && apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
 rustup target add wasm32-unknown-unknown >/dev/null 2>&1 || true
 cargo build --profile wasm-release -p waylay-wasm --target wasm32-unknown-unknown
-wasm-bindgen --target web --no-typescript --out-dir web/pkg target/wasm32-unknown-unknown/wasm-release/waylay_wasm.wasm
-cp scenarios/paper-circle.toml web/pkg/paper-circle.toml
-wc -c web/pkg/waylay_wasm_bg.wasm
+out=web/pkg
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# wasm-opt runs before wasm-bindgen: Debian's binaryen (108) predates the externref table that
+# wasm-bindgen adds, and mis-handles it afterwards. The features come from the module's
+# target_features section; the names and debug sections go.
+wasm-opt -Oz --converge --strip-debug --strip-producers \
+  target/wasm32-unknown-unknown/wasm-release/waylay_wasm.wasm -o "$tmp/waylay_wasm.wasm"
+wasm-bindgen --target web --no-typescript --out-dir "$tmp" "$tmp/waylay_wasm.wasm"
+rm "$tmp/waylay_wasm.wasm"
+cargo run -q -p waylay-wasm --example specs > "$tmp/specs.json"
+cp scenarios/paper-circle.toml "$tmp/paper-circle.toml"
+for f in "$tmp"/*; do
+  gzip -9 -k -n "$f"
+  brotli -q 11 -k "$f"
+done
+mkdir -p "$out"
+rm -f "$out"/*
+mv "$tmp"/* "$out"/
+wc -c "$out/waylay_wasm_bg.wasm" "$out/waylay_wasm_bg.wasm.gz" "$out/waylay_wasm_bg.wasm.br"

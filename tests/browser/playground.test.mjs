@@ -1,140 +1,174 @@
-// Headless Chromium tests of the playground (issue 7). Run after web/build.sh:
-//   npm install --prefix tests/browser && node --test tests/browser/
-// Chromium is Debian's (/usr/bin/chromium), driven by playwright-core.
+// The playground's main behaviours in headless Chromium: controls from the specs, a run equal to
+// the command line's, edits, dragging (live, where it is dropped, the view kept), the keyboard,
+// Play and Compare after the end, Restart and Paper defaults.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
-import { readFile, mkdtemp, mkdir } from 'node:fs/promises';
+import { join } from 'node:path';
+import { start, stop, open, root, artifacts, cli, summary, setToml, paperText } from './harness.mjs';
 import { execFileSync } from 'node:child_process';
-import { tmpdir } from 'node:os';
-import { join, extname, resolve } from 'node:path';
-import { chromium } from 'playwright-core';
 
-const root = resolve(new URL('../..', import.meta.url).pathname);
-const web = join(root, 'web');
-const artifacts = join(root, 'target', 'browser');
-const MIME = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm', '.toml': 'text/plain' };
-let server, base, context, page;
-const consoleErrors = [];
+let page;
+before(async () => { await start(); page = await open(); });
+after(stop);
 
-before(async () => {
-  server = createServer(async (req, res) => {
-    try {
-      const path = join(web, decodeURIComponent(new URL(req.url, 'http://x').pathname).replace(/\/$/, '/index.html'));
-      if (!path.startsWith(web)) throw new Error('outside');
-      const body = await readFile(path);
-      res.writeHead(200, { 'content-type': MIME[extname(path)] ?? 'application/octet-stream' });
-      res.end(body);
-    } catch {
-      res.writeHead(404); res.end();
-    }
-  });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
-  base = `http://127.0.0.1:${server.address().port}/`;
-  const profile = await mkdtemp(join(tmpdir(), 'waylay-chromium-'));
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
-  page = await context.newPage();
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  await page.goto(base);
-  await page.waitForFunction(() => window.__waylay && window.__waylay.ready, null, { timeout: 30000 });
-});
+const toml = () => page.evaluate(() => window.__waylay.toml());
+const pose = async () => (await toml()).match(/initial_pose = \[([-\d.e]+), ([-\d.e]+), ([-\d.e]+)\]/).slice(1).map(Number);
 
-after(async () => {
-  await context?.close();
-  server?.close();
-});
-
-const summary = () => page.evaluate(() => JSON.parse(window.__waylay.runToEnd()));
-
-test('the page loads without console errors and draws', async () => {
-  assert.deepEqual(consoleErrors, []);
-  assert.equal(await page.isVisible('#world'), true);
+test('the page loads without console errors, with the paper scenario and the reference path drawn', async () => {
+  assert.deepEqual(page.problems, []);
   assert.equal(await page.isHidden('#error'), true);
+  assert.equal(await toml(), paperText());
+  const fig = await page.evaluate(() => window.__waylay.figures().world);
+  assert.match(fig.hint, /Press Play/);
+  // Before any step, the reference path is on the canvas: a pixel of its colour on the circle.
+  const onCircle = await page.evaluate(() => {
+    const [x, y] = window.__waylay.px(0, 4); const c = document.getElementById('world');
+    const r = c.getBoundingClientRect(); const k = c.width / r.width;
+    const d = c.getContext('2d').getImageData(Math.round(x * k) - 3, Math.round(y * k) - 3, 7, 7).data;
+    let reddish = 0; for (let i = 0; i < d.length; i += 4) if (d[i] > d[i + 2] + 20) reddish++;
+    return reddish;
+  });
+  assert.ok(onCircle > 0, 'the reference circle is drawn before Play');
 });
 
-test('the controls are built from the scenario specs that wasm exports', async () => {
+test('the controls are built from the specs the scenario crate exports for the browser', async () => {
   const specs = JSON.parse(execFileSync('cargo', ['run', '-q', '-p', 'waylay-wasm', '--example', 'specs'], { cwd: root }).toString());
   const options = (id) => page.$$eval(`#${id} option`, (os) => os.map((o) => o.value));
   assert.deepEqual(await options('controller'), Object.keys(specs.controllers));
+  assert.ok(!(await options('controller')).includes('mpc'), 'the browser build has no QP solver');
   assert.deepEqual(await options('strategy'), specs.strategies.map((s) => s.name));
   assert.ok((await options('reference')).includes('lemniscate'));
-  // Every numeric parameter of the sliding mode that applies (not kappa: lambda2 is fixed).
   const gains = await page.$$eval('[data-gain]', (es) => es.map((e) => [e.dataset.gain, Number(e.min), Number(e.max)]));
   const expected = specs.controllers.sliding_mode
     .filter((k) => k.kind === 'number' && k.typical && k.name !== 'kappa')
     .map((k) => [k.name, k.typical[0], k.typical[1]]);
   assert.deepEqual(gains, expected);
+  // The explanations are the specs' own sentences.
+  const about = await page.textContent('#about-headings');
+  for (const s of specs.strategies) assert.ok(about.includes(s.doc), s.name);
+  const metrics = await page.$$eval('#metrics tbody tr', (rs) => rs.map((r) => r.title));
+  assert.deepEqual(metrics, specs.measures.map((m) => m.doc));
 });
 
-test('a run on the paper circle equals `waylay simulate --json` bit for bit', async () => {
-  const cli = JSON.parse(execFileSync('cargo', ['run', '-q', '--', 'simulate', 'scenarios/paper-circle.toml', '--json'], { cwd: root }).toString());
-  const ours = await summary();
-  // JSON numbers are the shortest round-trip forms of the same f64s: equal objects mean equal bits.
-  assert.deepEqual(ours, cli);
-  await mkdir(artifacts, { recursive: true });
+test('a run on the paper circle equals `waylay simulate --json` bit for bit, and the table shows it', async () => {
+  const ours = await summary(page);
+  assert.deepEqual(ours, JSON.parse(cli(['simulate', 'scenarios/paper-circle.toml', '--json'])));
+  await page.waitForTimeout(100);
+  const row = await page.$$eval('#metrics tbody tr', (rs) => rs[0].cells[2].textContent);
+  assert.equal(row, ours.itse_tracking.toPrecision(4));
+  const fig = await page.evaluate(() => window.__waylay.figures());
+  assert.match(fig.errors.mark, /^converged at \d+\.\d\d s$/);
+  assert.match(fig.world.hint, /Finished at t = 10\.00 s: Play replays/);
+  assert.equal(await page.textContent('#play'), 'Replay');
   await page.screenshot({ path: join(artifacts, 'playground.png'), fullPage: true });
 });
 
-test('changing the strategy and a gain changes the run', async () => {
-  const before = await summary();
+test('Play after the end replays from t = 0', async () => {
+  await page.click('#play');
+  await page.waitForFunction(() => { const s = window.__waylay.state; return s.playing && s.run && !s.run.finished(); });
+  await page.waitForFunction(() => /^t = 0\.(0[1-9]|[1-9])/.test(document.getElementById('clock').textContent));
+  assert.equal(await page.textContent('#play'), 'Pause');
+  await page.click('#play');
+  await page.waitForFunction(() => document.getElementById('play').textContent === 'Play');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), false);
+});
+
+test('Compare after a finished run restarts every run from t = 0 and plays them', async () => {
+  await summary(page);
+  await page.click('#compare');
+  const state = await page.evaluate(() => ({ ghosts: window.__waylay.ghosts(), playing: window.__waylay.state.playing, t: document.getElementById('clock').textContent }));
+  assert.equal(state.ghosts, 4);
+  assert.equal(state.playing, true);
+  await page.waitForFunction(() => window.__waylay.state.ghosts.every((g) => g.pg.trace_len() > 0));
+  const legend = await page.evaluate(() => window.__waylay.figures().world.legend);
+  assert.deepEqual(legend.filter((l) => l.startsWith('ghost')), ['ghost: theta_r', 'ghost: theta_TR', 'ghost: theta_PP', 'ghost: theta_PN']);
+  const head = await page.$$eval('#metrics thead th', (ts) => ts.map((t) => t.textContent));
+  assert.deepEqual(head, ['metric', 'unit', 'this run', 'theta_r', 'theta_TR', 'theta_PP', 'theta_PN']);
+  await page.click('#compare');
+  assert.equal(await page.evaluate(() => window.__waylay.ghosts()), 0);
+});
+
+test('changing the strategy and a gain changes the run; gain boxes keep every digit', async () => {
+  const before = await summary(page);
   await page.selectOption('#strategy', 'reference');
-  const byStrategy = await summary();
+  const byStrategy = await summary(page);
   assert.notEqual(byStrategy.itse_tracking, before.itse_tracking);
   assert.equal(byStrategy.strategy, 'reference');
-  await page.fill('[data-gain-num="g1"]', '40');
+  assert.match(await page.textContent('#strategy-doc'), /theta_r \(eq\. 9\)/);
+  await page.fill('[data-gain-num="g1"]', '40.123456789012');
   await page.dispatchEvent('[data-gain-num="g1"]', 'change');
-  const byGain = await summary();
-  assert.equal(byGain.gains.g1, 40);
+  const byGain = await summary(page);
+  assert.equal(byGain.gains.g1, 40.123456789012);
+  assert.equal(await page.inputValue('[data-gain-num="g1"]'), '40.123456789012');
   assert.notEqual(byGain.itse_tracking, byStrategy.itse_tracking);
-  await page.selectOption('#strategy', 'intercept');
+  await page.click('#paper');
+  assert.equal(await toml(), paperText());
 });
 
-test('dragging the robot moves its start', async () => {
-  await page.click('#reset');
-  const pose = await page.evaluate(() => JSON.parse(JSON.stringify(window.__waylay.toml())));
-  assert.match(pose, /initial_pose = \[6\.0, 2\.0/);
+test('dragging the robot shows it under the pointer while dragging, drops it there, and keeps the view', async () => {
+  await page.click('#paper');
   await page.evaluate(() => window.scrollTo(0, 0));
   const box = await page.locator('#world').boundingBox();
-  const [px, py] = [box.x, box.y];
-  // The robot starts at (6, 2); the page says where that is on the canvas.
+  const view = await page.evaluate(() => ({ ...window.__waylay.state.view }));
   const start = await page.evaluate(() => window.__waylay.startPx());
-  await page.mouse.move(px + start[0], py + start[1]);
+  await page.mouse.move(box.x + start[0], box.y + start[1]);
   await page.mouse.down();
-  await page.mouse.move(px + start[0] - 60, py + start[1] + 40, { steps: 5 });
+  await page.mouse.move(box.x + start[0] - 40, box.y + start[1] + 30, { steps: 4 });
+  await page.waitForTimeout(100);
+  // Mid-drag, the start has already moved with the pointer.
+  const mid = await page.evaluate(() => window.__waylay.startPx());
+  assert.ok(Math.hypot(mid[0] - (start[0] - 40), mid[1] - (start[1] + 30)) < 3, `mid-drag ${mid} vs ${start}`);
+  await page.mouse.move(box.x + start[0] - 80, box.y + start[1] + 60, { steps: 4 });
   await page.mouse.up();
-  const after = await page.evaluate(() => window.__waylay.toml());
-  assert.doesNotMatch(after, /initial_pose = \[6\.0, 2\.0/);
-  const moved = after.match(/initial_pose = \[([-\d.]+), ([-\d.]+)/);
-  assert.ok(Number(moved[1]) < 6 && Number(moved[2]) < 2, after);
-  assert.ok(box.width > 0);
+  const end = await page.evaluate(() => window.__waylay.startPx());
+  assert.ok(Math.hypot(end[0] - (start[0] - 80), end[1] - (start[1] + 60)) < 2, `dropped at ${end}, pointer at ${[start[0] - 80, start[1] + 60]}`);
+  assert.deepEqual(await page.evaluate(() => ({ ...window.__waylay.state.view })), view);
+  const [x, y] = await pose();
+  assert.ok(x < 6 && y < 2);
+  assert.deepEqual(page.problems, []);
 });
 
-test('a short tune shows progress and ends with gains applied', async () => {
-  const text = await page.evaluate(() => window.__waylay.toml());
-  const short = text.replace('horizon = 10.0', 'horizon = 2.0') + '\n[tune.swarm]\nswarm_size = 6\nmax_iterations = 4\n';
-  await page.evaluate((t) => window.__waylay.setToml(t), short);
-  await page.click('#tune');
-  await page.waitForFunction(() => document.getElementById('progress').value > 0, null, { timeout: 60000 });
-  await page.waitForFunction(() => window.__waylay.tuneFinished === 'done', null, { timeout: 120000 });
-  const status = await page.textContent('#tune-status');
-  assert.match(status, /done: .*gains applied/);
-  const tuned = await page.evaluate(() => window.__waylay.toml());
-  assert.notEqual(tuned.match(/g1 = ([\d.]+)/)[1], short.match(/g1 = ([\d.]+)/)[1]);
+test('dragging the target moves its whole path by the drag', async () => {
+  await page.click('#paper');
+  const box = await page.locator('#world').boundingBox();
+  const at = await page.evaluate(() => window.__waylay.targetPx());
+  const scale = await page.evaluate(() => { const c = document.getElementById('world'); return window.__waylay.state.view.scale * c.getBoundingClientRect().width / c.width; });
+  await page.mouse.move(box.x + at[0], box.y + at[1]);
+  await page.mouse.down();
+  await page.mouse.move(box.x + at[0] + 2 * scale, box.y + at[1] - scale, { steps: 5 });
+  await page.mouse.up();
+  const center = (await toml()).match(/center = \[([-\d.]+), ([-\d.]+)\]/).slice(1).map(Number);
+  assert.ok(Math.abs(center[0] - 2) < 0.05 && Math.abs(center[1] - 1) < 0.05, `center ${center}`);
 });
 
-test('a bad TOML shows the error message, not a blank page', async () => {
-  await page.fill('#toml', '[robot]\nmass = -4.5\n');
-  await page.click('#apply');
-  const msg = await page.textContent('#error');
-  assert.match(msg, /error: scenario\.toml:2:8: robot\.mass: -4\.5 is not accepted/);
-  assert.equal(await page.isVisible('#controls'), true);
-  await page.fill('#toml', '[robot\n');
-  await page.click('#apply');
-  assert.match(await page.textContent('#error'), /error: scenario\.toml:1:/);
+test('the keyboard: the view takes focus, arrows move the start, [ ] turn it, Space plays and pauses', async () => {
+  await page.click('#paper');
+  await page.focus('#world');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('Shift+ArrowUp');
+  await page.keyboard.press('[');
+  const [x, y, th] = await pose();
+  assert.equal(x, 5.9); assert.equal(y, 3);
+  assert.ok(Math.abs(th - (-Math.PI + Math.PI / 36)) < 1e-4, `theta ${th}`);
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), true);
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), false);
+  // Load is reachable from the keyboard: Tab reaches it.
+  await page.focus('#apply');
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'load-button');
+});
+
+test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores the paper', async () => {
+  await page.click('#paper');
+  await page.fill('[data-gain-num="g2"]', '50');
+  await page.dispatchEvent('[data-gain-num="g2"]', 'change');
+  await page.click('#step');
+  assert.match(await page.textContent('#clock'), /^t = 0\.10 s/);
+  await page.click('#reset');
+  assert.match(await page.textContent('#clock'), /^t = 0\.00 s/);
+  assert.match(await toml(), /g2 = 50\.0/);
+  await page.click('#paper');
+  assert.equal(await toml(), paperText());
 });

@@ -137,6 +137,48 @@ pub fn set_reference(text: &str, kind: &str) -> Result<String, EditError> {
     Ok(doc.to_string())
 }
 
+/// `text` with the reference's whole path moved by `(dx, dy)` (m): its anchor point (centre,
+/// start, pose, or every waypoint; [`reference::anchor`]) shifted, the new coordinates rounded
+/// to the millimetre. The page's target drag.
+pub fn translate_reference(text: &str, dx: f64, dy: f64) -> Result<String, EditError> {
+    if !(dx.is_finite() && dy.is_finite()) {
+        return Err(EditError(format!("reference: a move by ({dx}, {dy}) m is not finite")));
+    }
+    let mut doc = parse(text)?;
+    let table = table_at(&mut doc, &["reference"], "reference")?;
+    let kind = table.get("kind").and_then(Item::as_str).unwrap_or("circle").to_string();
+    let key = reference::anchor(&kind);
+    let shift = |p: &[f64]| -> toml_edit::Value {
+        let mm = |v: f64| (v * 1000.0).round() / 1000.0;
+        let moved = p.iter().enumerate().map(|(i, v)| match i {
+            0 => mm(v + dx),
+            1 => mm(v + dy),
+            _ => *v,
+        });
+        toml_edit::Value::Array(moved.collect())
+    };
+    let bad = || EditError(format!("reference.{} is not a list of numbers", key.name));
+    let value = match table.get(key.name).and_then(Item::as_array) {
+        Some(a) if a.iter().all(|v| v.as_array().is_some()) && !a.is_empty() => {
+            let row = |v: &toml_edit::Value| v.as_array()?.iter().map(number).collect::<Option<Vec<f64>>>();
+            let rows: Option<Vec<Vec<f64>>> = a.iter().map(row).collect();
+            toml_edit::Value::Array(rows.ok_or_else(bad)?.iter().map(|r| shift(r)).collect())
+        }
+        Some(a) => shift(&a.iter().map(number).collect::<Option<Vec<f64>>>().ok_or_else(bad)?),
+        None => match key.default {
+            crate::key::Dv::Nums(d) => shift(d),
+            _ => return Err(EditError(format!("reference.{} is required to move the path", key.name))),
+        },
+    };
+    table.insert(key.name, toml_edit::value(value));
+    Ok(doc.to_string())
+}
+
+/// A TOML number as `f64` (an integer too).
+fn number(v: &toml_edit::Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
 /// `text` with `heading.strategy` set to `kind`.
 pub fn set_strategy(text: &str, kind: HeadingKind) -> Result<String, EditError> {
     set_value(text, "heading.strategy", &format!("\"{}\"", kind.name()))

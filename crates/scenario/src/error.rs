@@ -5,8 +5,15 @@ use std::fmt;
 /// A value in a scenario that is not accepted: the file, the 1-based line and column of the
 /// offending value (or key, or table), the key path, and a message with the value and what is
 /// accepted.
+///
+/// Boxed, so that a `Result<T, InputError>` is two words: the readers return one for each of
+/// the file's keys, and a small error keeps their code (and the browser's module) small.
 #[derive(Clone, Debug, PartialEq)]
-pub struct InputError {
+pub struct InputError(Box<Located>);
+
+/// The parts of an [`InputError`] (reached through it by `Deref`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Located {
     /// The file, as given.
     pub file: String,
     /// 1-based line and column, where the text has one.
@@ -15,6 +22,26 @@ pub struct InputError {
     pub path: String,
     /// The value and what is accepted.
     pub message: String,
+}
+
+impl InputError {
+    /// An error in `file` at `position` (1-based line and column) for the key `path`.
+    pub fn new(file: String, position: Option<(usize, usize)>, path: String, message: String) -> Self {
+        Self(Box::new(Located { file, position, path, message }))
+    }
+}
+
+impl std::ops::Deref for InputError {
+    type Target = Located;
+    fn deref(&self) -> &Located {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for InputError {
+    fn deref_mut(&mut self) -> &mut Located {
+        &mut self.0
+    }
 }
 
 impl fmt::Display for InputError {

@@ -101,7 +101,7 @@ pub fn to_json(text: &str) -> Option<serde_json::Value> {
 fn item_json(item: &Item) -> serde_json::Value {
     match item {
         Item::Value(v) => value_json(v),
-        Item::Table(t) => t.iter().map(|(k, v)| (k.to_string(), item_json(v))).collect(),
+        Item::Table(t) => object(t.iter().map(|(k, v)| (k, item_json(v)))),
         Item::ArrayOfTables(a) => a.iter().map(|t| item_json(&Item::Table(t.clone()))).collect(),
         Item::None => serde_json::Value::Null,
     }
@@ -117,6 +117,16 @@ fn value_json(v: &Value) -> serde_json::Value {
         Value::Boolean(b) => (*b.value()).into(),
         Value::Datetime(d) => d.value().to_string().into(),
         Value::Array(a) => a.iter().map(value_json).collect(),
-        Value::InlineTable(t) => t.iter().map(|(k, v)| (k.to_string(), value_json(v))).collect(),
+        Value::InlineTable(t) => object(t.iter().map(|(k, v)| (k, value_json(v)))),
     }
+}
+
+/// A JSON object of `pairs`, inserted one by one (collecting sorts them first: more code in the
+/// browser's module for the same map).
+fn object<'a>(pairs: impl Iterator<Item = (&'a str, serde_json::Value)>) -> serde_json::Value {
+    let mut map = serde_json::Map::new();
+    for (k, v) in pairs {
+        map.insert(k.to_string(), v);
+    }
+    serde_json::Value::Object(map)
 }

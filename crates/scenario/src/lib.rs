@@ -134,7 +134,7 @@ impl ScenarioFile {
 /// Reads and validates the scenario file at `path` (at most [`MAX_FILE_BYTES`]).
 pub fn load(path: &Path) -> Result<ScenarioFile, InputError> {
     let name = path.display().to_string();
-    let fail = |m: String| InputError { file: name.clone(), position: None, path: String::new(), message: m };
+    let fail = |m: String| InputError::new(name.clone(), None, String::new(), m);
     let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the scenario: {e}")))?;
     let mut bytes = Vec::new();
     file.take(MAX_FILE_BYTES + 1)

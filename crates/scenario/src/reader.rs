@@ -18,12 +18,7 @@ pub(crate) struct Source<'a> {
 impl Source<'_> {
     /// An error at byte `offset` (when known) for `path`.
     pub(crate) fn error(&self, offset: Option<usize>, path: &str, message: impl Into<String>) -> InputError {
-        InputError {
-            file: self.file.to_string(),
-            position: offset.map(|o| line_col(self.text, o)),
-            path: path.to_string(),
-            message: message.into(),
-        }
+        InputError::new(self.file.to_string(), offset.map(|o| line_col(self.text, o)), path.to_string(), message.into())
     }
 }
 

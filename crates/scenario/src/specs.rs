@@ -5,7 +5,7 @@
 use crate::key::{Dv, Key, Ty};
 use crate::sections::{control, plant, reference, robot, run, tune};
 use serde::Serialize;
-use waylay_core::{ControllerKind, HeadingKind};
+use waylay_core::{tune::Metric, ControllerKind, HeadingKind};
 
 /// The key in the scenario file of a core `Scenario` field (`model.mass` is `robot.mass`,
 /// `dt` is `simulation.dt`); fields the file names alike pass through.
@@ -105,13 +105,16 @@ fn json(key: &Key, typical: Option<[f64; 2]>) -> KeyJson {
     }
 }
 
-/// Every section's keys, the controllers' and the references' by kind, as JSON.
+/// Every section's keys, the controllers' and the references' by kind, the strategies (name, symbol,
+/// two sentences) and the metrics of a run (name, unit, a sentence), as JSON.
 pub fn specs_json() -> serde_json::Value {
     let keys = |ks: &[Key]| {
         serde_json::to_value(ks.iter().map(|k| json(k, None)).collect::<Vec<_>>()).unwrap_or_default()
     };
+    // The MPC only where its QP solver is built (not in the browser, whose reader refuses it).
     let controllers: serde_json::Map<String, serde_json::Value> = ControllerKind::ALL
         .iter()
+        .filter(|k| **k != ControllerKind::Mpc || cfg!(feature = "mpc"))
         .map(|k| {
             let specs: Vec<KeyJson> = control::controller_keys(*k)
                 .iter()
@@ -124,7 +127,12 @@ pub fn specs_json() -> serde_json::Value {
         reference::KINDS.iter().map(|k| (k.to_string(), keys(reference::keys(k)))).collect();
     let strategies: Vec<serde_json::Value> = HeadingKind::ALL
         .iter()
-        .map(|h| serde_json::json!({ "name": h.name(), "symbol": h.symbol() }))
+        .map(|h| serde_json::json!({ "name": h.name(), "symbol": h.symbol(), "doc": h.describe() }))
+        .collect();
+    // The metrics of a run, in the order of `Metric::ALL` (a playground's metric values).
+    let measures: Vec<serde_json::Value> = Metric::ALL
+        .iter()
+        .map(|m| serde_json::json!({ "name": m.name(), "unit": m.unit(), "doc": m.describe() }))
         .collect();
     serde_json::json!({
         "robot": keys(robot::KEYS),
@@ -137,5 +145,6 @@ pub fn specs_json() -> serde_json::Value {
         "metrics": keys(run::METRICS_KEYS),
         "tune": keys(tune::TUNE_KEYS),
         "swarm": keys(crate::sections::optimizer::SWARM_KEYS),
+        "measures": measures,
     })
 }

@@ -33,6 +33,12 @@ pub fn remove_value(toml: &str, path: &str) -> Result<String, JsError> {
     edit::remove_value(toml, path).map_err(js)
 }
 
+/// `toml` with the reference's whole path moved by `(dx, dy)` (m), rounded to the millimetre.
+#[wasm_bindgen]
+pub fn translate_reference(toml: &str, dx: f64, dy: f64) -> Result<String, JsError> {
+    edit::translate_reference(toml, dx, dy).map_err(js)
+}
+
 /// `toml` with the controller switched to `kind` (its defaults).
 #[wasm_bindgen]
 pub fn set_controller(toml: &str, kind: &str) -> Result<String, JsError> {
@@ -40,18 +46,10 @@ pub fn set_controller(toml: &str, kind: &str) -> Result<String, JsError> {
 }
 
 /// The scenario with every default that applies filled in, as JSON (what `waylay validate`
-/// prints); throws the command line's message for a bad scenario.
+/// prints); throws the command line's message for a bad scenario, located in `file`.
 #[wasm_bindgen]
-pub fn scenario_json(toml: &str) -> Result<String, JsError> {
-    let filled = waylay_scenario::fill::filled("scenario.toml", toml).map_err(crate::js_error)?;
+pub fn scenario_json(toml: &str, file: &str) -> Result<String, JsError> {
+    let filled = waylay_scenario::fill::filled(file, toml).map_err(crate::js_error)?;
     let json = waylay_scenario::fill::to_json(&filled).unwrap_or_default();
     Ok(json.to_string())
-}
-
-/// Every section's keys (name, unit, default, accepted range, a slider's range, one line of
-/// documentation), the controllers' and references' by kind, as JSON: the page builds its
-/// controls from it.
-#[wasm_bindgen]
-pub fn specs_json() -> String {
-    waylay_scenario::specs::specs_json().to_string()
 }

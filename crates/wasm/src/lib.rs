@@ -5,13 +5,18 @@
 //! trace JavaScript reads as `Float64Array` views into wasm memory (pointer and length, no JSON
 //! per frame); a [`Tuner`] is a PSO `Swarm` stepped one iteration at a time from a Web Worker.
 //! The scenario-editing helpers edit the TOML text with `toml_edit`, keeping its comments.
+//!
+//! What the page's controls offer (every key's name, unit, default, range and documentation) is
+//! static: `web/build.sh` writes it once to `web/pkg/specs.json` with the `specs` example, from
+//! the same scenario crate and features as this module, instead of shipping the code that builds
+//! it (a twentieth of the module).
 
 mod edit;
 mod playground;
 mod tuner;
 
 pub use edit::{
-    get_value, remove_value, scenario_json, set_controller, set_reference, set_value, specs_json,
+    get_value, remove_value, scenario_json, set_controller, set_reference, set_value, translate_reference,
 };
 pub use playground::{Playground, FIELDS};
 pub use tuner::Tuner;

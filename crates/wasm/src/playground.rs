@@ -2,7 +2,12 @@
 
 use wasm_bindgen::prelude::*;
 use waylay_core::sim::{trace_row, Observer, RunSummary, Simulation, StepRecord, TRACE_COLUMNS};
+use waylay_core::trajectory::Trajectory;
+use waylay_core::tune::Metric;
 use waylay_scenario::{load_str, ScenarioFile};
+
+/// The most samples [`Playground::reference_path`] takes, whatever it is asked.
+const MAX_PATH_SAMPLES: u32 = 20_000;
 
 /// The quantities of a sample, in the order of the state and of each trace row: the columns of
 /// the CLI's `trace.csv`.
@@ -38,10 +43,11 @@ pub struct Playground {
 
 #[wasm_bindgen]
 impl Playground {
-    /// Builds the run; throws the CLI's message for a bad scenario.
+    /// Builds the run from the text of the file named `file` (the name its messages give);
+    /// throws the CLI's message for a bad scenario.
     #[wasm_bindgen(constructor)]
-    pub fn new(toml: &str) -> Result<Playground, JsError> {
-        let loaded = load_str("scenario.toml", toml).map_err(crate::js_error)?;
+    pub fn new(toml: &str, file: &str) -> Result<Playground, JsError> {
+        let loaded = load_str(file, toml).map_err(crate::js_error)?;
         let sim =
             Simulation::new(loaded.scenario.clone()).map_err(|e| JsError::new(&format!("error: {e}")))?;
         let decimation = loaded.trace_decimation.max(1);
@@ -121,6 +127,33 @@ impl Playground {
         serde_json::to_string_pretty(&s).unwrap_or_default()
     }
 
+    /// The metrics so far, in the order of `Metric::ALL` (the specs' `measures`); NaN for a
+    /// convergence that has not happened. No JSON: the page reads them every frame.
+    pub fn metric_values(&self) -> Vec<f64> {
+        let m = self.sim.metrics();
+        Metric::ALL.iter().map(|k| k.measured(&m).unwrap_or(f64::NAN)).collect()
+    }
+
+    /// The reference's position at `samples` times spread evenly over `[0, horizon]` (at least
+    /// 2, at most 20,000), as `x0, y0, x1, y1, ...` (m): the path drawn before the run.
+    pub fn reference_path(&self, samples: u32) -> Vec<f64> {
+        let n = samples.clamp(2, MAX_PATH_SAMPLES);
+        let reference = &self.loaded.scenario.reference;
+        let horizon = self.loaded.scenario.horizon;
+        (0..n)
+            .flat_map(|i| {
+                let s = reference.sample(horizon * f64::from(i) / f64::from(n - 1));
+                [s.pose.x, s.pose.y]
+            })
+            .collect()
+    }
+
+    /// The reference's pose at `t` (s) as `[x (m), y (m), theta (rad)]`.
+    pub fn target_pose(&self, t: f64) -> Vec<f64> {
+        let s = self.loaded.scenario.reference.sample(t);
+        vec![s.pose.x, s.pose.y, s.pose.theta]
+    }
+
     /// Convergence time of the tracking error so far (s), if any.
     pub fn convergence_time(&self) -> Option<f64> {
         self.sim.metrics().tracking.convergence_time
@@ -135,7 +168,7 @@ mod tests {
 
     #[test]
     fn a_whole_run_gives_the_cli_summary() {
-        let mut p = Playground::new(PAPER).unwrap_or_else(|_| panic!("the paper's scenario loads"));
+        let mut p = Playground::new(PAPER, "scenario.toml").unwrap_or_else(|_| panic!("the paper's scenario loads"));
         while p.step(997).unwrap_or(false) {}
         assert!(p.finished());
         let loaded = load_str("scenario.toml", PAPER).unwrap();

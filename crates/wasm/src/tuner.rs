@@ -1,7 +1,9 @@
-//! The PSO of a scenario's `[tune]` section, one iteration per call, for a Web Worker.
+//! The optimizer of a scenario's `[tune]` section (the swarm or differential evolution), one
+//! iteration per call, then its polish (`[tune] polish`, as the command line runs it), for a
+//! Web Worker.
 
 use wasm_bindgen::prelude::*;
-use waylay_core::tune::{GainObjective, Swarm};
+use waylay_core::tune::{polish, GainObjective, PolishOptions, PolishResult, StopReason, Swarm};
 use waylay_scenario::load_str;
 
 /// A tuning the worker steps; it posts progress between calls and stops calling to cancel.
@@ -9,25 +11,64 @@ use waylay_scenario::load_str;
 pub struct Tuner {
     objective: GainObjective,
     swarm: Swarm,
+    /// The polish still to run once the optimizer stops.
+    polish: Option<PolishOptions>,
+    polished: Option<PolishResult>,
+    optimizer: &'static str,
 }
 
 #[wasm_bindgen]
 impl Tuner {
-    /// Builds the objective and the initial swarm (its first evaluations); throws the CLI's
-    /// message for a bad scenario.
+    /// Builds the objective and the initial swarm (its first evaluations) from the text of the
+    /// file named `file`; throws the CLI's message for a bad scenario.
     #[wasm_bindgen(constructor)]
-    pub fn new(toml: &str) -> Result<Tuner, JsError> {
-        let loaded = load_str("scenario.toml", toml).map_err(crate::js_error)?;
+    pub fn new(toml: &str, file: &str) -> Result<Tuner, JsError> {
+        let loaded = load_str(file, toml).map_err(crate::js_error)?;
         let objective = loaded.objective(&loaded.scenario).map_err(crate::js_error)?;
         let swarm = Swarm::new(loaded.tune.swarm.clone(), objective.bounds(), loaded.tune.seed, &objective)
-            .map_err(|e| JsError::new(&format!("error: scenario.toml: tune.swarm: {e}")))?;
-        Ok(Tuner { objective, swarm })
+            .map_err(|e| JsError::new(&format!("error: {file}: tune.swarm: {e}")))?;
+        let optimizer = loaded.tune.swarm.optimizer.name();
+        Ok(Tuner { objective, swarm, polish: loaded.tune.polish, polished: None, optimizer })
     }
 
-    /// Runs `n` iterations (or until the swarm stops); returns whether it goes on.
+    /// Runs `n` iterations of the optimizer, or, once it has stopped, the polish (in one call);
+    /// returns whether there is more to do.
     pub fn step(&mut self, n: u32) -> bool {
-        self.swarm.run_until(&self.objective, &mut (), None, n as usize);
-        self.swarm.stopped().is_none()
+        if self.swarm.stopped().is_none() {
+            self.swarm.run_until(&self.objective, &mut (), None, n as usize);
+            return self.swarm.stopped().is_none() || self.polish_pending();
+        }
+        if let Some(opts) = self.polish.take().filter(|_| self.polish_pending_after_stop()) {
+            let start = self.swarm.best_position().to_vec();
+            self.polished = Some(polish(&self.objective, &self.objective.bounds(), &start, self.swarm.best_cost(), opts));
+        }
+        false
+    }
+
+    fn polish_pending_after_stop(&self) -> bool {
+        self.swarm.stopped() != Some(StopReason::Cancelled)
+    }
+
+    fn polish_pending(&self) -> bool {
+        self.polish.is_some() && self.polish_pending_after_stop()
+    }
+
+    /// What runs next: the optimizer's name (`particleswarm`, `differential_evolution`),
+    /// `polish`, or `done`.
+    pub fn phase(&self) -> String {
+        let phase = if self.swarm.stopped().is_none() {
+            self.optimizer
+        } else if self.polish_pending() {
+            "polish"
+        } else {
+            "done"
+        };
+        phase.to_string()
+    }
+
+    /// Objective evaluations the polish spent (0 before it ran, or without one).
+    pub fn polish_evaluations(&self) -> usize {
+        self.polished.as_ref().map_or(0, |p| p.evaluations)
     }
 
     /// Stops the swarm (the worker's cancel).
@@ -45,14 +86,14 @@ impl Tuner {
         self.swarm.options().max_iterations_for(self.objective.params().len())
     }
 
-    /// Best cost so far.
+    /// Best cost so far (the polish's once it ran: never above the optimizer's).
     pub fn best_cost(&self) -> f64 {
-        self.swarm.best_cost()
+        self.polished.as_ref().map_or(self.swarm.best_cost(), |p| p.cost)
     }
 
     /// Best position so far, one value per tuned parameter.
     pub fn best_position(&self) -> Vec<f64> {
-        self.swarm.best_position().to_vec()
+        self.polished.as_ref().map_or_else(|| self.swarm.best_position().to_vec(), |p| p.position.clone())
     }
 
     /// The tuned parameters' names.

@@ -125,6 +125,35 @@ impl HeadingKind {
         }
     }
 
+    /// What the strategy steers towards, in two sentences (the playground shows them).
+    pub const fn describe(self) -> &'static str {
+        match self {
+            Self::Reference => {
+                "theta_r (eq. 9): the reference robot's own heading. The robot copies the \
+                 target's direction of travel and closes the distance only through the controller."
+            }
+            Self::LineOfSight => {
+                "theta_TR (eq. 12): the line of sight from the robot to the target, direct \
+                 pursuit. It always points at where the target is now, so the robot trails it."
+            }
+            Self::Intercept => {
+                "theta_TVR (eqs. 14-16): the line of sight to the predicted interception point, \
+                 where robot and target meet at the robot's speed. The robot heads ahead of the \
+                 target instead of chasing it, then blends into theta_r close to it."
+            }
+            Self::PurePursuit => {
+                "theta_PP: pure pursuit of a carrot on the target's future path, the first point \
+                 at least the lookahead away. The classical path follower (Nav2's regulated pure \
+                 pursuit)."
+            }
+            Self::ProportionalNavigation => {
+                "theta_PN: proportional navigation, the missile-guidance law: the heading turns N \
+                 times as fast as the line of sight. On a collision course the line of sight \
+                 stops turning."
+            }
+        }
+    }
+
     /// The kind named `name`.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|k| k.name() == name)

@@ -69,8 +69,13 @@ impl RunSummary {
     /// The summary of metrics `m` of a run of `scenario`.
     pub fn new(title: &str, scenario: &Scenario<f64>, m: &Metrics<f64>) -> Self {
         let c = &scenario.controller;
-        let gains =
-            c.param_names().iter().filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v))).collect();
+        // Inserted one by one: collecting sorts first, a second sort in the browser's module.
+        let mut gains = BTreeMap::new();
+        for n in c.param_names() {
+            if let Some(v) = c.param(n) {
+                gains.insert((*n).to_string(), v);
+            }
+        }
         Self {
             scenario: title.to_string(),
             controller: c.name().into(),

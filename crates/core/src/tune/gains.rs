@@ -250,7 +250,9 @@ fn unreachable_bounds() -> Bounds {
 /// assert_eq!(waylay_core::tune::cvar(&mut [1.0, 2.0], 0.0), 2.0);
 /// ```
 pub fn cvar(costs: &mut [f64], fraction: f64) -> f64 {
-    costs.sort_by(|a, b| b.total_cmp(a));
+    // Ascending then reversed: the same sort as the sweep's quantiles (one copy in the browser's module).
+    costs.sort_by(f64::total_cmp);
+    costs.reverse();
     let n = ((fraction.clamp(0.0, 1.0) * costs.len() as f64).ceil() as usize).clamp(1, costs.len().max(1));
     let worst = costs.iter().take(n);
     worst.sum::<f64>() / n as f64

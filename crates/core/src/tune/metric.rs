@@ -47,17 +47,22 @@ impl Metric {
 
     /// The metric's value; `horizon` (s) stands in for a convergence that did not happen.
     pub fn value(&self, m: &Metrics<f64>, horizon: f64) -> f64 {
+        self.measured(m).unwrap_or(horizon)
+    }
+
+    /// The metric's value as measured: `None` for a convergence that did not happen (yet).
+    pub fn measured(&self, m: &Metrics<f64>) -> Option<f64> {
         match self {
-            Self::ItseTracking => m.tracking.itse,
-            Self::ItseControl => m.control.itse,
-            Self::IseTracking => m.tracking.ise,
-            Self::IaeTracking => m.tracking.iae,
-            Self::ConvergenceTracking => m.tracking.convergence_time.unwrap_or(horizon),
-            Self::ConvergenceControl => m.control.convergence_time.unwrap_or(horizon),
-            Self::TorqueEnergy => m.torque_energy,
-            Self::MechanicalEnergy => m.mechanical_energy,
-            Self::TotalVariation => m.tv_v + m.tv_w,
-            Self::PeakTorque => m.peak_torque,
+            Self::ItseTracking => Some(m.tracking.itse),
+            Self::ItseControl => Some(m.control.itse),
+            Self::IseTracking => Some(m.tracking.ise),
+            Self::IaeTracking => Some(m.tracking.iae),
+            Self::ConvergenceTracking => m.tracking.convergence_time,
+            Self::ConvergenceControl => m.control.convergence_time,
+            Self::TorqueEnergy => Some(m.torque_energy),
+            Self::MechanicalEnergy => Some(m.mechanical_energy),
+            Self::TotalVariation => Some(m.tv_v + m.tv_w),
+            Self::PeakTorque => Some(m.peak_torque),
         }
     }
 
@@ -77,6 +82,55 @@ impl Metric {
     /// The metric named `name`.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The unit of the metric's value (`""` for none).
+    pub const fn unit(&self) -> &'static str {
+        match self {
+            Self::ItseTracking | Self::ItseControl => "(m^2 + rad^2) s^2",
+            Self::IseTracking => "(m^2 + rad^2) s",
+            Self::IaeTracking => "(m + rad) s",
+            Self::ConvergenceTracking | Self::ConvergenceControl => "s",
+            Self::TorqueEnergy => "N^2 m^2 s",
+            Self::MechanicalEnergy => "J",
+            Self::TotalVariation => "m/s + rad/s",
+            Self::PeakTorque => "N m",
+        }
+    }
+
+    /// What the metric measures, in a sentence (the playground shows it).
+    pub const fn describe(&self) -> &'static str {
+        match self {
+            Self::ItseTracking => {
+                "ITSE (tracking): integral of t (x_e^2 + y_e^2 + theta_e^2) dt on the error to \
+                 the target itself; late errors weigh most, so it rewards a fast, lasting catch."
+            }
+            Self::ItseControl => {
+                "ITSE (control): the same integral on the error to the strategy's own virtual \
+                 reference, the paper's J; strategies that aim elsewhere score differently here."
+            }
+            Self::IseTracking => "ISE (tracking): integral of (x_e^2 + y_e^2 + theta_e^2) dt.",
+            Self::IaeTracking => "IAE (tracking): integral of (|x_e| + |y_e| + |theta_e|) dt.",
+            Self::ConvergenceTracking => {
+                "convergence (tracking): first time after which the tracking error stays within \
+                 the thresholds; the horizon when it never does."
+            }
+            Self::ConvergenceControl => {
+                "convergence (control): the same on the strategy's own error."
+            }
+            Self::TorqueEnergy => {
+                "torque energy: integral of (T_R^2 + T_L^2) dt, the actuators' effort (eq. 8's \
+                 torques)."
+            }
+            Self::MechanicalEnergy => {
+                "mechanical energy: integral of |T_R w_R| + |T_L w_L| dt, the work the wheels do."
+            }
+            Self::TotalVariation => {
+                "total variation: sum of |v_c(k+1) - v_c(k)| plus that of w_c, how much the \
+                 commands chatter."
+            }
+            Self::PeakTorque => "peak torque: the largest wheel torque of the run.",
+        }
     }
 
     /// The snake_case name used in scenario files.

@@ -53,6 +53,11 @@ fn toward(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
 }
 
+/// Orders simplex points by cost (one function, so one sort in the code, used twice).
+fn by_cost(a: &(Vec<f64>, f64), b: &(Vec<f64>, f64)) -> core::cmp::Ordering {
+    a.1.total_cmp(&b.1)
+}
+
 fn cost_of(objective: &(impl Objective + ?Sized), x: &[f64]) -> f64 {
     let c = objective.cost(x);
     if c.is_finite() {
@@ -123,7 +128,7 @@ fn nelder_mead(
         simplex.push((x, c));
     }
     while evaluations.get() + 2 <= opts.max_evaluations {
-        simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+        simplex.sort_by(by_cost);
         let (Some(best), Some(worst), Some(second)) = (
             simplex.first().cloned(),
             simplex.last().cloned(),
@@ -170,7 +175,7 @@ fn nelder_mead(
             }
         }
     }
-    simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
+    simplex.sort_by(by_cost);
     let (position, cost) = match simplex.first() {
         Some((x, c)) if *c < start_cost => (x.clone(), *c),
         _ => (start.to_vec(), start_cost),

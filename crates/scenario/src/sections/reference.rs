@@ -82,6 +82,19 @@ pub fn keys(kind: &str) -> &'static [Key] {
     }
 }
 
+/// The point key whose first two values place the path of `kind` in the plane (its centre, its
+/// start, its pose, or every waypoint of a spline): moving them by `(dx, dy)` moves the whole
+/// path, which is what dragging the target on the page does.
+pub fn anchor(kind: &str) -> &'static Key {
+    match kind {
+        "line" | "sinusoid" => &START,
+        "stationary" => &POSE,
+        "profile" => &START_POSE,
+        "spline" => &WAYPOINTS,
+        _ => &CENTER,
+    }
+}
+
 /// Reads a reference table; `horizon` and `dt` (s) size a velocity profile's grid.
 pub(crate) fn read(t: &Table<'_>, horizon: f64, dt: f64) -> Result<Reference<f64>, InputError> {
     let kind = t.choice(&KIND)?;

@@ -1,0 +1,127 @@
+// The time plots under the world view: the tracking error and the commands, with time and value
+// ticks, units and a legend. Like the trails, each frame draws only the new samples; the whole
+// plot is redrawn only when a value leaves the current range (which then grows by a margin).
+import { state, traceOf } from './state.js';
+import { ticks, niceStep, tickLabel } from './axes.js';
+
+/** The plotted trace columns (the CLI's trace.csv names) with their labels and colours. */
+const CHARTS = {
+  errors: {
+    title: 'tracking error',
+    series: [['xe_tracking', 'x_e (m)', '#2471a3'], ['ye_tracking', 'y_e (m)', '#c0392b'], ['thetae_tracking', 'theta_e (rad)', '#27ae60']],
+  },
+  signals: {
+    title: 'commands',
+    series: [['v_c', 'v_c (m/s)', '#8e44ad'], ['w_c', 'w_c (rad/s)', '#e67e22']],
+  },
+};
+const PAD = { left: 46, right: 10, top: 22, bottom: 30 };
+
+const charts = {};
+
+/** What each chart last drew: title, legend, ticks, series (the tests read it). */
+export const chartFigures = {};
+
+export function setupCharts(elements) {
+  for (const [id, el] of Object.entries(elements)) {
+    charts[id] = { el, ctx: el.getContext('2d'), layer: new OffscreenCanvas(el.width, el.height), epoch: -1, rows: 0, lo: 0, hi: 0 };
+  }
+}
+
+function frameOf(c) {
+  const W = c.el.width, H = c.el.height, horizon = state.file.simulation.horizon;
+  return {
+    X: (t) => PAD.left + (W - PAD.left - PAD.right) * t / horizon,
+    Y: (v) => H - PAD.bottom - (H - PAD.top - PAD.bottom) * (v - c.lo) / (c.hi - c.lo),
+    W, H, horizon,
+  };
+}
+
+function range(t, cols, from, to) {
+  const N = state.width;
+  let lo = Infinity, hi = -Infinity;
+  for (let r = from; r < to; r++) {
+    for (const ix of cols) { const v = t[r * N + ix]; if (Number.isFinite(v)) { if (v < lo) lo = v; if (v > hi) hi = v; } }
+  }
+  return [lo, hi];
+}
+
+function drawAxes(c, spec, f) {
+  const g = c.layer.getContext('2d');
+  g.clearRect(0, 0, f.W, f.H);
+  g.fillStyle = '#fff'; g.fillRect(0, 0, f.W, f.H);
+  g.font = '11px sans-serif'; g.lineWidth = 1;
+  const ys = ticks(c.lo, c.hi, 5), ystep = niceStep(c.hi - c.lo, 5);
+  const xs = ticks(0, f.horizon, 8), xstep = niceStep(f.horizon, 8);
+  g.strokeStyle = '#eee'; g.fillStyle = '#555';
+  for (const v of ys) { const y = f.Y(v); g.beginPath(); g.moveTo(PAD.left, y); g.lineTo(f.W - PAD.right, y); g.stroke(); g.fillText(tickLabel(v, ystep), 2, y + 4); }
+  for (const t of xs) { const x = f.X(t); g.beginPath(); g.moveTo(x, PAD.top); g.lineTo(x, f.H - PAD.bottom); g.stroke(); g.fillText(tickLabel(t, xstep), x - 6, f.H - PAD.bottom + 13); }
+  g.strokeStyle = '#999'; g.beginPath(); g.moveTo(PAD.left, PAD.top); g.lineTo(PAD.left, f.H - PAD.bottom); g.lineTo(f.W - PAD.right, f.H - PAD.bottom); g.stroke();
+  g.fillStyle = '#333'; g.fillText('t (s)', f.W - PAD.right - 24, f.H - 4);
+  g.font = 'bold 12px sans-serif'; g.fillText(spec.title, PAD.left, 14);
+  g.font = '12px sans-serif';
+  let lx = PAD.left + g.measureText(spec.title).width + 40;
+  for (const [, label, color] of spec.series) { g.fillStyle = color; g.fillRect(lx, 5, 12, 10); g.fillStyle = '#333'; g.fillText(label, lx + 16, 14); lx += g.measureText(label).width + 34; }
+  return { xTicks: xs.map((t) => tickLabel(t, xstep)), yTicks: ys.map((v) => tickLabel(v, ystep)) };
+}
+
+// Rows [from, to) of each series; a long stretch is drawn every `stride` rows (a few per pixel).
+function drawSeries(c, spec, t, from, to, f) {
+  const g = c.layer.getContext('2d'), N = state.width, F = state.fields;
+  const stride = Math.max(1, Math.floor((to - from) / (4 * f.W)));
+  g.save(); g.beginPath(); g.rect(PAD.left, PAD.top - 2, f.W - PAD.left - PAD.right, f.H - PAD.top - PAD.bottom + 4); g.clip();
+  g.lineWidth = 1.5;
+  for (const [col, , color] of spec.series) {
+    const ix = F[col];
+    g.strokeStyle = color; g.beginPath();
+    const start = Math.max(0, from - 1);
+    for (let r = start; r < to; r = r + 1 >= to ? to : Math.min(r + stride, to - 1)) {
+      const x = f.X(t[r * N + F.t]), y = f.Y(t[r * N + ix]);
+      r === start ? g.moveTo(x, y) : g.lineTo(x, y);
+    }
+    g.stroke();
+  }
+  g.restore();
+}
+
+function drawChart(id) {
+  const c = charts[id], spec = CHARTS[id];
+  const t = traceOf(state.run), N = state.width, rows = t.length / N;
+  const cols = spec.series.map(([col]) => state.fields[col]);
+  const fresh = c.epoch !== state.epoch;
+  const [lo, hi] = range(t, cols, fresh ? 0 : Math.max(0, c.rows - 1), rows);
+  if (fresh || lo < c.lo || hi > c.hi) {
+    const [alo, ahi] = fresh ? [lo, hi] : [Math.min(lo, c.lo), Math.max(hi, c.hi)];
+    const base = Number.isFinite(alo) ? [alo, ahi] : [-1, 1];
+    const span = Math.max(base[1] - base[0], 1e-6);
+    c.lo = base[0] - 0.15 * span; c.hi = base[1] + 0.15 * span;
+    c.epoch = state.epoch;
+    const f = frameOf(c);
+    const axes = drawAxes(c, spec, f);
+    drawSeries(c, spec, t, 0, rows, f);
+    chartFigures[id] = { title: spec.title, legend: spec.series.map(([, label]) => label), series: spec.series.map(([col]) => col), ...axes };
+  } else if (rows > c.rows) {
+    drawSeries(c, spec, t, c.rows, rows, frameOf(c));
+  }
+  c.rows = rows;
+  c.ctx.drawImage(c.layer, 0, 0);
+}
+
+/** Draws both charts, with the convergence time marked once the run is over. */
+export function drawCharts() {
+  for (const id of Object.keys(charts)) {
+    const c = charts[id];
+    if (!state.run || !state.file) { c.ctx.clearRect(0, 0, c.el.width, c.el.height); continue; }
+    drawChart(id);
+  }
+  const conv = state.run && state.run.finished() ? state.run.convergence_time() : null;
+  if (conv != null) {
+    const c = charts.errors, f = frameOf(c);
+    c.ctx.strokeStyle = '#27ae60'; c.ctx.setLineDash([3, 3]);
+    c.ctx.beginPath(); c.ctx.moveTo(f.X(conv), PAD.top); c.ctx.lineTo(f.X(conv), f.H - PAD.bottom); c.ctx.stroke(); c.ctx.setLineDash([]);
+    c.ctx.fillStyle = '#27ae60'; c.ctx.font = '11px sans-serif'; c.ctx.fillText(`converged at ${conv.toFixed(2)} s`, f.X(conv) + 4, PAD.top + 12);
+    chartFigures.errors.mark = `converged at ${conv.toFixed(2)} s`;
+  } else if (chartFigures.errors) {
+    delete chartFigures.errors.mark;
+  }
+}

@@ -1,0 +1,164 @@
+// The form controls, built from the specs wasm exports (the page holds no list of controllers,
+// gains, headings, trajectories or metrics of its own), kept equal to the scenario text, and
+// disabled while the text is bad. Also the metrics table and the explanations.
+import { set_controller, set_reference, remove_value } from '../pkg/waylay_wasm.js';
+import { state, on } from './state.js';
+import { edit, setKey } from './scenario.js';
+
+const $ = (id) => document.getElementById(id);
+
+function el(tag, props = {}, children = []) {
+  const e = Object.assign(document.createElement(tag), props);
+  for (const c of children) e.append(c);
+  return e;
+}
+
+function fillSelect(id, options) {
+  $(id).replaceChildren(...options.map(([value, label]) => el('option', { value, textContent: label })));
+}
+
+/** A number as TOML writes it (always with a fraction or an exponent, so it stays a float). */
+export function tomlNumber(v) {
+  const s = String(v);
+  return /[.eE]/.test(s) || !Number.isFinite(v) ? s : `${s}.0`;
+}
+
+// The controller's numeric parameters that apply to the scenario as it stands (kappa only in the
+// state-dependent mode, and so on): those the filled-in file spells out.
+function gainSpecs() {
+  const kind = state.file.controller.kind;
+  return state.specs.controllers[kind].filter((k) => k.kind === 'number' && k.typical && state.file.controller[k.name] !== undefined);
+}
+
+// A trajectory's speed: its key in m/s or rad/s.
+function speedKey(kind) {
+  return (state.specs.references[kind] ?? []).find((k) => k.kind === 'number' && (k.unit === 'm/s' || k.unit === 'rad/s'));
+}
+
+function gainRow(spec) {
+  const label = `${spec.name}${spec.unit ? ` (${spec.unit})` : ''}`;
+  const [lo, hi] = spec.typical;
+  const slider = el('input', { type: 'range', min: lo, max: hi, step: 'any' });
+  const box = el('input', { type: 'number', step: 'any', className: 'exact' });
+  slider.dataset.gain = spec.name; box.dataset.gainNum = spec.name;
+  slider.setAttribute('aria-label', `${label}, slider from ${lo} to ${hi}`);
+  box.setAttribute('aria-label', label);
+  const commit = (ev) => {
+    const v = Number(ev.target.value);
+    if (ev.target.value !== '' && Number.isFinite(v)) setKey(`controller.${spec.name}`, tomlNumber(v));
+  };
+  slider.addEventListener('input', () => { box.value = slider.value; });
+  slider.addEventListener('change', commit);
+  box.addEventListener('change', commit);
+  return el('div', { className: 'gain', title: `${spec.doc}; accepted: ${spec.accepted}` }, [el('span', { textContent: label }), slider, box]);
+}
+
+function syncGains() {
+  const box = $('gains');
+  const specs = gainSpecs();
+  const key = `${state.file.controller.kind}:${specs.map((s) => s.name).join(',')}`;
+  if (box.dataset.key !== key) {
+    box.dataset.key = key;
+    box.replaceChildren(...specs.map(gainRow));
+  }
+  for (const { name } of specs) {
+    const v = state.file.controller[name];
+    box.querySelector(`[data-gain="${name}"]`).value = v;
+    box.querySelector(`[data-gain-num="${name}"]`).value = String(v);
+  }
+}
+
+function syncControls() {
+  const broken = !state.file;
+  for (const id of ['control', 'plant-set', 'compare-set']) $(id).disabled = broken;
+  for (const id of ['play', 'step', 'reset', 'export-csv', 'export-json']) $(id).disabled = broken;
+  if (broken) return;
+  const f = state.file;
+  $('controller').value = f.controller.kind;
+  $('strategy').value = f.heading.strategy;
+  $('strategy-doc').textContent = state.specs.strategies.find((s) => s.name === f.heading.strategy)?.doc ?? '';
+  $('reference').value = f.reference.kind;
+  $('plant').value = f.plant.model;
+  $('torque').value = f.robot.torque_limit ?? '';
+  const key = speedKey(f.reference.kind);
+  $('refspeed').disabled = !key;
+  $('refspeed').value = key ? f.reference[key.name] : 0;
+  $('refspeed-out').value = key ? `${f.reference[key.name]} ${key.unit}` : 'n/a';
+  $('refspeed').setAttribute('aria-valuetext', $('refspeed-out').value);
+  syncGains();
+}
+
+/** The metrics table: one column for the run, one per ghost while comparing. */
+function buildMetrics() {
+  const head = el('tr', {}, [el('th', { textContent: 'metric' }), el('th', { textContent: 'unit' }), el('th', { textContent: 'this run' })]);
+  for (const g of state.ghosts) head.append(el('th', { textContent: state.specs.strategies.find((s) => s.name === g.strategy).symbol }));
+  const rows = state.specs.measures.map((m) => {
+    const tr = el('tr', { title: m.doc }, [el('td', { textContent: metricLabel(m) }), el('td', { textContent: m.unit, className: 'unit' })]);
+    for (let k = 0; k <= state.ghosts.length; k++) tr.append(el('td', { className: 'num' }));
+    return tr;
+  });
+  $('metrics').replaceChildren(el('thead', {}, [head]), el('tbody', {}, rows));
+}
+
+// A metric's short name: its sentence up to the colon ("ITSE (tracking)").
+function metricLabel(m) {
+  const i = m.doc.indexOf(':');
+  return i > 0 ? m.doc.slice(0, i) : m.name.replace(/_/g, ' ');
+}
+
+function format(v) {
+  if (!Number.isFinite(v)) return 'not yet';
+  return Math.abs(v) >= 1e4 ? v.toExponential(3) : v.toPrecision(4);
+}
+
+/** Writes the metric values into the table (every frame: no JSON, no rebuilt rows). */
+export function updateMetrics() {
+  const body = $('metrics').tBodies[0];
+  if (!body || !state.run) return;
+  const runs = [state.run, ...state.ghosts.map((g) => g.pg)];
+  runs.forEach((pg, k) => {
+    const values = pg.metric_values();
+    values.forEach((v, i) => {
+      const cell = body.rows[i]?.cells[k + 2];
+      const text = format(v);
+      if (cell && cell.textContent !== text) cell.textContent = text;
+    });
+  });
+}
+
+function buildExplanations() {
+  $('about-headings').replaceChildren(...state.specs.strategies.flatMap((s) => [
+    el('dt', { textContent: `${s.symbol} (${s.name.replace(/_/g, ' ')})` }), el('dd', { textContent: s.doc })]));
+  $('about-metrics').replaceChildren(...state.specs.measures.flatMap((m) => [
+    el('dt', { textContent: `${metricLabel(m)}${m.unit ? ` (${m.unit})` : ''}` }), el('dd', { textContent: m.doc.slice(m.doc.indexOf(':') + 1).trim() })]));
+}
+
+export function buildControls() {
+  const s = state.specs;
+  fillSelect('controller', Object.keys(s.controllers).map((k) => [k, k.replace(/_/g, ' ')]));
+  fillSelect('strategy', s.strategies.map((h) => [h.name, `${h.symbol} (${h.name.replace(/_/g, ' ')})`]));
+  // Trajectories that need points of their own (knots, waypoints) are edited in the TOML box.
+  const drawable = Object.entries(s.references).filter(([, keys]) => keys.every((k) => k.default !== null));
+  fillSelect('reference', drawable.map(([k]) => [k, k.replace(/_/g, '-')]));
+  const model = s.plant.find((k) => k.name === 'model');
+  fillSelect('plant', model.choices.map((c) => [c, c === 'dynamic' ? 'dynamic (eq. 8)' : 'ideal kinematic']));
+  buildExplanations();
+  $('controller').addEventListener('change', (e) => edit((t) => set_controller(t, e.target.value)));
+  $('strategy').addEventListener('change', (e) => setKey('heading.strategy', JSON.stringify(e.target.value)));
+  $('reference').addEventListener('change', (e) => edit((t) => set_reference(t, e.target.value), { refit: true }));
+  $('refspeed').addEventListener('input', (e) => {
+    const key = state.file && speedKey(state.file.reference.kind);
+    if (key) $('refspeed-out').value = `${Number(e.target.value)} ${key.unit}`;
+  });
+  $('refspeed').addEventListener('change', (e) => {
+    const key = speedKey(state.file.reference.kind);
+    if (key) setKey(`reference.${key.name}`, tomlNumber(Number(Number(e.target.value).toFixed(2))));
+  });
+  $('plant').addEventListener('change', (e) => setKey('plant.model', JSON.stringify(e.target.value)));
+  $('torque').addEventListener('change', (e) => {
+    const v = Number(e.target.value);
+    if (e.target.value === '') edit((t) => remove_value(t, 'robot.torque_limit'));
+    else setKey('robot.torque_limit', Number.isFinite(v) ? tomlNumber(v) : JSON.stringify(e.target.value));
+  });
+  on('scenario', () => { syncControls(); buildMetrics(); updateMetrics(); });
+}

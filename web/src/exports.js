@@ -1,0 +1,76 @@
+// What the page writes for the user: the scenario (TOML), the trace as the CLI's trace.csv
+// (same columns, same numbers), the summary as `waylay simulate --json` prints it, and each
+// figure as a PNG.
+import { Playground } from '../pkg/waylay_wasm.js';
+import { state, traceOf } from './state.js';
+
+/** Hands `blob` to the browser as a download named `name`. */
+function download(blob, name) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+}
+
+/** A number as Rust's `Display` writes an f64 (shortest round trip, never an exponent); NaN empty. */
+export function rustNumber(v) {
+  if (Number.isNaN(v)) return '';
+  if (!Number.isFinite(v)) return v > 0 ? 'inf' : '-inf';
+  if (Object.is(v, -0)) return '-0';
+  const s = String(v);
+  if (!/e/.test(s)) return s;
+  const [mantissa, exp] = v.toExponential().split('e');
+  const negative = mantissa.startsWith('-');
+  const digits = mantissa.replace(/^-/, '').replace('.', '');
+  const e = Number(exp);
+  const body = e < 0 ? `0.${'0'.repeat(-e - 1)}${digits}` : digits + '0'.repeat(Math.max(0, e - digits.length + 1));
+  return (negative ? '-' : '') + body;
+}
+
+/** The file stem of the scenario, for the downloads' names. */
+function stem() {
+  return state.name.replace(/\.toml$/i, '').replace(/[^\w.-]+/g, '_') || 'scenario';
+}
+
+/** The trace of the whole run (run to the horizon on a copy, so the view is not disturbed). */
+function wholeRun() {
+  const pg = new Playground(state.toml, state.name);
+  while (pg.step(20000)) { /* to the horizon */ }
+  return pg;
+}
+
+/** The trace as trace.csv: a header of the field names, one line per kept sample. */
+export function traceCsv() {
+  const pg = wholeRun();
+  try {
+    const names = Object.keys(state.fields);
+    const t = traceOf(pg), N = state.width;
+    const lines = [names.join(',')];
+    for (let r = 0; r < t.length / N; r++) {
+      const row = new Array(N);
+      for (let i = 0; i < N; i++) row[i] = rustNumber(t[r * N + i]);
+      lines.push(row.join(','));
+    }
+    return lines.join('\n') + '\n';
+  } finally {
+    pg.free();
+  }
+}
+
+/** The whole run's summary, as `waylay simulate --json` prints it. */
+export function summaryJson() {
+  const pg = wholeRun();
+  try { return pg.summary_json(); } finally { pg.free(); }
+}
+
+export function saveToml() { download(new Blob([state.toml], { type: 'application/toml' }), state.name); }
+export function saveCsv() { download(new Blob([traceCsv()], { type: 'text/csv' }), `${stem()}-trace.csv`); }
+export function saveJson() { download(new Blob([summaryJson() + '\n'], { type: 'application/json' }), `${stem()}-summary.json`); }
+
+/** Saves the canvas `id` as `<scenario>-<id>.png`. */
+export function savePng(id) {
+  document.getElementById(id).toBlob((b) => b && download(b, `${stem()}-${id}.png`), 'image/png');
+}

@@ -1,0 +1,192 @@
+// The waylay playground. All the maths runs in wasm (crates/wasm over waylay-core); these
+// modules draw, edit the scenario text through wasm, and talk to the tuning worker, around the
+// one state object of state.js.
+import init, { Playground } from '../pkg/waylay_wasm.js';
+import { state, on, announce, clock } from './state.js';
+import { setScenario, restart, paperDefaults, toggleCompare, togglePlay, advance, finished } from './scenario.js';
+import { buildControls, updateMetrics } from './controls.js';
+import { setupWorld, drawWorld, toPx, figure } from './world.js';
+import { setupCharts, drawCharts, chartFigures } from './charts.js';
+import { wireDrag } from './drag.js';
+import { startTune, cancelTune, takeOffer, drawCost } from './tune.js';
+import { saveToml, saveCsv, saveJson, savePng, traceCsv, summaryJson } from './exports.js';
+import { decode, keepHash } from './hash.js';
+
+const $ = (id) => document.getElementById(id);
+const MAX_FILE = 1 << 20; // the scenario reader's limit (bytes)
+
+const api = { ready: false, errors: [], frames: [] };
+window.__waylay = api;
+
+let dirty = true;
+
+function showError() {
+  $('error').hidden = !state.error;
+  $('error-text').textContent = state.error ?? '';
+}
+
+// Selects the line and column a located message names (`error: NAME:LINE:COL: ...`).
+function showInEditor() {
+  const prefix = `error: ${state.name}:`;
+  const m = state.error?.startsWith(prefix) && state.error.slice(prefix.length).match(/^(\d+):(\d+):/);
+  const area = $('toml');
+  area.scrollIntoView({ block: 'center' });
+  area.focus();
+  if (!m) return;
+  const lines = area.value.split('\n');
+  const line = Math.min(Number(m[1]), lines.length) - 1;
+  const start = lines.slice(0, line).reduce((n, l) => n + l.length + 1, 0);
+  area.setSelectionRange(start, start + (lines[line]?.length ?? 0));
+}
+
+function syncStage() {
+  showError();
+  $('toml').value = state.toml;
+  $('tune').disabled = !state.file || !!state.tune.worker;
+  $('compare').textContent = state.comparing ? 'Stop comparing' : 'Compare the headings';
+  $('compare').setAttribute('aria-pressed', String(state.comparing));
+  dirty = true;
+}
+
+function syncPlay() {
+  const label = finished() ? 'Replay' : state.playing ? 'Pause' : 'Play';
+  if ($('play').textContent !== label) $('play').textContent = label;
+  const t = clock();
+  const horizon = state.file ? state.file.simulation.horizon : 0;
+  $('clock').textContent = `t = ${t.toFixed(2)} s of ${horizon} s`;
+}
+
+function setRate(log10) {
+  state.rate = 10 ** log10;
+  const r = state.rate;
+  $('rate-out').value = `${r < 1 ? r.toPrecision(2) : Math.round(r * 10) / 10}× real time`;
+}
+
+let last = null;
+function frame(ts) {
+  api.frames.push(ts);
+  if (api.frames.length > 4000) api.frames.splice(0, 2000);
+  const elapsed = last === null ? 0 : Math.min((ts - last) / 1000, 0.1);
+  last = ts;
+  if (state.playing && state.run && state.file) {
+    const steps = state.carry + state.rate * elapsed / state.file.simulation.dt;
+    const n = Math.floor(steps);
+    state.carry = steps - n;
+    advance(n);
+    dirty = true;
+  }
+  if (dirty) {
+    dirty = false;
+    drawWorld();
+    drawCharts();
+    updateMetrics();
+    syncPlay();
+  }
+  requestAnimationFrame(frame);
+}
+
+async function loadFile(file) {
+  if (file.size > MAX_FILE) {
+    state.error = `error: ${file.name}: longer than ${MAX_FILE} bytes: not a scenario file`;
+    announce('scenario');
+    return;
+  }
+  setScenario(await file.text(), { name: file.name, refit: true });
+}
+
+async function loadHash() {
+  try {
+    const shared = await decode(location.hash);
+    if (shared) { setScenario(shared.text, { name: shared.name, refit: true }); return; }
+  } catch (e) {
+    paperDefaults();
+    state.error = `error: ${e.message}`;
+    announce('scenario');
+    return;
+  }
+  paperDefaults();
+}
+
+function wire() {
+  $('play').addEventListener('click', togglePlay);
+  $('step').addEventListener('click', () => {
+    if (!state.file) return;
+    state.playing = false;
+    advance(Math.max(1, Math.round(0.1 / state.file.simulation.dt)));
+    dirty = true;
+  });
+  $('reset').addEventListener('click', restart);
+  $('paper').addEventListener('click', paperDefaults);
+  $('rate').addEventListener('input', (e) => setRate(Number(e.target.value)));
+  $('compare').addEventListener('click', toggleCompare);
+  $('tune').addEventListener('click', startTune);
+  $('cancel').addEventListener('click', cancelTune);
+  $('tune-offer').addEventListener('click', takeOffer);
+  $('error-show').addEventListener('click', showInEditor);
+  $('apply').addEventListener('click', () => setScenario($('toml').value, { refit: true }));
+  $('load-button').addEventListener('click', () => $('load').click());
+  $('load').addEventListener('change', async (e) => {
+    const f = e.target.files[0];
+    e.target.value = ''; // the same file again is a new load
+    if (f) await loadFile(f);
+  });
+  $('save').addEventListener('click', saveToml);
+  $('share').addEventListener('click', async () => {
+    try { await navigator.clipboard.writeText(location.href); $('share-status').textContent = 'link copied'; }
+    catch { $('share-status').textContent = 'the address bar holds the link'; }
+  });
+  for (const id of ['world', 'errors', 'signals']) $(`png-${id}`).addEventListener('click', () => savePng(id));
+  $('export-csv').addEventListener('click', saveCsv);
+  $('export-json').addEventListener('click', saveJson);
+  document.addEventListener('keydown', (e) => {
+    if (e.key !== ' ' || e.ctrlKey || e.metaKey || e.altKey) return;
+    if (e.target.closest?.('input, textarea, select, button, a, [contenteditable]')) return;
+    e.preventDefault();
+    togglePlay();
+  });
+  window.addEventListener('hashchange', () => { if (location.hash.slice(1) !== state.hash) loadHash(); });
+  on('scenario', syncStage);
+  on('frame', () => { dirty = true; });
+  on('tune', drawCost);
+}
+
+function hooks() {
+  Object.assign(api, {
+    state,
+    toml: () => state.toml,
+    setToml: (text, name) => setScenario(text, { name, refit: true }),
+    runToEnd: () => { while (state.run && state.run.step(20000)) { /* to the horizon */ } dirty = true; return state.run ? state.run.summary_json() : null; },
+    stepTo: (t) => { while (state.run && !state.run.finished() && clock() < t) state.run.step(1000); dirty = true; },
+    ghosts: () => state.ghosts.length,
+    px: (x, y) => { const c = $('world'), r = c.getBoundingClientRect(); const [px, py] = toPx(x, y); return [px * r.width / c.width, py * r.height / c.height]; },
+    startPx: () => api.px(...state.file.robot.initial_pose),
+    targetPx: () => api.px(...state.run.target_pose(0)),
+    figures: () => ({ world: { ...figure }, ...JSON.parse(JSON.stringify(chartFigures)) }),
+    csv: traceCsv,
+    summaryJson,
+  });
+}
+
+async function main() {
+  window.addEventListener('error', (e) => api.errors.push(String(e.message)));
+  window.addEventListener('unhandledrejection', (e) => api.errors.push(String(e.reason)));
+  const text = (name) => fetch(new URL(`../pkg/${name}`, import.meta.url)).then((r) => {
+    if (!r.ok) throw new Error(`web/pkg/${name}: ${r.status} (run web/build.sh)`);
+    return r.text();
+  });
+  [state.wasm, state.specs, state.paper] = await Promise.all([init(), text('specs.json').then(JSON.parse), text('paper-circle.toml')]);
+  Playground.fields().forEach((f, i) => { state.fields[f] = i; });
+  state.width = Object.keys(state.fields).length;
+  setupWorld($('world'));
+  setupCharts({ errors: $('errors'), signals: $('signals') });
+  buildControls();
+  wireDrag($('world'));
+  wire();
+  keepHash();
+  setRate(Number($('rate').value));
+  hooks();
+  await loadHash();
+  requestAnimationFrame(frame);
+  api.ready = true;
+}
+main();

@@ -1,0 +1,119 @@
+// The scenario and its runs: every change of the text goes through setScenario(), which builds
+// the runs through wasm (the same reader and messages as the command line) or records the error.
+// Nothing here throws: a bad scenario leaves state.file and state.run null and state.error set.
+import { Playground, scenario_json, set_value } from '../pkg/waylay_wasm.js';
+import { state, announce, messageOf } from './state.js';
+
+function freeRuns() {
+  state.run?.free();
+  for (const g of state.ghosts) g.pg.free();
+  state.run = null;
+  state.ghosts = [];
+}
+
+// The same scenario with each of the other headings, for Compare.
+function makeGhosts() {
+  return state.specs.strategies
+    .map((s) => s.name)
+    .filter((name) => name !== state.file.heading.strategy)
+    .map((strategy) => ({
+      strategy,
+      pg: new Playground(set_value(state.toml, 'heading.strategy', JSON.stringify(strategy)), state.name),
+    }));
+}
+
+/**
+ * Makes `text` the scenario. `refit` re-frames the world view (a new file, a new trajectory);
+ * `light` builds the runs without filling in the defaults again (a drag in progress: the file's
+ * other values have not changed).
+ */
+export function setScenario(text, { name = state.name, refit = false, light = false } = {}) {
+  freeRuns();
+  state.toml = text;
+  state.name = name;
+  state.playing = false;
+  state.carry = 0;
+  try {
+    if (!light || !state.file) state.file = JSON.parse(scenario_json(text, name));
+    state.run = new Playground(text, name);
+    if (state.comparing) state.ghosts = makeGhosts();
+    state.error = null;
+  } catch (e) {
+    freeRuns();
+    state.file = null;
+    state.playing = false;
+    state.error = messageOf(e);
+  }
+  if (refit) state.view.fitted = false;
+  state.epoch += 1;
+  announce('scenario');
+}
+
+/** Applies `change(text)` (a wasm edit) to the scenario; an edit that fails is shown as the error. */
+export function edit(change, options = {}) {
+  let next;
+  try {
+    next = change(state.toml);
+  } catch (e) {
+    state.error = messageOf(e);
+    announce('scenario');
+    return;
+  }
+  setScenario(next, options);
+}
+
+/** Sets one key (`controller.g1`) to a TOML value (`13.2`, `"intercept"`). */
+export function setKey(path, value, options) {
+  edit((t) => set_value(t, path, value), options);
+}
+
+/** Back to t = 0 with the same scenario (the runs are rebuilt, the view kept). */
+export function restart() {
+  setScenario(state.toml);
+}
+
+/** The paper's scenario, as the page first opens. */
+export function paperDefaults() {
+  state.comparing = false;
+  setScenario(state.paper, { name: 'paper-circle.toml', refit: true });
+}
+
+/** Turns Compare on (all runs from t = 0, playing) or off. */
+export function toggleCompare() {
+  if (!state.file) return;
+  state.comparing = !state.comparing;
+  setScenario(state.toml);
+  state.playing = state.comparing;
+  announce('scenario');
+}
+
+/** Whether the main run reached its horizon. */
+export function finished() {
+  return state.run ? state.run.finished() : false;
+}
+
+/** Plays, pauses, or after the horizon replays from t = 0. */
+export function togglePlay() {
+  if (!state.run) return;
+  if (finished()) {
+    setScenario(state.toml);
+    state.playing = true;
+  } else {
+    state.playing = !state.playing;
+  }
+  announce('frame');
+}
+
+/** Advances the runs by `n` integration steps; a failing run stops the play and shows why. */
+export function advance(n) {
+  if (!state.run || n <= 0) return;
+  try {
+    state.run.step(n);
+    for (const g of state.ghosts) g.pg.step(n);
+  } catch (e) {
+    state.error = messageOf(e);
+    state.playing = false;
+    announce('scenario');
+  }
+  if (finished() && state.ghosts.every((g) => g.pg.finished())) state.playing = false;
+}
