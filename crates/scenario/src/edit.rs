@@ -295,6 +295,35 @@ mod tests {
     }
 
     #[test]
+    fn translate_reference_moves_every_kind_of_path_by_the_drag() {
+        use waylay_core::trajectory::Trajectory;
+        let at = |text: &str, t: f64| {
+            let s = crate::load_str("t.toml", text).unwrap().scenario.reference.sample(t);
+            (s.pose.x, s.pose.y, s.pose.theta)
+        };
+        for reference in [
+            "",
+            "[reference]\nkind = \"line\"\nstart = [1.0, 2.0]\nheading = 0.5\n",
+            "[reference]\nkind = \"lemniscate\"\n",
+            "[reference]\nkind = \"stationary\"\npose = [1.0, -1.0, 0.3]\n",
+            "[reference]\nkind = \"spline\"\nwaypoints = [[0, 0], [2, 1], [4, 0]]\n",
+            "[reference]\nkind = \"profile\"\nknots = [[0, 1, 0], [5, 1, 0.5]]\n",
+        ] {
+            let moved = translate_reference(reference, 1.25, -0.5).unwrap();
+            for t in [0.0, 0.7, 3.0] {
+                let (a, b) = (at(reference, t), at(&moved, t));
+                assert!((b.0 - a.0 - 1.25).abs() < 1e-9 && (b.1 - a.1 + 0.5).abs() < 1e-9, "{reference} at {t}: {a:?} {b:?}");
+                assert!((b.2 - a.2).abs() < 1e-12);
+            }
+        }
+        // To the millimetre, comments kept, and a move that is not finite refused.
+        let out = translate_reference("[reference] # mine\nkind = \"circle\"\n", 0.12345, 0.0).unwrap();
+        assert!(out.contains("center = [0.123, 0.0]") && out.contains("# mine"), "{out}");
+        assert!(translate_reference("", f64::NAN, 0.0).is_err());
+        assert!(translate_reference("[reference]\nkind = \"line\"\nstart = [\"a\", 1]\n", 1.0, 0.0).is_err());
+    }
+
+    #[test]
     fn locates_values_and_lines() {
         let src = "name = \"x\"\n[robot]\nmass = -1.0\n[reference]\nkind = \"profile\"\nknots = [[0, 1, 0], [2, 1, 0]]\n";
         let at = |p: &str| locate(src, p).map(|o| crate::line_col(src, o));

@@ -18,7 +18,12 @@ pub(crate) struct Source<'a> {
 impl Source<'_> {
     /// An error at byte `offset` (when known) for `path`.
     pub(crate) fn error(&self, offset: Option<usize>, path: &str, message: impl Into<String>) -> InputError {
-        InputError::new(self.file.to_string(), offset.map(|o| line_col(self.text, o)), path.to_string(), message.into())
+        InputError::new(
+            self.file.to_string(),
+            offset.map(|o| line_col(self.text, o)),
+            path.to_string(),
+            message.into(),
+        )
     }
 }
 

@@ -168,7 +168,8 @@ mod tests {
 
     #[test]
     fn a_whole_run_gives_the_cli_summary() {
-        let mut p = Playground::new(PAPER, "scenario.toml").unwrap_or_else(|_| panic!("the paper's scenario loads"));
+        let mut p =
+            Playground::new(PAPER, "scenario.toml").unwrap_or_else(|_| panic!("the paper's scenario loads"));
         while p.step(997).unwrap_or(false) {}
         assert!(p.finished());
         let loaded = load_str("scenario.toml", PAPER).unwrap();
@@ -179,5 +180,25 @@ mod tests {
         assert_eq!(p.trace_len(), 1001 * N);
         assert_eq!(p.recorder.rows[p.trace_len() - N], 10.0);
         assert_eq!(p.recorder.state[0], 10.0);
+        // The metrics without JSON are the summary's numbers, in the order of Metric::ALL.
+        let values = p.metric_values();
+        for (m, v) in Metric::ALL.iter().zip(&values) {
+            assert_eq!(m.measured(&r.metrics).unwrap_or(f64::NAN).to_bits(), v.to_bits(), "{}", m.name());
+        }
+        assert_eq!(values[0], cli.itse_tracking);
+    }
+
+    #[test]
+    fn the_reference_path_spans_the_horizon_and_is_bounded() {
+        let p = Playground::new(PAPER, "paper.toml").unwrap_or_else(|_| panic!("loads"));
+        let path = p.reference_path(5);
+        // Eq. 27's circle from (4, 0), at 1 rad/s: a quarter turn every pi/2 s.
+        assert_eq!(path.len(), 10);
+        assert_eq!((path[0], path[1]), (4.0, 0.0));
+        assert_eq!(p.target_pose(0.0), vec![4.0, 0.0, core::f64::consts::FRAC_PI_2]);
+        let end = p.target_pose(10.0);
+        assert!((path[8] - end[0]).abs() < 1e-12 && (path[9] - end[1]).abs() < 1e-12);
+        assert_eq!(p.reference_path(0).len(), 4);
+        assert_eq!(p.reference_path(u32::MAX).len(), 2 * MAX_PATH_SAMPLES as usize);
     }
 }

@@ -40,7 +40,8 @@ impl Tuner {
         }
         if let Some(opts) = self.polish.take().filter(|_| self.polish_pending_after_stop()) {
             let start = self.swarm.best_position().to_vec();
-            self.polished = Some(polish(&self.objective, &self.objective.bounds(), &start, self.swarm.best_cost(), opts));
+            self.polished =
+                Some(polish(&self.objective, &self.objective.bounds(), &start, self.swarm.best_cost(), opts));
         }
         false
     }
@@ -120,5 +121,53 @@ impl Tuner {
     pub fn tuned_toml(&self, toml: &str) -> Result<String, JsError> {
         let params: Vec<(String, f64)> = self.param_names().into_iter().zip(self.best_position()).collect();
         waylay_scenario::edit::set_params(toml, &params).map_err(|e| JsError::new(&format!("error: {e}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = include_str!("../../../scenarios/paper-circle.toml");
+
+    fn short(polish: &str) -> String {
+        let text = PAPER.replace("horizon = 10.0", "horizon = 2.0");
+        format!("{text}\n[tune.swarm]\nswarm_size = 6\nmax_iterations = 3\n").replace("[tune]\n", &format!("[tune]\n{polish}"))
+    }
+
+    fn tuner(text: &str) -> Tuner {
+        Tuner::new(text, "short.toml").unwrap_or_else(|_| panic!("the scenario loads"))
+    }
+
+    #[test]
+    fn the_polish_follows_the_swarm_and_never_ends_above_it() {
+        let mut t = tuner(&short("polish_evaluations = 40\n"));
+        let mut phases = vec![t.phase()];
+        while t.step(1) {
+            phases.push(t.phase());
+        }
+        phases.push(t.phase());
+        phases.dedup();
+        assert_eq!(phases, ["particleswarm", "polish", "done"]);
+        let swarm = t.swarm.best_cost();
+        assert!(t.best_cost() <= swarm, "{} > {swarm}", t.best_cost());
+        assert!(t.polish_evaluations() > 0 && t.polish_evaluations() <= 40);
+        let b = t.objective.bounds();
+        for ((x, lo), hi) in t.best_position().iter().zip(b.lower()).zip(b.upper()) {
+            assert!(lo <= x && x <= hi);
+        }
+    }
+
+    #[test]
+    fn without_a_polish_or_after_a_cancel_the_swarm_s_best_stands() {
+        let mut t = tuner(&short("polish = \"none\"\n"));
+        while t.step(1) {}
+        assert_eq!((t.phase().as_str(), t.polish_evaluations()), ("done", 0));
+        assert_eq!(t.best_cost(), t.swarm.best_cost());
+        let mut c = tuner(&short(""));
+        c.step(1);
+        c.cancel();
+        assert!(!c.step(1));
+        assert_eq!((c.phase().as_str(), c.polish_evaluations()), ("done", 0));
     }
 }

@@ -115,9 +115,7 @@ impl Metric {
                 "convergence (tracking): first time after which the tracking error stays within \
                  the thresholds; the horizon when it never does."
             }
-            Self::ConvergenceControl => {
-                "convergence (control): the same on the strategy's own error."
-            }
+            Self::ConvergenceControl => "convergence (control): the same on the strategy's own error.",
             Self::TorqueEnergy => {
                 "torque energy: integral of (T_R^2 + T_L^2) dt, the actuators' effort (eq. 8's \
                  torques)."
@@ -146,6 +144,31 @@ impl Metric {
             Self::MechanicalEnergy => "mechanical_energy",
             Self::TotalVariation => "total_variation",
             Self::PeakTorque => "peak_torque",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_convergence_that_did_not_happen_is_none_measured_and_the_horizon_as_a_cost() {
+        let mut m = Metrics::<f64>::default();
+        m.tracking.itse = 0.25;
+        assert_eq!(Metric::ConvergenceTracking.measured(&m), None);
+        assert_eq!(Metric::ConvergenceTracking.value(&m, 10.0), 10.0);
+        m.tracking.convergence_time = Some(0.5);
+        assert_eq!(Metric::ConvergenceTracking.value(&m, 10.0), 0.5);
+        assert_eq!(Metric::ItseTracking.measured(&m), Some(0.25));
+    }
+
+    #[test]
+    fn every_metric_has_a_unit_and_a_sentence_that_starts_with_its_label() {
+        for m in Metric::ALL {
+            assert!(!m.unit().is_empty(), "{}", m.name());
+            let label = m.describe().split(':').next().unwrap_or("");
+            assert!(!label.is_empty() && label.len() < m.describe().len(), "{}", m.name());
         }
     }
 }
