@@ -29,6 +29,9 @@ test('the page loads without console errors, with the paper scenario and the ref
     return reddish;
   });
   assert.ok(onCircle > 0, 'the reference circle is drawn before Play');
+  // The browser got the module compressed (web/serve.sh's precompressed copy).
+  const wasm = await page.evaluate(() => performance.getEntriesByType('resource').filter((e) => e.name.endsWith('.wasm')).map((e) => [e.encodedBodySize, e.decodedBodySize])[0]);
+  assert.ok(wasm[0] < wasm[1] * 0.5, `${wasm}`);
 });
 
 test('the controls are built from the specs the scenario crate exports for the browser', async () => {
@@ -54,7 +57,7 @@ test('a run on the paper circle equals `waylay simulate --json` bit for bit, and
   const ours = await summary(page);
   assert.deepEqual(ours, JSON.parse(cli(['simulate', 'scenarios/paper-circle.toml', '--json'])));
   await page.waitForTimeout(100);
-  const row = await page.$$eval('#metrics tbody tr', (rs) => rs[0].cells[2].textContent);
+  const row = await page.$$eval('#metrics tbody tr', (rs) => rs[0].cells[1].textContent);
   assert.equal(row, ours.itse_tracking.toPrecision(4));
   const fig = await page.evaluate(() => window.__waylay.figures());
   assert.match(fig.errors.mark, /^converged at \d+\.\d\d s$/);
@@ -83,7 +86,7 @@ test('Compare after a finished run restarts every run from t = 0 and plays them'
   const legend = await page.evaluate(() => window.__waylay.figures().world.legend);
   assert.deepEqual(legend.filter((l) => l.startsWith('ghost')), ['ghost: theta_r', 'ghost: theta_TR', 'ghost: theta_PP', 'ghost: theta_PN']);
   const head = await page.$$eval('#metrics thead th', (ts) => ts.map((t) => t.textContent));
-  assert.deepEqual(head, ['metric', 'unit', 'this run', 'theta_r', 'theta_TR', 'theta_PP', 'theta_PN']);
+  assert.deepEqual(head, ['metric (unit)', 'this run', 'theta_r', 'theta_TR', 'theta_PP', 'theta_PN']);
   await page.click('#compare');
   assert.equal(await page.evaluate(() => window.__waylay.ghosts()), 0);
 });

@@ -90,10 +90,10 @@ function syncControls() {
 
 /** The metrics table: one column for the run, one per ghost while comparing. */
 function buildMetrics() {
-  const head = el('tr', {}, [el('th', { textContent: 'metric' }), el('th', { textContent: 'unit' }), el('th', { textContent: 'this run' })]);
+  const head = el('tr', {}, [el('th', { textContent: 'metric (unit)' }), el('th', { textContent: 'this run' })]);
   for (const g of state.ghosts) head.append(el('th', { textContent: state.specs.strategies.find((s) => s.name === g.strategy).symbol }));
   const rows = state.specs.measures.map((m) => {
-    const tr = el('tr', { title: m.doc }, [el('td', { textContent: metricLabel(m) }), el('td', { textContent: m.unit, className: 'unit' })]);
+    const tr = el('tr', { title: m.doc }, [el('td', {}, [metricLabel(m), el('span', { className: 'unit', textContent: m.unit })])]);
     for (let k = 0; k <= state.ghosts.length; k++) tr.append(el('td', { className: 'num' }));
     return tr;
   });
@@ -119,7 +119,7 @@ export function updateMetrics() {
   runs.forEach((pg, k) => {
     const values = pg.metric_values();
     values.forEach((v, i) => {
-      const cell = body.rows[i]?.cells[k + 2];
+      const cell = body.rows[i]?.cells[k + 1];
       const text = format(v);
       if (cell && cell.textContent !== text) cell.textContent = text;
     });

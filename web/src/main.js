@@ -94,9 +94,9 @@ async function loadFile(file) {
   setScenario(await file.text(), { name: file.name, refit: true });
 }
 
-async function loadHash() {
+async function loadHash(hash) {
   try {
-    const shared = await decode(location.hash);
+    const shared = await decode(hash);
     if (shared) { setScenario(shared.text, { name: shared.name, refit: true }); return; }
   } catch (e) {
     paperDefaults();
@@ -144,7 +144,8 @@ function wire() {
     e.preventDefault();
     togglePlay();
   });
-  window.addEventListener('hashchange', () => { if (location.hash.slice(1) !== state.hash) loadHash(); });
+  // The page's own updates use replaceState, which fires no hashchange: this is a pasted link.
+  window.addEventListener('hashchange', (e) => loadHash(new URL(e.newURL).hash));
   on('scenario', syncStage);
   on('frame', () => { dirty = true; });
   on('tune', drawCost);
@@ -185,7 +186,7 @@ async function main() {
   keepHash();
   setRate(Number($('rate').value));
   hooks();
-  await loadHash();
+  await loadHash(location.hash);
   requestAnimationFrame(frame);
   api.ready = true;
 }

@@ -14,7 +14,7 @@ const ELSEWHERE: &[(&str, &str)] = &[
     ("rustup target add thumbv7em-none-eabihf", "the README's test command; .ci/run runs it"),
     ("cargo test", "the README's test command; .ci/run runs it"),
     ("./web/build.sh", ".ci/run builds the playground with it before the browser tests"),
-    ("./web/serve.sh", "tests/browser/playground.test.mjs serves web/ the same way"),
+    ("./web/serve.sh", "tests/browser/harness.mjs serves the page with it for every browser test"),
     ("cd examples/firmware && cargo run --release", "tests/firmware.rs builds and runs the firmware on QEMU"),
     (
         "tune scenarios/real-robot.toml",

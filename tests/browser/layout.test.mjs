@@ -1,0 +1,64 @@
+// The page at the sizes people use: two columns on a desktop, one column below 1000 px, nothing
+// wider than a 390 px phone, every control named for assistive technology.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { start, stop, open, artifacts } from './harness.mjs';
+
+before(start);
+after(stop);
+
+const boxes = (page) => page.evaluate(() => Object.fromEntries(['stage', 'controls', 'plots', 'scenario', 'world'].map((id) => {
+  const r = document.getElementById(id).getBoundingClientRect();
+  return [id, { left: r.left, right: r.right, top: r.top, bottom: r.bottom, width: r.width }];
+})));
+
+for (const [width, height] of [[1280, 900], [1366, 768], [1920, 1080]]) {
+  test(`${width}x${height}: two columns, the view beside the controls, no horizontal overflow`, async () => {
+    const page = await open({ width, height });
+    const b = await boxes(page);
+    assert.ok(b.controls.left >= b.stage.right, JSON.stringify(b));
+    assert.ok(Math.abs(b.controls.top - b.stage.top) < 2);
+    assert.equal(await page.evaluate(() => document.documentElement.scrollWidth), width);
+    assert.deepEqual(page.problems, []);
+    await page.close();
+  });
+}
+
+for (const [width, height] of [[390, 844], [768, 1024], [999, 800]]) {
+  test(`${width}x${height}: one column, the canvas shrunk to fit, no horizontal overflow`, async () => {
+    const page = await open({ width, height });
+    const b = await boxes(page);
+    assert.ok(b.controls.top >= b.stage.bottom && b.plots.top >= b.controls.bottom, JSON.stringify(b));
+    assert.ok(b.world.right <= width && b.world.left >= 0 && b.world.width > width * 0.8, JSON.stringify(b.world));
+    assert.equal(await page.evaluate(() => document.documentElement.scrollWidth), width);
+    // Dragging still lands where the pointer is on the shrunk canvas.
+    const start = await page.evaluate(() => window.__waylay.startPx());
+    const w = await page.locator('#world').boundingBox();
+    await page.mouse.move(w.x + start[0], w.y + start[1]);
+    await page.mouse.down();
+    await page.mouse.move(w.x + start[0] - 30, w.y + start[1] + 20, { steps: 3 });
+    await page.mouse.up();
+    const end = await page.evaluate(() => window.__waylay.startPx());
+    assert.ok(Math.hypot(end[0] - start[0] + 30, end[1] - start[1] - 20) < 2, `${end} vs ${start}`);
+    if (width === 390) await page.screenshot({ path: join(artifacts, 'playground-390.png'), fullPage: true });
+    assert.deepEqual(page.problems, []);
+    await page.close();
+  });
+}
+
+test('every input, select, button and the canvas has an accessible name', async () => {
+  const page = await open();
+  await page.click('#compare'); // the metrics table grows columns; the gains are built
+  const unnamed = await page.evaluate(() => [...document.querySelectorAll('input, select, textarea, button, canvas')]
+    .filter((el) => !el.hidden && el.type !== 'file')
+    .filter((el) => !((el.labels && el.labels.length && [...el.labels].some((l) => l.textContent.trim()))
+      || el.getAttribute('aria-label') || (el.tagName === 'BUTTON' && el.textContent.trim())))
+    .map((el) => el.id || el.outerHTML.slice(0, 80)));
+  assert.deepEqual(unnamed, []);
+  // Sliders say their value in words, with the unit.
+  assert.match(await page.textContent('#rate-out'), /^1× real time$/);
+  assert.match(await page.textContent('#refspeed-out'), /^4 m\/s$/);
+  assert.equal(await page.getAttribute('#world', 'tabindex'), '0');
+  await page.close();
+});

@@ -1,0 +1,27 @@
+// A long run plays smoothly to its end: 1,000 s at 100x real time, at least 50 frames in every
+// second of it (each frame draws only the samples that are new, and reads the metrics without JSON).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { start, stop, open, setToml, paperText } from './harness.mjs';
+
+let page;
+before(async () => { await start(); page = await open(); });
+after(stop);
+
+test('a 1,000 s run plays at 50 fps or more from start to end', async () => {
+  await setToml(page, paperText().replace('horizon = 10.0', 'horizon = 1000.0'), 'long.toml');
+  await page.$eval('#rate', (r) => { r.value = r.max; r.dispatchEvent(new Event('input')); });
+  assert.equal(await page.textContent('#rate-out'), '100× real time');
+  const t0 = await page.evaluate(() => { window.__waylay.frames.length = 0; document.getElementById('play').click(); return performance.now(); });
+  await page.waitForFunction(() => window.__waylay.state.run.finished(), null, { timeout: 60000, polling: 500 });
+  const frames = await page.evaluate((since) => window.__waylay.frames.filter((t) => t >= since), t0);
+  const end = frames[frames.length - 1];
+  assert.ok(end - t0 > 9000, `the run took ${end - t0} ms at 100x`);
+  const perSecond = [];
+  for (let s = t0; s + 1000 <= end; s += 1000) perSecond.push(frames.filter((t) => t >= s && t < s + 1000).length);
+  assert.ok(perSecond.length >= 9, perSecond.join());
+  console.log('frames per second:', perSecond.join(' '));
+  assert.ok(Math.min(...perSecond) >= 50, `frames per second over the run: ${perSecond.join(', ')}`);
+  assert.match(await page.textContent('#clock'), /^t = 1000\.00 s of 1000 s$/);
+  assert.deepEqual(page.problems, []);
+});

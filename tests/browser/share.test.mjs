@@ -1,0 +1,78 @@
+// What leaves the page: a link whose hash carries the scenario (round-tripped), the trace as the
+// command line's trace.csv byte for byte, the summary as `waylay simulate --json`, the figures
+// as PNG, each figure with its title, axes, ticks and legend.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFile, mkdtemp } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { start, stop, open, cli, setToml, paperText } from './harness.mjs';
+
+let page;
+before(async () => { await start(); page = await open(); });
+after(stop);
+
+const toml = () => page.evaluate(() => window.__waylay.toml());
+
+test('the hash carries the scenario: a new page opened on the link has the same text and name', async () => {
+  const edited = paperText().replace(/^g1 = .*$/m, 'g1 = 21.5 # tuned by hand').replace('horizon = 10.0', 'horizon = 6.0');
+  await setToml(page, edited, 'shared.toml');
+  await page.waitForFunction(() => location.hash.startsWith('#name=shared.toml&'));
+  const url = page.url();
+  assert.match(url, /#name=shared\.toml&toml=[A-Za-z0-9_-]+$/);
+  const other = await open({ hash: new URL(url).hash });
+  assert.equal(await other.evaluate(() => window.__waylay.toml()), edited);
+  assert.equal(await other.evaluate(() => window.__waylay.state.name), 'shared.toml');
+  assert.deepEqual(other.problems, []);
+  await other.close();
+  // A link pasted into the same page is loaded too.
+  await page.evaluate(() => { location.hash = ''; });
+  await page.evaluate((h) => { location.hash = h; }, new URL(url).hash);
+  await page.waitForFunction((t) => window.__waylay.toml() === t, edited);
+  await page.click('#paper');
+});
+
+test('the trace CSV is the command line\'s trace.csv, byte for byte', async () => {
+  const dir = await mkdtemp(join(tmpdir(), 'waylay-sim-'));
+  cli(['simulate', 'scenarios/paper-circle.toml', '--out', dir]);
+  const expected = await readFile(join(dir, 'trace.csv'), 'utf8');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+  assert.equal(download.suggestedFilename(), 'paper-circle-trace.csv');
+  const ours = await readFile(await download.path(), 'utf8');
+  assert.equal(ours.split('\n')[0], expected.split('\n')[0]);
+  assert.equal(ours.length, expected.length);
+  assert.equal(ours, expected);
+  const summary = JSON.parse(await readFile(join(dir, 'summary.json'), 'utf8'));
+  const [json] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+  assert.deepEqual(JSON.parse(await readFile(await json.path(), 'utf8')), summary);
+});
+
+test('each figure downloads as a PNG of the canvas', async () => {
+  for (const id of ['world', 'errors', 'signals']) {
+    const [d] = await Promise.all([page.waitForEvent('download'), page.click(`#png-${id}`)]);
+    assert.equal(d.suggestedFilename(), `paper-circle-${id}.png`);
+    const bytes = await readFile(await d.path());
+    assert.deepEqual([...bytes.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+    const size = await page.$eval(`#${id}`, (c) => [c.width, c.height]);
+    assert.deepEqual([bytes.readUInt32BE(16), bytes.readUInt32BE(20)], size);
+  }
+});
+
+test('the figures: world legend, ticks in metres and a scale bar; charts with titles, units, time ticks and legends', async () => {
+  await page.evaluate(() => window.__waylay.runToEnd());
+  await page.waitForTimeout(100);
+  const f = await page.evaluate(() => window.__waylay.figures());
+  assert.deepEqual(f.world.legend, ['robot (theta_TVR)', 'target: the reference robot', 'reference path', 'predicted interception point', 'line of sight']);
+  assert.ok(f.world.xTicks.includes('0') && f.world.xTicks.includes('4'), f.world.xTicks.join());
+  assert.ok(f.world.yTicks.includes('-4') && f.world.yTicks.includes('4'), f.world.yTicks.join());
+  assert.match(f.world.scale, /^\d+(\.\d+)? m$/);
+  assert.equal(f.errors.title, 'tracking error');
+  assert.deepEqual(f.errors.legend, ['x_e (m)', 'y_e (m)', 'theta_e (rad)']);
+  assert.deepEqual(f.errors.series, ['xe_tracking', 'ye_tracking', 'thetae_tracking']);
+  assert.deepEqual(f.errors.xTicks, ['0', '1', '2', '3', '4', '5', '6', '7', '8', '9', '10']);
+  assert.equal(f.signals.title, 'commands');
+  assert.deepEqual(f.signals.legend, ['v_c (m/s)', 'w_c (rad/s)']);
+  // The value ticks span the plotted values: v_c starts near 12 m/s on the paper's run.
+  const ticks = f.signals.yTicks.map(Number);
+  assert.ok(Math.min(...ticks) < 0 && Math.max(...ticks) > 12, ticks.join());
+});

@@ -1,0 +1,71 @@
+// Tuning in the browser: progress while the worker runs, the optimizer's then the polish's; at
+// the end the gains are applied and Revert brings back the old ones; Cancel leaves the gains as
+// they were and offers the best so far.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { start, stop, open, setToml, paperText } from './harness.mjs';
+
+let page;
+before(async () => { await start(); page = await open(); });
+after(stop);
+
+const toml = () => page.evaluate(() => window.__waylay.toml());
+const g1 = (text) => Number(text.match(/^g1 = ([\d.e+-]+)/m)[1]);
+const short = (extra) => paperText().replace('horizon = 10.0', 'horizon = 2.0') + `\n[tune.swarm]\nswarm_size = 6\n${extra}`;
+
+test('a finished tune applies the polished gains, and Revert restores the ones before', async () => {
+  const before = short('max_iterations = 4\n');
+  await setToml(page, before + '', 'short.toml');
+  // Every status the page shows, as it shows it.
+  await page.evaluate(() => {
+    window.__statuses = [];
+    const el = document.getElementById('tune-status');
+    new MutationObserver(() => window.__statuses.push(el.textContent)).observe(el, { childList: true, characterData: true, subtree: true });
+  });
+  await page.click('#tune');
+  await page.waitForFunction(() => window.__waylay.state.tune.result, null, { timeout: 120000 });
+  assert.equal(await page.evaluate(() => window.__waylay.state.tune.result), 'done');
+  const phases = new Set(await page.evaluate(() => window.__statuses.map((s) => s.split(' ')[0])));
+  assert.deepEqual([...phases], ['starting:', 'particleswarm', 'polish', 'done']);
+  const status = await page.textContent('#tune-status');
+  assert.match(status, /^done \(.*\): best J = [\d.e-]+, gains applied: g1 = /);
+  const tuned = await toml();
+  assert.notEqual(g1(tuned), g1(before));
+  // The status's gains are the file's, to every digit.
+  assert.ok(status.includes(`g1 = ${g1(tuned)}`), status);
+  assert.equal(await page.textContent('#tune-offer'), 'Revert to the gains before tuning');
+  await page.click('#tune-offer');
+  assert.equal(await toml(), before);
+  assert.equal(await page.isHidden('#tune-offer'), true);
+  const cost = await page.evaluate(() => window.__waylay.state.tune.history.length);
+  assert.ok(cost >= 4);
+});
+
+test('the polish runs after the swarm and never ends above it', async () => {
+  await setToml(page, short('max_iterations = 3\n') + '\n', 'short.toml');
+  const text = (await toml()).replace('[tune]\n', '[tune]\npolish = "nelder_mead"\npolish_evaluations = 30\n');
+  await setToml(page, text, 'short.toml');
+  assert.equal(await page.evaluate(() => window.__waylay.state.error), null);
+  await page.click('#tune');
+  await page.waitForFunction(() => window.__waylay.state.tune.result, null, { timeout: 120000 });
+  const h = await page.evaluate(() => window.__waylay.state.tune.history);
+  const swarmBest = Math.min(...h.slice(0, -1));
+  assert.ok(h[h.length - 1] <= swarmBest, `${h}`);
+  await page.click('#tune-offer');
+});
+
+test('Cancel keeps the gains and offers the best so far', async () => {
+  const before = short('max_iterations = 200\n');
+  await setToml(page, before, 'long.toml');
+  await page.click('#tune');
+  await page.waitForFunction(() => document.getElementById('progress').value >= 2, null, { timeout: 60000 });
+  await page.click('#cancel');
+  await page.waitForFunction(() => window.__waylay.state.tune.result === 'cancelled', null, { timeout: 60000 });
+  assert.equal(await toml(), before);
+  assert.match(await page.textContent('#tune-status'), /^cancelled at iteration \d+: best J = .*the gains are unchanged$/);
+  assert.equal(await page.textContent('#tune-offer'), 'Apply best so far');
+  await page.click('#tune-offer');
+  assert.notEqual(g1(await toml()), g1(before));
+  assert.equal(await page.isEnabled('#tune'), true);
+  assert.deepEqual(page.problems, []);
+});
