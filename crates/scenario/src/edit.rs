@@ -312,7 +312,10 @@ mod tests {
             let moved = translate_reference(reference, 1.25, -0.5).unwrap();
             for t in [0.0, 0.7, 3.0] {
                 let (a, b) = (at(reference, t), at(&moved, t));
-                assert!((b.0 - a.0 - 1.25).abs() < 1e-9 && (b.1 - a.1 + 0.5).abs() < 1e-9, "{reference} at {t}: {a:?} {b:?}");
+                assert!(
+                    (b.0 - a.0 - 1.25).abs() < 1e-9 && (b.1 - a.1 + 0.5).abs() < 1e-9,
+                    "{reference} at {t}: {a:?} {b:?}"
+                );
                 assert!((b.2 - a.2).abs() < 1e-12);
             }
         }

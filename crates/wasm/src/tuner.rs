@@ -132,7 +132,8 @@ mod tests {
 
     fn short(polish: &str) -> String {
         let text = PAPER.replace("horizon = 10.0", "horizon = 2.0");
-        format!("{text}\n[tune.swarm]\nswarm_size = 6\nmax_iterations = 3\n").replace("[tune]\n", &format!("[tune]\n{polish}"))
+        format!("{text}\n[tune.swarm]\nswarm_size = 6\nmax_iterations = 3\n")
+            .replace("[tune]\n", &format!("[tune]\n{polish}"))
     }
 
     fn tuner(text: &str) -> Tuner {
