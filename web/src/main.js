@@ -187,6 +187,7 @@ async function main() {
   setRate(Number($('rate').value));
   hooks();
   await loadHash(location.hash);
+  drawCost(); // its axis and title before any tuning
   requestAnimationFrame(frame);
   api.ready = true;
 }

@@ -91,7 +91,11 @@ export function drawCost() {
   ctx.fillStyle = '#333'; ctx.font = '11px sans-serif';
   ctx.fillText('best cost J per iteration (log scale)', 6, 12);
   const ok = h.filter((v) => Number.isFinite(v) && v > 0 && v < 1e5);
-  if (ok.length < 1) return;
+  if (ok.length < 1) {
+    ctx.fillStyle = '#888';
+    ctx.fillText(state.tune.worker ? 'waiting for the first iteration' : 'press Tune to tune the gains of [tune] params', 6, c.height / 2);
+    return;
+  }
   const lo = Math.log10(Math.min(...ok)), hi = Math.log10(Math.max(...ok));
   const span = Math.max(hi - lo, 1e-9);
   const X = (i) => 40 + (c.width - 48) * i / Math.max(1, h.length - 1);
