@@ -42,9 +42,24 @@ test('the trace CSV is the command line\'s trace.csv, byte for byte', async () =
   assert.equal(ours.split('\n')[0], expected.split('\n')[0]);
   assert.equal(ours.length, expected.length);
   assert.equal(ours, expected);
+  // Once the page's own run is at its horizon, the export is that run's trace: the same bytes.
+  await page.evaluate(() => window.__waylay.runToEnd());
+  const [again] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+  assert.equal(await readFile(await again.path(), 'utf8'), expected);
   const summary = JSON.parse(await readFile(join(dir, 'summary.json'), 'utf8'));
   const [json] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
   assert.deepEqual(JSON.parse(await readFile(await json.path(), 'utf8')), summary);
+});
+
+test('a long run\'s trace exports in parts: 200,001 lines for 2,000 s, no error', async () => {
+  await setToml(page, paperText().replace('horizon = 10.0', 'horizon = 2000.0'), 'long.toml');
+  const [d] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+  const text = await readFile(await d.path(), 'utf8');
+  const lines = text.split('\n');
+  assert.equal(lines.length, 200_003); // the header, 200,001 samples and the final newline
+  assert.match(lines[200_001], /^2000,/);
+  assert.equal(await page.evaluate(() => window.__waylay.state.error), null);
+  await page.click('#paper');
 });
 
 test('each figure downloads as a PNG of the canvas', async () => {

@@ -35,39 +35,55 @@ function stem() {
   return state.name.replace(/\.toml$/i, '').replace(/[^\w.-]+/g, '_') || 'scenario';
 }
 
-/** The trace of the whole run (run to the horizon on a copy, so the view is not disturbed). */
-function wholeRun() {
+/**
+ * Calls `use(pg)` with a run at its horizon: the page's own when it is there, else a copy run to
+ * the horizon (so the view is not disturbed), freed after.
+ */
+function withWholeRun(use) {
+  if (state.run && state.run.finished()) return use(state.run);
   const pg = new Playground(state.toml, state.name);
-  while (pg.step(20000)) { /* to the horizon */ }
-  return pg;
-}
-
-/** The trace as trace.csv: a header of the field names, one line per kept sample. */
-export function traceCsv() {
-  const pg = wholeRun();
   try {
-    const names = Object.keys(state.fields);
-    const t = traceOf(pg), N = state.width;
-    const lines = [names.join(',')];
-    for (let r = 0; r < t.length / N; r++) {
-      const row = new Array(N);
-      for (let i = 0; i < N; i++) row[i] = rustNumber(t[r * N + i]);
-      lines.push(row.join(','));
-    }
-    return lines.join('\n') + '\n';
+    while (pg.step(20000)) { /* to the horizon */ }
+    return use(pg);
   } finally {
     pg.free();
   }
 }
 
+/**
+ * The trace as trace.csv (a header of the field names, one line per kept sample), in parts of at
+ * most 10,000 lines: a long run's file is larger than the longest string a browser makes.
+ */
+export function traceCsvParts() {
+  return withWholeRun((pg) => {
+    const names = Object.keys(state.fields);
+    const t = traceOf(pg), N = state.width, rows = t.length / N;
+    const parts = [names.join(',') + '\n'];
+    const row = new Array(N);
+    for (let start = 0; start < rows; start += 10000) {
+      const lines = [];
+      for (let r = start; r < Math.min(rows, start + 10000); r++) {
+        for (let i = 0; i < N; i++) row[i] = rustNumber(t[r * N + i]);
+        lines.push(row.join(','));
+      }
+      parts.push(lines.join('\n') + '\n');
+    }
+    return parts;
+  });
+}
+
+/** The whole trace.csv as one string (the tests' hook; a long run's is in parts). */
+export function traceCsv() {
+  return traceCsvParts().join('');
+}
+
 /** The whole run's summary, as `waylay simulate --json` prints it. */
 export function summaryJson() {
-  const pg = wholeRun();
-  try { return pg.summary_json(); } finally { pg.free(); }
+  return withWholeRun((pg) => pg.summary_json());
 }
 
 export function saveToml() { download(new Blob([state.toml], { type: 'application/toml' }), state.name); }
-export function saveCsv() { download(new Blob([traceCsv()], { type: 'text/csv' }), `${stem()}-trace.csv`); }
+export function saveCsv() { download(new Blob(traceCsvParts(), { type: 'text/csv' }), `${stem()}-trace.csv`); }
 export function saveJson() { download(new Blob([summaryJson() + '\n'], { type: 'application/json' }), `${stem()}-summary.json`); }
 
 /** Saves the canvas `id` as `<scenario>-<id>.png`. */

@@ -135,9 +135,13 @@ function wire() {
     try { await navigator.clipboard.writeText(location.href); $('share-status').textContent = 'link copied'; }
     catch { $('share-status').textContent = 'the address bar holds the link'; }
   });
-  for (const id of ['world', 'errors', 'signals']) $(`png-${id}`).addEventListener('click', () => savePng(id));
-  $('export-csv').addEventListener('click', saveCsv);
-  $('export-json').addEventListener('click', saveJson);
+  // An export that fails (a run that fails on the way, memory) is shown, not thrown.
+  const guarded = (fn) => () => {
+    try { fn(); } catch (e) { state.error = `error: the export failed: ${e.message ?? e}`; announce('scenario'); }
+  };
+  for (const id of ['world', 'errors', 'signals']) $(`png-${id}`).addEventListener('click', guarded(() => savePng(id)));
+  $('export-csv').addEventListener('click', guarded(saveCsv));
+  $('export-json').addEventListener('click', guarded(saveJson));
   document.addEventListener('keydown', (e) => {
     if (e.key !== ' ' || e.ctrlKey || e.metaKey || e.altKey) return;
     if (e.target.closest?.('input, textarea, select, button, a, [contenteditable]')) return;
