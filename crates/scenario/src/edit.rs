@@ -4,6 +4,7 @@
 //! where a key path is in the text.
 
 use crate::error::quoted;
+use crate::reader::number;
 use crate::sections::{control, reference};
 use toml_edit::{DocumentMut, Item, Table};
 use waylay_core::{ControllerKind, HeadingKind};
@@ -172,11 +173,6 @@ pub fn translate_reference(text: &str, dx: f64, dy: f64) -> Result<String, EditE
     };
     table.insert(key.name, toml_edit::value(value));
     Ok(doc.to_string())
-}
-
-/// A TOML number as `f64` (an integer too).
-fn number(v: &toml_edit::Value) -> Option<f64> {
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
 /// `text` with `heading.strategy` set to `kind`.

@@ -55,6 +55,15 @@ pub(crate) fn shown(v: &Value) -> String {
     }
 }
 
+/// A TOML number (a float, or an integer) as `f64`; `None` for any other value.
+pub(crate) fn number(v: &Value) -> Option<f64> {
+    match v {
+        Value::Float(f) => Some(*f.value()),
+        Value::Integer(i) => Some(*i.value() as f64),
+        _ => None,
+    }
+}
+
 fn item_start(item: &Item) -> Option<usize> {
     match item {
         Item::Value(v) => v.span().map(|s| s.start),
@@ -148,11 +157,7 @@ impl<'a> Table<'a> {
             return Err(self.fail_here(format!("{} is not a number key", key.name)));
         };
         let Some((_, v)) = self.value(key)? else { return Ok(None) };
-        let x = match v {
-            Value::Float(f) => *f.value(),
-            Value::Integer(i) => *i.value() as f64,
-            other => return Err(self.reject(key, &shown(other))),
-        };
+        let Some(x) = number(v) else { return Err(self.reject(key, &shown(v))) };
         if accepted.contains(x) {
             Ok(Some(x))
         } else {
@@ -273,9 +278,8 @@ impl<'a> Table<'a> {
         }
         let mut out = Vec::with_capacity(len);
         for x in a.iter() {
-            match x {
-                Value::Float(f) if ok(*f.value()) => out.push(*f.value()),
-                Value::Integer(i) if ok(*i.value() as f64) => out.push(*i.value() as f64),
+            match number(x) {
+                Some(x) if ok(x) => out.push(x),
                 _ => return Err(self.reject(key, &shown(v))),
             }
         }
