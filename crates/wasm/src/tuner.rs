@@ -38,7 +38,7 @@ impl Tuner {
             self.swarm.run_until(&self.objective, &mut (), None, n as usize);
             return self.swarm.stopped().is_none() || self.polish_pending();
         }
-        if let Some(opts) = self.polish.take().filter(|_| self.polish_pending_after_stop()) {
+        if let Some(opts) = self.polish.take().filter(|_| !self.cancelled()) {
             let start = self.swarm.best_position().to_vec();
             self.polished =
                 Some(polish(&self.objective, &self.objective.bounds(), &start, self.swarm.best_cost(), opts));
@@ -46,12 +46,13 @@ impl Tuner {
         false
     }
 
-    fn polish_pending_after_stop(&self) -> bool {
-        self.swarm.stopped() != Some(StopReason::Cancelled)
+    /// Whether the optimizer was cancelled (then no polish runs, as on the command line).
+    fn cancelled(&self) -> bool {
+        self.swarm.stopped() == Some(StopReason::Cancelled)
     }
 
     fn polish_pending(&self) -> bool {
-        self.polish.is_some() && self.polish_pending_after_stop()
+        self.polish.is_some() && !self.cancelled()
     }
 
     /// What runs next: the optimizer's name (`particleswarm`, `differential_evolution`),
