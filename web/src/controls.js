@@ -88,8 +88,12 @@ function syncControls() {
   syncGains();
 }
 
-/** The metrics table: one column for the run, one per ghost while comparing. */
+/** The metrics table: one column for the run, one per ghost while comparing (rebuilt only when
+ * the columns change, not at each drag move). */
 function buildMetrics() {
+  const columns = state.ghosts.map((g) => g.strategy).join(',');
+  if ($('metrics').dataset.columns === columns && $('metrics').tBodies[0]) return;
+  $('metrics').dataset.columns = columns;
   const head = el('tr', {}, [el('th', { textContent: 'metric (unit)' }), el('th', { textContent: 'this run' })]);
   for (const g of state.ghosts) head.append(el('th', { textContent: state.specs.strategies.find((s) => s.name === g.strategy).symbol }));
   const rows = state.specs.measures.map((m) => {

@@ -84,7 +84,7 @@ export function toggleCompare() {
   state.comparing = !state.comparing;
   setScenario(state.toml);
   state.playing = state.comparing;
-  announce('scenario');
+  announce('frame'); // setScenario announced the new runs; only the play state is left
 }
 
 /** Whether the main run reached its horizon. */

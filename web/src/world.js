@@ -35,9 +35,16 @@ export function toWorld(px, py) {
   return [v.cx + (px - canvas.width / 2) / v.scale, v.cy - (py - canvas.height / 2) / v.scale];
 }
 
+// The reference's path over the horizon, sampled once per set of runs (fit and backdrop share it).
+let sampled = { epoch: -1, xy: null };
+function referencePath() {
+  if (sampled.epoch !== state.epoch) sampled = { epoch: state.epoch, xy: state.run.reference_path(2000) };
+  return sampled.xy;
+}
+
 /** Frames the reference's whole path and the robot's start, with a metre of margin. */
 function fit() {
-  const path = state.run.reference_path(2000);
+  const path = referencePath();
   const p0 = state.file.robot.initial_pose;
   let [x0, x1, y0, y1] = [p0[0], p0[0], p0[1], p0[1]];
   for (let i = 0; i + 1 < path.length; i += 2) {
@@ -74,7 +81,7 @@ function drawBack() {
   figure.scale = `${tickLabel(len, len)} m`;
   g.fillStyle = '#333'; g.fillText(figure.scale, bx, by - 4);
   // The reference's path over the whole horizon, before any step.
-  const path = state.run.reference_path(2000);
+  const path = referencePath();
   g.strokeStyle = TARGET + '55'; g.lineWidth = 1.5; g.setLineDash([6, 4]);
   g.beginPath();
   for (let i = 0; i + 1 < path.length; i += 2) { const [px, py] = toPx(path[i], path[i + 1]); i ? g.lineTo(px, py) : g.moveTo(px, py); }
