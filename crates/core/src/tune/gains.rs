@@ -4,6 +4,7 @@ use super::{Bounds, Cost, Objective, TuneError};
 use crate::sim::{Scenario, Simulation};
 use crate::KinematicController;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::string::String;
 use std::sync::Arc;
@@ -260,9 +261,11 @@ pub fn cvar(costs: &mut [f64], fraction: f64) -> f64 {
 
 impl Objective for GainObjective {
     fn cost(&self, x: &[f64]) -> f64 {
+        // The cases in parallel (the polish evaluates one point at a time); collected in order,
+        // so the cost does not depend on the threads.
         let mut costs: Vec<f64> = self
             .scenarios
-            .iter()
+            .par_iter()
             .map(|s| {
                 self.runs.fetch_add(1, Ordering::Relaxed);
                 self.scenario_cost(s, x).unwrap_or_else(|| {
