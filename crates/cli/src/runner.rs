@@ -197,7 +197,7 @@ pub struct PlantUsed {
     pub torque_limit_nm: Option<f64>,
     /// The wheel speed limit in the loop (rad/s), if any.
     pub wheel_speed_limit_radps: Option<f64>,
-    /// Whether the controller saw a pose filter's estimate.
+    /// Whether the controller saw a state filter's estimate.
     pub estimator: bool,
 }
 

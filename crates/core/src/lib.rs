@@ -11,8 +11,8 @@
 //! ([`HeadingStrategy`], eqs. 9-18), the kinematic controllers ([`SlidingMode`], eqs. 19-21;
 //! [`Backstepping`], eqs. 22-23; [`Kanayama`]), the dynamic controller
 //! ([`DynamicController`]), the whole control tick ([`Tracker`]), analytic reference
-//! trajectories ([`trajectory`]), wheel-encoder odometry ([`Odometry`]) and a pose filter
-//! ([`estimation::PoseEkf`]).
+//! trajectories ([`trajectory`]), wheel-encoder odometry ([`Odometry`]) and a state filter
+//! ([`estimation::DynamicEkf`]).
 //!
 //! The `std` feature (default) adds the closed-loop simulator and metrics (`sim`) and the
 //! parallel particle swarm tuner (`tune`).

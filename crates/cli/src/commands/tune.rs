@@ -51,7 +51,7 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
         r.plant.model,
         limit(r.plant.torque_limit_nm, "N m"),
         limit(r.plant.wheel_speed_limit_radps, "rad/s"),
-        if r.plant.estimator { ", through the pose filter" } else { "" }
+        if r.plant.estimator { ", through the state filter" } else { "" }
     );
     for p in &r.params {
         say!("  {} = {:.6}   (bounds [{}, {}])", p.name, p.value, p.min, p.max);

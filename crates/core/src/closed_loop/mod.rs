@@ -29,6 +29,16 @@ use crate::{
     PostureError, RateSource, Real, RobotParams, Tick, Torques, Tracker, Velocity, VelocityLoop,
 };
 
+/// What the controller sees at a control tick instead of the truth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurement<T> {
+    /// The pose (m, m, rad): a noisy fix, or a filter's estimate.
+    pub pose: Pose<T>,
+    /// The body velocity (m/s, rad/s): the encoders' or a filter's estimate; `None`: the true
+    /// one.
+    pub velocity: Option<Velocity<T>>,
+}
+
 /// Everything a closed-loop run needs besides the reference and the noise.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopConfig<T> {
@@ -97,6 +107,7 @@ pub struct ClosedLoop<T: Real, R> {
     state: DynamicState<T>,
     step: usize,
     held: Tick<T>,
+    commanded: Torques<T>,
     applied: Torques<T>,
     prev_command: Velocity<T>,
     metrics: MetricsAccumulator<T>,
@@ -131,6 +142,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             tracker,
             step: 0,
             held: Tick::default(),
+            commanded: Torques::default(),
             applied: Torques::default(),
             prev_command: Velocity::default(),
             record: StepRecord::default(),
@@ -172,6 +184,11 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     pub fn metrics(&self) -> Metrics<T> {
         self.metrics.metrics()
     }
+    /// The wheel torques (N m) the controller commanded at the latest control tick, after the
+    /// torque limit and without the disturbance: what a state estimator on the robot knows.
+    pub fn commanded_torques(&self) -> Torques<T> {
+        self.commanded
+    }
     /// The dynamic controller in use.
     pub fn dynamic_controller(&self) -> &DynamicController<T> {
         &self.tracker.dynamic
@@ -191,6 +208,18 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         disturbance: Torques<T>,
         observer: &mut impl Observer<T>,
     ) -> Result<bool, SimError> {
+        let seen = measured.map(|pose| Measurement { pose, velocity: None });
+        self.step_measured(seen, disturbance, observer)
+    }
+
+    /// [`ClosedLoop::step`] with a velocity measurement too: the controller (the velocity loop
+    /// of eq. 8, the heading's robot speed) sees `measured.velocity` where it is given.
+    pub fn step_measured(
+        &mut self,
+        measured: Option<Measurement<T>>,
+        disturbance: Torques<T>,
+        observer: &mut impl Observer<T>,
+    ) -> Result<bool, SimError> {
         if self.finished {
             return Err(SimError::Finished);
         }
@@ -205,9 +234,10 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             return Err(fail("reference"));
         }
         if tick_now {
-            let seen = measured.unwrap_or(self.state.pose);
+            let seen = measured.map_or(self.state.pose, |m| m.pose);
+            let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
             let ahead = Lookahead { path: &self.reference, now: t, period };
-            let tick = self.tracker.tick_ahead(&seen, self.state.velocity, &target, Some(ahead), period);
+            let tick = self.tracker.tick_ahead(&seen, velocity, &target, Some(ahead), period);
             let cmd = tick.torque.command;
             if !cmd.is_finite() {
                 return Err(fail("command"));
@@ -224,8 +254,8 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                     }
                 }
             }
-            self.applied = match cfg.plant_kind {
-                PlantKind::Dynamic => tick.torque.torques + disturbance,
+            self.commanded = match cfg.plant_kind {
+                PlantKind::Dynamic => tick.torque.torques,
                 PlantKind::Kinematic => {
                     // The ideal plant jumps to the command; report the torques eq. 8 needs for
                     // that jump over one control period.
@@ -236,6 +266,10 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                     self.state.velocity = cmd;
                     cfg.model.torques_for(cmd, accel)
                 }
+            };
+            self.applied = match cfg.plant_kind {
+                PlantKind::Dynamic => self.commanded + disturbance,
+                PlantKind::Kinematic => self.commanded,
             };
             if !self.applied.is_finite() {
                 return Err(fail("torque"));

@@ -2,8 +2,8 @@
 //! disturbance torques, over any reference trajectory.
 
 use super::{Disturbance, Estimator, Reference, Scenario, ScenarioError, Trace};
-use crate::closed_loop::{ClosedLoop, LoopConfig, Metrics, Observer, SimError, StepRecord};
-use crate::estimation::{EkfNoise, PoseEkf};
+use crate::closed_loop::{ClosedLoop, LoopConfig, Measurement, Metrics, Observer, SimError, StepRecord};
+use crate::estimation::{DynamicEkf, EkfNoise};
 use crate::{DynamicController, DynamicState, Pose, Real, Torques, WheelSpeeds};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -34,7 +34,7 @@ pub struct Simulation<T: Real> {
 /// The estimator's state in a run: the filter, its encoder noise and the ticks taken.
 #[derive(Clone, Debug)]
 struct Filter<T> {
-    ekf: PoseEkf<T>,
+    ekf: DynamicEkf<T>,
     spec: Estimator<T>,
     rng: ChaCha8Rng,
     ticks: u64,
@@ -106,41 +106,51 @@ impl<T: Real> Simulation<T> {
         self.run.dynamic_controller()
     }
 
-    /// The filter at the start: the initial pose as the estimate, with the fixes' noise (floored
-    /// at 1 mm and 1 mrad, so that exact fixes keep the covariance invertible).
-    fn new_filter(s: &Scenario<T>, spec: &Estimator<T>) -> PoseEkf<T> {
+    /// The filter at the start: the initial state as the estimate, with the fixes' noise
+    /// (floored at 1 mm and 1 mrad, so that exact fixes keep the covariance positive definite)
+    /// the initial velocity known to 1 mm/s and 1 mrad/s, and the wheel-radius ratio 1.
+    fn new_filter(s: &Scenario<T>, spec: &Estimator<T>) -> DynamicEkf<T> {
         let (p, h) = s.noise.map_or((T::ZERO, T::ZERO), |n| (n.position, n.heading));
         let noise = EkfNoise {
             wheel_speed: spec.wheel_speed_std.max(T::lit(1e-4)),
             fix_position: p.max(T::lit(1e-3)),
             fix_heading: h.max(T::lit(1e-3)),
+            torque: spec.torque_std.max(T::lit(1e-6)),
+            torque_fraction: spec.torque_fraction,
+            // The simulated plant's wheels keep their radius.
+            radius_drift: T::ZERO,
         };
         let [sp, sh] = spec.initial_std;
-        let var = [sp.sq().max(T::lit(1e-12)), sp.sq().max(T::lit(1e-12)), sh.sq().max(T::lit(1e-12))];
-        PoseEkf::new(s.initial_pose, var, s.model.half_track, s.model.wheel_radius, noise)
+        let floor = |std: T| std.sq().max(T::lit(1e-12));
+        let (vp, vh, vv, vr) = (floor(sp), floor(sh), T::lit(1e-6), floor(spec.radius_scale_std));
+        let initial = DynamicState { pose: s.initial_pose, velocity: s.initial_velocity };
+        DynamicEkf::new(initial, [vp, vp, vh, vv, vv, vr], s.model, noise)
     }
 
-    /// The pose the controller sees at this control tick through the filter: the encoders
-    /// predict, a fix (the noisy pose) corrects every `fix_every` ticks.
-    fn filtered(&mut self, noisy: Option<Pose<T>>) -> Option<Pose<T>> {
+    /// What the controller sees at this control tick through the filter: the commanded torques
+    /// of the last tick predict, the encoders (the plant's wheel speeds with their noise)
+    /// correct, and so does a fix (the noisy pose) every `fix_every` ticks.
+    fn filtered(&mut self, noisy: Option<Pose<T>>) -> Option<Measurement<T>> {
         let truth = *self.run.state();
         let plant = self.scenario.plant;
         let period = self.scenario.dt * T::lit(f64::from(self.scenario.control_every.max(1)));
+        let torques = self.run.commanded_torques();
         let f = self.filter.as_mut()?;
         if f.ticks > 0 {
-            let w = truth.velocity.to_wheels(plant.half_track, plant.wheel_radius);
-            let std = f.spec.wheel_speed_std;
-            let measured = WheelSpeeds {
-                right: w.right + Self::gauss(&mut f.rng, std),
-                left: w.left + Self::gauss(&mut f.rng, std),
-            };
-            f.ekf.predict(measured, period);
+            f.ekf.predict(torques, period);
         }
+        let w = truth.velocity.to_wheels(plant.half_track, plant.wheel_radius);
+        let std = f.spec.wheel_speed_std;
+        let encoders = WheelSpeeds {
+            right: w.right + Self::gauss(&mut f.rng, std),
+            left: w.left + Self::gauss(&mut f.rng, std),
+        };
+        let _ = f.ekf.update_wheels(encoders);
         if f.ticks % u64::from(f.spec.fix_every.max(1)) == 0 {
-            let _ = f.ekf.update(&noisy.unwrap_or(truth.pose));
+            let _ = f.ekf.update_fix(&noisy.unwrap_or(truth.pose));
         }
         f.ticks += 1;
-        Some(f.ekf.pose)
+        Some(Measurement { pose: f.ekf.state.pose, velocity: Some(f.ekf.state.velocity) })
     }
 
     fn gauss(rng: &mut ChaCha8Rng, std: T) -> T {
@@ -154,16 +164,17 @@ impl<T: Real> Simulation<T> {
         let mut measured = None;
         if self.run.next_is_control_tick() {
             let pose = self.run.state().pose;
-            if let Some(n) = &self.scenario.noise {
-                measured = Some(Pose::new(
+            let noisy = self.scenario.noise.map(|n| {
+                Pose::new(
                     pose.x + Self::gauss(&mut self.noise_rng, n.position),
                     pose.y + Self::gauss(&mut self.noise_rng, n.position),
                     pose.theta + Self::gauss(&mut self.noise_rng, n.heading),
-                ));
-            }
-            if self.filter.is_some() {
-                measured = self.filtered(measured);
-            }
+                )
+            });
+            measured = match self.filter {
+                Some(_) => self.filtered(noisy),
+                None => noisy.map(|pose| Measurement { pose, velocity: None }),
+            };
             self.disturbance = match self.scenario.disturbance {
                 Disturbance::None => Torques::default(),
                 Disturbance::Constant { right, left } => Torques::new(right, left),
@@ -173,7 +184,7 @@ impl<T: Real> Simulation<T> {
                 ),
             };
         }
-        self.run.step(measured, self.disturbance, observer)
+        self.run.step_measured(measured, self.disturbance, observer)
     }
 
     /// Runs to the horizon, showing every sample to `observer`.

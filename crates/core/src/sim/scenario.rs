@@ -19,10 +19,10 @@ pub struct Noise<T> {
     pub seed: u64,
 }
 
-/// A pose filter between the sensors and the controller: the controller and the heading see the
-/// estimate of an [`crate::estimation::PoseEkf`] fed by noisy wheel-encoder speeds every control
-/// tick and by pose fixes (the measured pose, with the scenario's [`Noise`]) every `fix_every`
-/// ticks.
+/// A state filter between the sensors and the controller: the controller and the heading see the
+/// pose and the velocity that a [`crate::estimation::DynamicEkf`] estimates from the commanded
+/// torques, noisy wheel-encoder speeds every control tick and pose fixes (the measured pose, with
+/// the scenario's [`Noise`]) every `fix_every` ticks.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimator<T> {
     /// Standard deviation of each measured wheel speed (rad/s), in the simulation and as the
@@ -30,6 +30,15 @@ pub struct Estimator<T> {
     pub wheel_speed_std: T,
     /// Control ticks between pose fixes (>= 1).
     pub fix_every: u32,
+    /// Standard deviation of each wheel's torque against the commanded one, as the filter
+    /// assumes it (N m): its process noise, for what eq. 8's model does not know.
+    pub torque_std: T,
+    /// Of each wheel's torque against the commanded one as a fraction of it, as the filter
+    /// assumes it (1): a wrong mass or inertia.
+    pub torque_fraction: T,
+    /// Standard deviation of the initial estimate of the plant's wheel radius over the model's
+    /// (1 at the start), which the filter learns from the fixes.
+    pub radius_scale_std: T,
     /// Standard deviations of the initial estimate's position (m) and heading (rad).
     pub initial_std: [T; 2],
 }
@@ -90,7 +99,7 @@ pub struct Scenario<T> {
     pub control_every: u32,
     /// Measurement noise (of the pose fixes, when there is an estimator).
     pub noise: Option<Noise<T>>,
-    /// A pose filter between the sensors and the controller, if any.
+    /// A state filter between the sensors and the controller, if any.
     pub estimator: Option<Estimator<T>>,
     /// Disturbance torque.
     pub disturbance: Disturbance<T>,
@@ -239,7 +248,13 @@ impl<T: Real> Scenario<T> {
         }
         if let Some(e) = &self.estimator {
             let ok = |x: T| x.is_finite() && x >= T::ZERO;
-            if !(ok(e.wheel_speed_std) && e.initial_std.iter().all(|s| ok(*s)) && e.fix_every >= 1) {
+            if !(ok(e.wheel_speed_std)
+                && ok(e.torque_std)
+                && ok(e.torque_fraction)
+                && ok(e.radius_scale_std)
+                && e.initial_std.iter().all(|s| ok(*s))
+                && e.fix_every >= 1)
+            {
                 return Err(ScenarioError::new(
                     "estimator",
                     format!("{e:?}"),

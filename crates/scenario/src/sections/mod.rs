@@ -27,7 +27,7 @@ pub const SECTIONS: [Key; 10] = [
     section("robot", "the controller's model of the robot (Table 1), its limits and its start"),
     section("plant", "the plant driven: eq. 8 or the ideal kinematics, mismatch, noise, disturbance"),
     section("reference", "the reference trajectory (eq. 27's circle by default)"),
-    section("estimator", "a pose filter between the sensors and the controller"),
+    section("estimator", "a state filter (pose and velocity) between the sensors and the controller"),
     section("heading", "the desired heading theta_d (eqs. 9-18)"),
     section("controller", "the kinematic controller (eqs. 19-23)"),
     section("simulation", "step, horizon, control period (docs/CONVENTIONS.md, convention 2)"),
