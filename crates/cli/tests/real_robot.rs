@@ -1,7 +1,7 @@
 //! `scenarios/real-robot.toml` (gains you can flash): the README's two commands, run as a user
 //! would. The tune keeps the torque limit and converges, its 400-case campaign converges in at
 //! least 99 % with no failed run, and both are exactly what `docs/real-robot/` holds (the tune is
-//! deterministic, whatever the number of threads). The tune takes about 80 s on two cores.
+//! deterministic, whatever the number of threads). The tune takes about 110 s on two cores.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
