@@ -4,7 +4,6 @@ use super::{Bounds, Cost, Objective, TuneError};
 use crate::sim::{Scenario, Simulation};
 use crate::KinematicController;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::string::String;
 use std::sync::Arc;
@@ -259,21 +258,30 @@ pub fn cvar(costs: &mut [f64], fraction: f64) -> f64 {
     worst.sum::<f64>() / n as f64
 }
 
+/// `f` of each case, in order: in parallel where there are threads (the polish evaluates one
+/// point at a time, so its cases are all the work there is), so the cost does not depend on the
+/// thread count.
+#[cfg(not(target_arch = "wasm32"))]
+fn map_cases(cases: &[Scenario<f64>], f: impl Fn(&Scenario<f64>) -> f64 + Sync + Send) -> Vec<f64> {
+    use rayon::prelude::*;
+    cases.par_iter().map(f).collect()
+}
+
+/// The browser's module has one thread, and rayon's ordered collect would add 28 KB to it.
+#[cfg(target_arch = "wasm32")]
+fn map_cases(cases: &[Scenario<f64>], f: impl Fn(&Scenario<f64>) -> f64) -> Vec<f64> {
+    cases.iter().map(f).collect()
+}
+
 impl Objective for GainObjective {
     fn cost(&self, x: &[f64]) -> f64 {
-        // The cases in parallel (the polish evaluates one point at a time); collected in order,
-        // so the cost does not depend on the threads.
-        let mut costs: Vec<f64> = self
-            .scenarios
-            .par_iter()
-            .map(|s| {
-                self.runs.fetch_add(1, Ordering::Relaxed);
-                self.scenario_cost(s, x).unwrap_or_else(|| {
-                    self.failures.fetch_add(1, Ordering::Relaxed);
-                    self.penalty
-                })
+        let mut costs = map_cases(&self.scenarios, |s| {
+            self.runs.fetch_add(1, Ordering::Relaxed);
+            self.scenario_cost(s, x).unwrap_or_else(|| {
+                self.failures.fetch_add(1, Ordering::Relaxed);
+                self.penalty
             })
-            .collect();
+        });
         match self.aggregate {
             Aggregate::Mean => costs.iter().map(|c| c / costs.len() as f64).sum(),
             Aggregate::Worst => costs.iter().copied().fold(f64::MIN, f64::max),
