@@ -62,7 +62,7 @@ test('nothing outside web/ is served', async () => {
 });
 
 test('the release wasm stays within its budget (raw, before compression)', async () => {
-  // Measured 468,037 bytes (web/build.sh prints it); the issue's goal is 400 KB, not yet met:
+  // Measured 471,491 bytes (web/build.sh prints it); the issue's goal is 400 KB, not yet met:
   // this bound keeps it from growing unnoticed.
   const { size } = await stat(wasmPath);
   assert.ok(size <= 480_000, `${size} bytes`);
