@@ -66,6 +66,7 @@ fn the_estimator_section_is_read_and_its_keys_refused_without_it() {
     .unwrap_or_else(|e| panic!("{e}"));
     let e = f.scenario.estimator.expect("an estimator");
     assert_eq!((e.wheel_speed_std, e.fix_every, e.initial_std), (3.0, 10, [0.01, 0.01]));
+    assert_eq!((e.torque_std, e.torque_fraction, e.radius_scale_std), (0.05, 0.3, 0.02));
     assert!(waylay_scenario::load_str("n.toml", "").unwrap().scenario.estimator.is_none());
     for (bad, names) in [
         (
@@ -74,6 +75,22 @@ fn the_estimator_section_is_read_and_its_keys_refused_without_it() {
         ),
         ("[estimator]\nkind = \"ekf\"\nfix_every = 0\n", "estimator.fix_every: 0 is not accepted"),
         ("[estimator]\nkind = \"kalman\"\n", "estimator.kind: \"kalman\" is not accepted"),
+        (
+            "[estimator]\nkind = \"ekf\"\ntorque_fraction = 1e300\n",
+            "estimator.torque_fraction: 1e300 is not accepted: expected a number in [0, 10]",
+        ),
+        (
+            "[estimator]\nkind = \"ekf\"\ntorque_std = -1\n",
+            "estimator.torque_std: -1 is not accepted: expected a number in [0, 1000000]",
+        ),
+        (
+            "[estimator]\nkind = \"ekf\"\nradius_scale_std = 2\n",
+            "estimator.radius_scale_std: 2 is not accepted: expected a number in [0, 0.5]",
+        ),
+        (
+            "[estimator]\ntorque_fraction = 0.1\n",
+            "estimator.torque_fraction: has no effect with kind = \"none\"",
+        ),
     ] {
         let err = waylay_scenario::load_str("e.toml", bad).unwrap_err().to_string();
         assert!(err.contains(names), "{bad:?}: {err}");

@@ -26,21 +26,22 @@ const TORQUE_STD: Key = num(
     "torque_std",
     "N m",
     0.05,
-    Accepted::NonNegative,
+    // Beyond a million N m its variance, over R^2 M^2, leaves f64 behind.
+    Accepted::Between(0.0, 1e6),
     "standard deviation of each wheel's torque against the commanded one whatever the torque, as the filter assumes it (a disturbance)",
 );
 const TORQUE_FRACTION: Key = num(
     "torque_fraction",
     "",
     0.3,
-    Accepted::NonNegative,
+    Accepted::Between(0.0, 10.0),
     "standard deviation of each wheel's torque against the commanded one as a fraction of it, as the filter assumes it (a wrong mass or inertia)",
 );
 const RADIUS_SCALE_STD: Key = num(
     "radius_scale_std",
     "",
     0.02,
-    Accepted::NonNegative,
+    Accepted::Between(0.0, 0.5),
     "standard deviation of the initial estimate of the plant's wheel radius over the model's (1 at the start; the filter learns it from the fixes)",
 );
 const FIX_EVERY: Key = int("fix_every", 50, 1, 1_000_000, "control ticks between pose fixes");
@@ -64,6 +65,7 @@ pub const KEYS: &[Key] = &[
     KIND,
     WHEEL_SPEED_STD,
     TORQUE_STD,
+    TORQUE_FRACTION,
     RADIUS_SCALE_STD,
     FIX_EVERY,
     INITIAL_POSITION_STD,
