@@ -254,8 +254,8 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                     }
                 }
             }
-            self.commanded = match cfg.plant_kind {
-                PlantKind::Dynamic => tick.torque.torques,
+            (self.commanded, self.applied) = match cfg.plant_kind {
+                PlantKind::Dynamic => (tick.torque.torques, tick.torque.torques + disturbance),
                 PlantKind::Kinematic => {
                     // The ideal plant jumps to the command; report the torques eq. 8 needs for
                     // that jump over one control period.
@@ -264,12 +264,9 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                         (cmd.w - self.prev_command.w) / period,
                     );
                     self.state.velocity = cmd;
-                    cfg.model.torques_for(cmd, accel)
+                    let t = cfg.model.torques_for(cmd, accel);
+                    (t, t)
                 }
-            };
-            self.applied = match cfg.plant_kind {
-                PlantKind::Dynamic => self.commanded + disturbance,
-                PlantKind::Kinematic => self.commanded,
             };
             if !self.applied.is_finite() {
                 return Err(fail("torque"));
