@@ -149,11 +149,12 @@ impl<T: Real> DynamicEkf<T> {
         // The ratio scales the radius R' = rho R: the forces T / R' and the wheels' share of the
         // effective mass and inertia, 2 I_w / R'^2 and 2 L^2 I_w / R'^2.
         let r = m.wheel_radius;
+        // d(2 I_w / R'^2) / d rho = -4 I_w / (R'^2 rho), so d(v') / d rho = (v' 4 I_w / (R'^2 rho)
+        // - (T_R + T_L) / (R' rho)) / M, and likewise for w' with L^2 and L.
         let wheels = T::lit(4.0) * m.wheel_inertia / (r * r * rho);
-        let dme = -wheels;
-        let die = -wheels * m.half_track.sq();
-        let dv_drho = (-(tau.right + tau.left) / (r * rho) - accel.v * dme) / me;
-        let dw_drho = (-m.half_track * (tau.right - tau.left) / (r * rho) - accel.w * die) / ie;
+        let dv_drho = (accel.v * wheels - (tau.right + tau.left) / (r * rho)) / me;
+        let dw_drho =
+            (accel.w * (wheels * m.half_track.sq()) - m.half_track * (tau.right - tau.left) / (r * rho)) / ie;
         // d(v', w') / d(v, w, rho), each times dt.
         let dv = [z, T::TWO * mcd * u.w / me, dv_drho].map(|x| x * dt);
         let dw = [-mcd * u.w / ie, -mcd * u.v / ie, dw_drho].map(|x| x * dt);
@@ -271,8 +272,7 @@ impl<T: Real> DynamicEkf<T> {
     /// `e^T P^-1 e` (chi-square with 6 degrees of freedom for a consistent filter); `None` when
     /// `P` is not positive definite.
     pub fn nees(&self, truth: &DynamicState<T>, radius_scale: T) -> Option<T> {
-        let s = truth;
-        let mut e = [s.pose.x, s.pose.y, s.pose.theta, s.velocity.v, s.velocity.w, radius_scale];
+        let mut e = state_array(truth, radius_scale);
         for (ei, xi) in e.iter_mut().zip(self.as_array().iter()) {
             *ei -= *xi;
         }
@@ -283,8 +283,7 @@ impl<T: Real> DynamicEkf<T> {
     }
 
     fn as_array(&self) -> [T; STATE] {
-        let s = &self.state;
-        [s.pose.x, s.pose.y, s.pose.theta, s.velocity.v, s.velocity.w, self.radius_scale]
+        state_array(&self.state, self.radius_scale)
     }
 
     fn set_array(&mut self, a: &[T; STATE]) {
@@ -292,6 +291,11 @@ impl<T: Real> DynamicEkf<T> {
         self.state = DynamicState { pose: Pose::new(x, y, theta), velocity: Velocity::new(v, w) };
         self.radius_scale = rho;
     }
+}
+
+/// The filter's state vector `(x, y, theta, v, w, rho)`.
+fn state_array<T: Real>(s: &DynamicState<T>, rho: T) -> [T; STATE] {
+    [s.pose.x, s.pose.y, s.pose.theta, s.velocity.v, s.velocity.w, rho]
 }
 
 #[cfg(test)]
