@@ -29,5 +29,5 @@ pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
 pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
 pub use spline::SplinePath;
-pub use summary::{trace_row, RunSummary, TRACE_COLUMNS};
+pub use summary::{trace_row, Gains, RunSummary, TRACE_COLUMNS};
 pub use trace::Trace;

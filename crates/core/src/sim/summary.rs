@@ -3,12 +3,68 @@
 
 use super::{Metrics, PlantKind, Scenario, StepRecord};
 use crate::KinematicController;
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
 use std::string::{String, ToString};
+use std::vec::Vec;
+
+/// A controller's parameters by name, kept sorted by name: in JSON an object with sorted keys.
+///
+/// A sorted list rather than a `BTreeMap`: a run has a handful of gains, and the map's code was
+/// 5 KB of the browser's module.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Gains(Vec<(String, f64)>);
+
+impl Gains {
+    /// Sets `name` to `value` (its unit is the parameter's), keeping the names sorted.
+    pub fn insert(&mut self, name: &str, value: f64) {
+        match self.0.iter().position(|(k, _)| k.as_str() >= name) {
+            Some(i) if self.0.get(i).is_some_and(|(k, _)| k == name) => {
+                if let Some(e) = self.0.get_mut(i) {
+                    e.1 = value;
+                }
+            }
+            Some(i) => self.0.insert(i, (name.to_string(), value)),
+            None => self.0.push((name.to_string(), value)),
+        }
+    }
+
+    /// The value of `name`, if the controller has it.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.iter().find(|(k, _)| k == name).map(|(_, v)| *v)
+    }
+
+    /// `(name, value)` in the order of the names.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, f64)> {
+        self.0.iter().map(|(k, v)| (k.as_str(), *v))
+    }
+
+    /// Number of gains.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether there is none.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl Serialize for Gains {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_map(self.iter())
+    }
+}
+
+impl<'de> Deserialize<'de> for Gains {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let map = BTreeMap::<String, f64>::deserialize(d)?;
+        Ok(Gains(map.into_iter().collect()))
+    }
+}
 
 /// The summary of one run, with stable keys (units in the names).
-#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct RunSummary {
     /// Scenario title.
     pub scenario: String,
@@ -19,7 +75,7 @@ pub struct RunSummary {
     /// `dynamic` or `kinematic`.
     pub plant: String,
     /// Every controller parameter.
-    pub gains: BTreeMap<String, f64>,
+    pub gains: Gains,
     /// ITSE on the tracking error.
     pub itse_tracking: f64,
     /// ITSE on the control error (the paper's J).
@@ -69,11 +125,10 @@ impl RunSummary {
     /// The summary of metrics `m` of a run of `scenario`.
     pub fn new(title: &str, scenario: &Scenario<f64>, m: &Metrics<f64>) -> Self {
         let c = &scenario.controller;
-        // Inserted one by one: collecting sorts first, a second sort in the browser's module.
-        let mut gains = BTreeMap::new();
+        let mut gains = Gains::default();
         for n in c.param_names() {
             if let Some(v) = c.param(n) {
-                gains.insert((*n).to_string(), v);
+                gains.insert(n, v);
             }
         }
         Self {
@@ -182,4 +237,25 @@ pub fn trace_row(r: &StepRecord<f64>) -> [f64; 27] {
 
 fn is_zero(n: &u64) -> bool {
     *n == 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Gains;
+
+    #[test]
+    fn gains_stay_sorted_whatever_the_order_they_come_in_and_serialise_as_a_sorted_object() {
+        let mut a = Gains::default();
+        for (n, v) in [("k2", 2.0), ("g1", 10.0), ("k1", 1.0), ("bd", 0.5), ("g1", 11.0)] {
+            a.insert(n, v);
+        }
+        let names: std::vec::Vec<&str> = a.iter().map(|(n, _)| n).collect();
+        assert_eq!(names, ["bd", "g1", "k1", "k2"]);
+        assert_eq!((a.get("g1"), a.get("phi"), a.len()), (Some(11.0), None, 4));
+        let json = serde_json::to_string(&a).unwrap_or_default();
+        assert_eq!(json, r#"{"bd":0.5,"g1":11.0,"k1":1.0,"k2":2.0}"#);
+        let back: Gains =
+            serde_json::from_str(r#"{"k2":2.0,"bd":0.5,"k1":1.0,"g1":11.0}"#).unwrap_or_default();
+        assert_eq!(back, a);
+    }
 }
