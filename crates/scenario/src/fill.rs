@@ -8,7 +8,8 @@ use crate::edit;
 use crate::key::{Dv, Key, Ty};
 use crate::sections::{control, optimizer, plant, reference, robot, run, sweep, tune};
 use crate::InputError;
-use toml_edit::{DocumentMut, Item, Value};
+use serde::{Serialize, Serializer};
+use toml_edit::{DocumentMut, Item, Table, Value};
 use waylay_core::tune::default_params;
 
 /// Every `(path, key)` a file could spell out, for the kinds the file chooses.
@@ -92,41 +93,68 @@ pub fn filled(file: &str, text: &str) -> Result<String, InputError> {
     Ok(out)
 }
 
-/// A TOML document as JSON (numbers, strings, booleans, arrays, tables).
-pub fn to_json(text: &str) -> Option<serde_json::Value> {
+/// A TOML document as JSON text (numbers, strings, booleans, arrays, tables, in the file's
+/// order; a float JSON cannot hold, `nan` or `inf`, as `null`); `None` if `text` is not TOML.
+pub fn to_json(text: &str) -> Option<String> {
     let doc = text.parse::<DocumentMut>().ok()?;
-    Some(item_json(doc.as_item()))
+    serde_json::to_string(&Json::Item(doc.as_item())).ok()
 }
 
-fn item_json(item: &Item) -> serde_json::Value {
-    match item {
-        Item::Value(v) => value_json(v),
-        Item::Table(t) => object(t.iter().map(|(k, v)| (k, item_json(v)))),
-        Item::ArrayOfTables(a) => a.iter().map(|t| item_json(&Item::Table(t.clone()))).collect(),
-        Item::None => serde_json::Value::Null,
-    }
+/// A part of a TOML document, written as JSON while it is walked: no JSON tree is built (its
+/// maps were a tenth of the browser's module).
+enum Json<'a> {
+    Item(&'a Item),
+    Table(&'a Table),
+    Value(&'a Value),
 }
 
-fn value_json(v: &Value) -> serde_json::Value {
-    match v {
-        Value::String(s) => s.value().clone().into(),
-        Value::Integer(i) => (*i.value()).into(),
-        Value::Float(f) => {
-            serde_json::Number::from_f64(*f.value()).map_or(serde_json::Value::Null, Into::into)
+impl Serialize for Json<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match *self {
+            Json::Item(Item::Value(v)) => Json::Value(v).serialize(s),
+            Json::Item(Item::Table(t)) | Json::Table(t) => {
+                s.collect_map(t.iter().map(|(k, v)| (k, Json::Item(v))))
+            }
+            Json::Item(Item::ArrayOfTables(a)) => s.collect_seq(a.iter().map(Json::Table)),
+            Json::Item(Item::None) => s.serialize_unit(),
+            Json::Value(Value::String(v)) => s.serialize_str(v.value()),
+            Json::Value(Value::Integer(v)) => s.serialize_i64(*v.value()),
+            Json::Value(Value::Float(v)) => s.serialize_f64(*v.value()),
+            Json::Value(Value::Boolean(v)) => s.serialize_bool(*v.value()),
+            Json::Value(Value::Datetime(v)) => s.collect_str(v.value()),
+            Json::Value(Value::Array(a)) => s.collect_seq(a.iter().map(Json::Value)),
+            Json::Value(Value::InlineTable(t)) => s.collect_map(t.iter().map(|(k, v)| (k, Json::Value(v)))),
         }
-        Value::Boolean(b) => (*b.value()).into(),
-        Value::Datetime(d) => d.value().to_string().into(),
-        Value::Array(a) => a.iter().map(value_json).collect(),
-        Value::InlineTable(t) => object(t.iter().map(|(k, v)| (k, value_json(v)))),
     }
 }
 
-/// A JSON object of `pairs`, inserted one by one (collecting sorts them first: more code in the
-/// browser's module for the same map).
-fn object<'a>(pairs: impl Iterator<Item = (&'a str, serde_json::Value)>) -> serde_json::Value {
-    let mut map = serde_json::Map::new();
-    for (k, v) in pairs {
-        map.insert(k.to_string(), v);
+#[cfg(test)]
+mod tests {
+    use super::to_json;
+
+    #[test]
+    fn json_keeps_every_kind_of_toml_value_in_the_file_s_order() {
+        let text = r#"
+name = "a \"b\""
+[robot]
+mass = 4.5
+initial_pose = [0.0, -1.5, 3]
+[[tune.params]]
+name = "g1"
+bounds = { min = 0, max = 100.5 }
+[[tune.params]]
+name = "g2"
+[when]
+at = 1979-05-27T07:32:00Z
+ok = true
+odd = nan
+"#;
+        assert_eq!(
+            to_json(text).as_deref(),
+            Some(
+                r#"{"name":"a \"b\"","robot":{"mass":4.5,"initial_pose":[0.0,-1.5,3]},"tune":{"params":[{"name":"g1","bounds":{"min":0,"max":100.5}},{"name":"g2"}]},"when":{"at":"1979-05-27T07:32:00Z","ok":true,"odd":null}}"#
+            )
+        );
+        assert_eq!(to_json("[robot"), None);
     }
-    serde_json::Value::Object(map)
 }

@@ -46,9 +46,15 @@ pub(crate) fn shown(v: &Value) -> String {
         Value::Float(f) => Num(*f.value()).to_string(),
         Value::Boolean(b) => b.value().to_string(),
         Value::Array(a) => {
-            let items: Vec<String> = a.iter().take(8).map(shown).collect();
-            let more = if a.len() > 8 { ", ..." } else { "" };
-            format!("[{}{more}]", items.join(", "))
+            // Written out rather than joined: a join of `String`s beside the `&str` one of
+            // `finish` was a second copy of the same code in the browser's module.
+            let mut out = String::from("[");
+            for (i, item) in a.iter().take(8).enumerate() {
+                out.push_str(if i == 0 { "" } else { ", " });
+                out.push_str(&shown(item));
+            }
+            out.push_str(if a.len() > 8 { ", ...]" } else { "]" });
+            out
         }
         Value::InlineTable(_) => "a table".into(),
         Value::Datetime(d) => d.value().to_string(),
