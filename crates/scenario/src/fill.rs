@@ -101,7 +101,7 @@ pub fn to_json(text: &str) -> Option<String> {
 }
 
 /// A part of a TOML document, written as JSON while it is walked: no JSON tree is built (its
-/// maps were a tenth of the browser's module).
+/// tree and its maps were 9 KB of the browser's module).
 enum Json<'a> {
     Item(&'a Item),
     Table(&'a Table),
