@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the playground into web/pkg/: the release wasm of crates/wasm with its JavaScript glue
-# (wasm-bindgen-cli at exactly the version crates/wasm pins, installed if missing), shrunk by
-# binaryen's wasm-opt, the parameter specs the page builds its controls from (specs.json), the
+# Builds the playground into web/pkg/: two release modules of crates/wasm with their JavaScript
+# glue (wasm-bindgen-cli at exactly the version crates/wasm pins, installed if missing), shrunk by
+# binaryen's wasm-opt: the page's (waylay_wasm, feature `page`) and the tuning worker's
+# (waylay_tuner, feature `tuner`), which the page fetches only when Tune is pressed; the parameter specs the page builds its controls from (specs.json), the
 # paper's scenario, and a gzip and a brotli copy of each file for web/serve.sh to send.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,17 +22,23 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq && apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 rustup target add wasm32-unknown-unknown >/dev/null 2>&1 || true
-cargo build --profile wasm-release -p waylay-wasm --target wasm32-unknown-unknown
 out=web/pkg
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# module NAME FEATURE: the crate built with only FEATURE, as $tmp/NAME.js and $tmp/NAME_bg.wasm.
 # wasm-opt runs before wasm-bindgen: Debian's binaryen (108) predates the externref table that
 # wasm-bindgen adds, and mis-handles it afterwards. The features come from the module's
 # target_features section; the names and debug sections go.
-wasm-opt -Oz --converge --strip-debug --strip-producers \
-  target/wasm32-unknown-unknown/wasm-release/waylay_wasm.wasm -o "$tmp/waylay_wasm.wasm"
-wasm-bindgen --target web --no-typescript --out-dir "$tmp" "$tmp/waylay_wasm.wasm"
-rm "$tmp/waylay_wasm.wasm"
+module() {
+  cargo build --profile wasm-release -p waylay-wasm --target wasm32-unknown-unknown \
+    --no-default-features --features "$2"
+  wasm-opt -Oz --converge --strip-debug --strip-producers \
+    target/wasm32-unknown-unknown/wasm-release/waylay_wasm.wasm -o "$tmp/$1.wasm"
+  wasm-bindgen --target web --no-typescript --out-name "$1" --out-dir "$tmp" "$tmp/$1.wasm"
+  rm "$tmp/$1.wasm"
+}
+module waylay_wasm page
+module waylay_tuner tuner
 cargo run -q -p waylay-wasm --example specs > "$tmp/specs.json"
 cp scenarios/paper-circle.toml "$tmp/paper-circle.toml"
 for f in "$tmp"/*; do
@@ -41,4 +48,4 @@ done
 mkdir -p "$out"
 rm -f "$out"/*
 mv "$tmp"/* "$out"/
-wc -c "$out/waylay_wasm_bg.wasm" "$out/waylay_wasm_bg.wasm.gz" "$out/waylay_wasm_bg.wasm.br"
+wc -c "$out"/waylay_*_bg.wasm*

@@ -1,6 +1,7 @@
 // Runs a tuning (the wasm Tuner: the scenario's optimizer, then its polish) off the main thread,
 // one iteration per message turn, so that a cancel message is seen between iterations.
-import init, { Tuner } from './pkg/waylay_wasm.js';
+// The tuner's own module (web/build.sh): the page's module does not carry the optimizer.
+import init, { Tuner } from './pkg/waylay_tuner.js';
 
 let cancelled = false;
 const turn = () => new Promise((r) => setTimeout(r, 0));
@@ -28,8 +29,7 @@ self.onmessage = async (ev) => {
     }
     if (cancelled) t.cancel();
     report();
-    const tuned = t.tuned_toml(m.toml);
-    self.postMessage({ type: cancelled ? 'cancelled' : 'done', tuned, reason: t.stop_reason() ?? 'stopped', ...state() });
+    self.postMessage({ type: cancelled ? 'cancelled' : 'done', reason: t.stop_reason() ?? 'stopped', ...state() });
   } catch (e) {
     self.postMessage({ type: 'error', message: e.message ?? String(e) });
   }

@@ -49,12 +49,15 @@ export async function stop() {
 
 /**
  * A new page at `width`x`height` on the playground (with `hash`), ready; `page.problems` collects
- * every console error and uncaught exception.
+ * every console error and uncaught exception, `page.fetched` the path of every request the page
+ * and its workers made.
  */
 export async function open({ width = 1280, height = 900, hash = '' } = {}) {
   const page = await context.newPage();
   await page.setViewportSize({ width, height });
   page.problems = [];
+  page.fetched = [];
+  page.on('request', (r) => page.fetched.push(new URL(r.url()).pathname));
   page.on('console', (m) => { if (m.type() === 'error') page.problems.push(m.text()); });
   page.on('pageerror', (e) => page.problems.push(String(e)));
   await page.goto(base + hash);

@@ -32,6 +32,9 @@ test('the page loads without console errors, with the paper scenario and the ref
   // The browser got the module compressed (web/serve.sh's precompressed copy).
   const wasm = await page.evaluate(() => performance.getEntriesByType('resource').filter((e) => e.name.endsWith('.wasm')).map((e) => [e.encodedBodySize, e.decodedBodySize])[0]);
   assert.ok(wasm[0] < wasm[1] * 0.5, `${wasm}`);
+  // The tuner's module waits for Tune.
+  assert.ok(page.fetched.includes('/pkg/waylay_wasm_bg.wasm'), `${page.fetched}`);
+  assert.ok(!page.fetched.some((p) => p.includes('waylay_tuner')), `${page.fetched}`);
 });
 
 test('the controls are built from the specs the scenario crate exports for the browser', async () => {

@@ -110,6 +110,17 @@ test('a tune whose worker cannot start reports why and frees the buttons', async
   await p.close();
 });
 
+test('a tune whose module cannot be fetched reports why and frees the buttons', async () => {
+  const p = await open();
+  await p.route('**/waylay_tuner_bg.wasm', (r) => r.fulfill({ status: 404, body: 'gone' }));
+  await p.click('#tune');
+  await p.waitForFunction(() => window.__waylay.state.tune.result === 'error', null, { timeout: 30000 });
+  assert.match(await p.textContent('#tune-status'), /^failed: /);
+  assert.equal(await p.isEnabled('#tune'), true);
+  assert.equal(await p.isDisabled('#cancel'), true);
+  await p.close();
+});
+
 test('a broken share link is reported and the paper scenario loads instead', async () => {
   const bad = await open({ hash: '#name=x.toml&toml=not*base64' });
   assert.match(await bad.textContent('#error-text'), /the link's scenario cannot be read/);

@@ -61,9 +61,11 @@ test('nothing outside web/ is served', async () => {
   }
 });
 
-test('the release wasm stays within its budget (raw, before compression)', async () => {
-  // Measured 471,491 bytes (web/build.sh prints it); the issue's goal is 400 KB, not yet met:
-  // this bound keeps it from growing unnoticed.
-  const { size } = await stat(wasmPath);
-  assert.ok(size <= 480_000, `${size} bytes`);
+test('each release module stays within 400 KB (raw, before compression)', async () => {
+  // web/build.sh prints both: the page's module and the tuning worker's, which the page fetches
+  // only when Tune is pressed.
+  for (const name of ['waylay_wasm_bg.wasm', 'waylay_tuner_bg.wasm']) {
+    const { size } = await stat(join(root, 'web', 'pkg', name));
+    assert.ok(size <= 400_000, `${name}: ${size} bytes`);
+  }
 });

@@ -22,9 +22,12 @@ test('a finished tune applies the polished gains, and Revert restores the ones b
     const el = document.getElementById('tune-status');
     new MutationObserver(() => window.__statuses.push(el.textContent)).observe(el, { childList: true, characterData: true, subtree: true });
   });
+  assert.ok(!page.fetched.some((p) => p.includes('waylay_tuner')), 'no tuner before Tune');
   await page.click('#tune');
   await page.waitForFunction(() => window.__waylay.state.tune.result, null, { timeout: 120000 });
   assert.equal(await page.evaluate(() => window.__waylay.state.tune.result), 'done');
+  // The worker fetched the tuner's own module.
+  assert.ok(page.fetched.includes('/pkg/waylay_tuner_bg.wasm'), `${page.fetched}`);
   const phases = new Set(await page.evaluate(() => window.__statuses.map((s) => s.split(' ')[0])));
   assert.deepEqual([...phases], ['starting:', 'particleswarm', 'polish', 'done']);
   const status = await page.textContent('#tune-status');

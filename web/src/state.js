@@ -19,7 +19,7 @@ export const state = {
   carry: 0, // integration steps owed to the next frame
   epoch: 0, // counts rebuilt runs: the drawings start their incremental layers again
   view: { cx: 0, cy: 0, scale: 35, fitted: false }, // world (m) to canvas (px)
-  tune: { worker: null, history: [], before: null, status: '', offer: null },
+  tune: { worker: null, history: [], toml: null, status: '', offer: null },
 };
 
 const listeners = new Map();

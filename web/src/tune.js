@@ -1,8 +1,10 @@
-// Tuning in a Web Worker (web/worker.js steps the wasm Tuner one iteration per message turn).
+// Tuning in a Web Worker (web/worker.js steps the wasm Tuner, a module of its own, one iteration
+// per message turn); the page writes the gains it reports into the scenario.
 // Done: the tuned gains are applied, and Revert brings back the ones from before. Cancel: the
 // gains stay as they were, and "Apply best so far" offers the swarm's best. A failure is shown.
 import { state, announce, messageOf } from './state.js';
 import { setScenario } from './scenario.js';
+import { set_params } from '../pkg/waylay_wasm.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -29,7 +31,19 @@ function gainsText(m) {
   return m.names.map((n, i) => `${n} = ${m.position[i]}`).join(', ');
 }
 
+/** The tuned text: the scenario as it was when the tuning started, with the gains in `m`. */
+function tunedText(m) {
+  return set_params(state.tune.toml, m.names, Float64Array.from(m.position));
+}
+
 function onMessage(m) {
+  if (m.type === 'done' || m.type === 'cancelled') {
+    try {
+      m = { ...m, tuned: tunedText(m) };
+    } catch (e) {
+      m = { type: 'error', message: messageOf(e) };
+    }
+  }
   if (m.type === 'progress') {
     $('progress').max = m.max; $('progress').value = m.iteration;
     state.tune.history.push(m.best);
@@ -61,6 +75,7 @@ export function startTune() {
   state.tune.worker = worker;
   state.tune.history = [];
   state.tune.result = null;
+  state.tune.toml = state.toml;
   offer('', null);
   $('tune').disabled = true; $('cancel').disabled = false; $('progress').value = 0;
   status('starting: the first swarm is being evaluated');

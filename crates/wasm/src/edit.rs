@@ -45,11 +45,26 @@ pub fn set_controller(toml: &str, kind: &str) -> Result<String, JsError> {
     edit::set_controller(toml, kind).map_err(js)
 }
 
+/// `toml` with the tuned gains written into its `[controller]` section: `names[i]` set to
+/// `values[i]` (a tuned `bd` as `b`, `d` removed), as `waylay tune` writes `tuned.toml`. The
+/// worker's `Tuner` reports the names and values; the page, which edits, writes them.
+#[wasm_bindgen]
+pub fn set_params(toml: &str, names: Vec<String>, values: Vec<f64>) -> Result<String, JsError> {
+    if names.len() != values.len() {
+        return Err(JsError::new(&format!(
+            "error: set_params: {} names for {} values",
+            names.len(),
+            values.len()
+        )));
+    }
+    let params: Vec<(String, f64)> = names.into_iter().zip(values).collect();
+    edit::set_params(toml, &params).map_err(js)
+}
+
 /// The scenario with every default that applies filled in, as JSON (what `waylay validate`
 /// prints); throws the command line's message for a bad scenario, located in `file`.
 #[wasm_bindgen]
 pub fn scenario_json(toml: &str, file: &str) -> Result<String, JsError> {
     let filled = waylay_scenario::fill::filled(file, toml).map_err(crate::js_error)?;
-    let json = waylay_scenario::fill::to_json(&filled).unwrap_or_default();
-    Ok(json.to_string())
+    Ok(waylay_scenario::fill::to_json(&filled).unwrap_or_else(|| "null".into()))
 }

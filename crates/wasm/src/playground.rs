@@ -4,7 +4,7 @@ use wasm_bindgen::prelude::*;
 use waylay_core::sim::{trace_row, Observer, RunSummary, Simulation, StepRecord, TRACE_COLUMNS};
 use waylay_core::trajectory::Trajectory;
 use waylay_core::tune::Metric;
-use waylay_scenario::{load_str, ScenarioFile};
+use waylay_scenario::load_str;
 
 /// The most samples [`Playground::reference_path`] takes, whatever it is asked.
 const MAX_PATH_SAMPLES: u32 = 20_000;
@@ -35,7 +35,9 @@ impl Observer<f64> for Recorder {
 /// A run built from scenario TOML, stepped by the page.
 #[wasm_bindgen]
 pub struct Playground {
-    loaded: ScenarioFile,
+    /// The scenario's title (the summary's `scenario`).
+    title: String,
+    /// The run, which owns the scenario.
     sim: Simulation<f64>,
     recorder: Recorder,
     done: bool,
@@ -48,12 +50,11 @@ impl Playground {
     #[wasm_bindgen(constructor)]
     pub fn new(toml: &str, file: &str) -> Result<Playground, JsError> {
         let loaded = load_str(file, toml).map_err(crate::js_error)?;
-        let sim =
-            Simulation::new(loaded.scenario.clone()).map_err(|e| JsError::new(&format!("error: {e}")))?;
-        let decimation = loaded.trace_decimation.max(1);
+        let (title, decimation) = (loaded.title(), loaded.trace_decimation.max(1));
+        let sim = Simulation::new(loaded.scenario).map_err(|e| JsError::new(&format!("error: {e}")))?;
         let capacity = (sim.total_steps() / decimation + 2) * N;
         Ok(Playground {
-            loaded,
+            title,
             sim,
             recorder: Recorder {
                 state: [f64::NAN; N],
@@ -118,12 +119,12 @@ impl Playground {
 
     /// The horizon (s).
     pub fn horizon(&self) -> f64 {
-        self.loaded.scenario.horizon
+        self.sim.scenario().horizon
     }
 
     /// The summary so far, as `waylay simulate --json` prints it (equal to it at the horizon).
     pub fn summary_json(&self) -> String {
-        let s = RunSummary::new(&self.loaded.title(), &self.loaded.scenario, &self.sim.metrics());
+        let s = RunSummary::new(&self.title, self.sim.scenario(), &self.sim.metrics());
         serde_json::to_string_pretty(&s).unwrap_or_default()
     }
 
@@ -138,8 +139,8 @@ impl Playground {
     /// 2, at most 20,000), as `x0, y0, x1, y1, ...` (m): the path drawn before the run.
     pub fn reference_path(&self, samples: u32) -> Vec<f64> {
         let n = samples.clamp(2, MAX_PATH_SAMPLES);
-        let reference = &self.loaded.scenario.reference;
-        let horizon = self.loaded.scenario.horizon;
+        let reference = &self.sim.scenario().reference;
+        let horizon = self.sim.scenario().horizon;
         (0..n)
             .flat_map(|i| {
                 let s = reference.sample(horizon * f64::from(i) / f64::from(n - 1));
@@ -150,7 +151,7 @@ impl Playground {
 
     /// The reference's pose at `t` (s) as `[x (m), y (m), theta (rad)]`.
     pub fn target_pose(&self, t: f64) -> Vec<f64> {
-        let s = self.loaded.scenario.reference.sample(t);
+        let s = self.sim.scenario().reference.sample(t);
         vec![s.pose.x, s.pose.y, s.pose.theta]
     }
 

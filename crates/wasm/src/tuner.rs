@@ -117,12 +117,6 @@ impl Tuner {
     pub fn failed_runs(&self) -> u64 {
         self.objective.failures()
     }
-
-    /// The scenario text with the best gains written into its `[controller]` section.
-    pub fn tuned_toml(&self, toml: &str) -> Result<String, JsError> {
-        let params: Vec<(String, f64)> = self.param_names().into_iter().zip(self.best_position()).collect();
-        waylay_scenario::edit::set_params(toml, &params).map_err(|e| JsError::new(&format!("error: {e}")))
-    }
 }
 
 #[cfg(test)]
