@@ -18,20 +18,24 @@ pub struct Gains(Vec<(String, f64)>);
 impl Gains {
     /// Sets `name` to `value` (its unit is the parameter's), keeping the names sorted.
     pub fn insert(&mut self, name: &str, value: f64) {
-        match self.0.iter().position(|(k, _)| k.as_str() >= name) {
-            Some(i) if self.0.get(i).is_some_and(|(k, _)| k == name) => {
+        match self.find(name) {
+            Ok(i) => {
                 if let Some(e) = self.0.get_mut(i) {
                     e.1 = value;
                 }
             }
-            Some(i) => self.0.insert(i, (name.to_string(), value)),
-            None => self.0.push((name.to_string(), value)),
+            Err(i) => self.0.insert(i, (name.to_string(), value)),
         }
     }
 
     /// The value of `name`, if the controller has it.
     pub fn get(&self, name: &str) -> Option<f64> {
-        self.0.iter().find(|(k, _)| k == name).map(|(_, v)| *v)
+        self.find(name).ok().and_then(|i| self.0.get(i)).map(|(_, v)| *v)
+    }
+
+    /// Where `name` is, or where it would go.
+    fn find(&self, name: &str) -> Result<usize, usize> {
+        self.0.binary_search_by(|(k, _)| k.as_str().cmp(name))
     }
 
     /// `(name, value)` in the order of the names.
