@@ -2,8 +2,9 @@
 # Builds the playground into web/pkg/: two release modules of crates/wasm with their JavaScript
 # glue (wasm-bindgen-cli at exactly the version crates/wasm pins, installed if missing), shrunk by
 # binaryen's wasm-opt: the page's (waylay_wasm, feature `page`) and the tuning worker's
-# (waylay_tuner, feature `tuner`), which the page fetches only when Tune is pressed; the parameter specs the page builds its controls from (specs.json), the
-# paper's scenario, and a gzip and a brotli copy of each file for web/serve.sh to send.
+# (waylay_tuner, feature `tuner`), which the page fetches only when Tune is pressed. Beside them:
+# the parameter specs the page builds its controls from (specs.json), the paper's scenario, and a
+# gzip and a brotli copy of each file for web/serve.sh to send.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 version=$(sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' crates/wasm/Cargo.toml)
