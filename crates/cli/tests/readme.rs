@@ -21,6 +21,11 @@ const ELSEWHERE: &[(&str, &str)] = &[
         "crates/cli/tests/real_robot.rs runs it (80 s) and checks docs/real-robot",
     ),
     ("sweep runs/real-robot/tuned.toml", "crates/cli/tests/real_robot.rs runs it on the tune it made"),
+    (
+        "reproduce --out reproduction/",
+        "crates/cli/tests/reproduce.rs runs it and checks it against docs/reproduction",
+    ),
+    ("cargo test -- --ignored", "the slow tier; .ci/run runs it after the README's test command"),
 ];
 
 /// The commands of the README's `sh` blocks, comments removed, in order.
@@ -43,6 +48,7 @@ fn readme_commands() -> Vec<String> {
 }
 
 #[test]
+#[ignore = "slow tier: every README command, `compare --tune` and the full reproduction among them (about 17 min)"]
 fn every_readme_command_runs() {
     let commands = readme_commands();
     assert!(commands.len() >= 10, "the README shows its commands in sh blocks: {commands:?}");
@@ -78,13 +84,7 @@ fn every_readme_command_runs() {
     }
     assert!(ran >= 8, "{ran} waylay commands ran");
     // What they wrote is there, from a scratch folder as a user would have it.
-    for f in [
-        "my.toml",
-        "runs/circle/trace.csv",
-        "runs/tuned/tuned.toml",
-        "runs/compare/compare.json",
-        "reproduction/REPORT.md",
-    ] {
+    for f in ["my.toml", "runs/circle/trace.csv", "runs/tuned/tuned.toml", "runs/compare/compare.json"] {
         assert!(scratch.path().join(f).exists(), "{f}");
     }
 }

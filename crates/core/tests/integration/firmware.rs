@@ -17,7 +17,7 @@ fn firmware_output() -> String {
 }
 
 fn build_and_run() -> String {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/firmware");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/firmware");
     let build = Command::new(env!("CARGO"))
         .args(["build", "--release", "--quiet"])
         .current_dir(&dir)
