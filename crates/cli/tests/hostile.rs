@@ -152,17 +152,20 @@ fn bad_arguments_and_files_exit_2() {
     std::fs::write(&big, format!("{}\n# {}\n", paper(), "x".repeat(2 << 20))).unwrap();
     let binary = dir.path().join("bin.toml");
     std::fs::write(&binary, [0xff_u8, 0xfe, 0x00, 0x41]).unwrap();
+    let long_line = dir.path().join("long-line.csv");
+    std::fs::write(&long_line, "t".repeat(2 << 20)).unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["validate", "/dev/zero"], "longer than 1048576 bytes"),
+        (vec!["validate", "/dev/zero"], "not a regular file"),
         (vec!["validate", big.to_str().unwrap()], "longer than 1048576 bytes"),
-        (vec!["validate", binary.to_str().unwrap()], "not UTF-8"),
+        (vec!["validate", binary.to_str().unwrap()], "bin.toml:1:1: not UTF-8"),
         (vec!["validate", dir.path().to_str().unwrap()], "cannot read the scenario"),
         (vec!["validate", "no-such-file.toml"], "cannot read the scenario"),
         (vec!["--threads", "10000", "simulate", p.to_str().unwrap()], "--threads 10000 is not accepted"),
         (vec!["--threads", "0", "tune", p.to_str().unwrap()], "--threads 0 is not accepted"),
         (vec!["sweep", p.to_str().unwrap()], "has no [sweep] section"),
         (vec!["plot", "no-such-trace.csv"], "cannot read the trace"),
-        (vec!["plot", "/dev/zero"], "/dev/zero:1: a line longer than"),
+        (vec!["plot", "/dev/zero"], "/dev/zero: cannot read the trace: is not a regular file"),
+        (vec!["plot", long_line.to_str().unwrap()], "long-line.csv:1: a line longer than"),
     ];
     for (args, message) in cases {
         let o = run(&args);
@@ -202,9 +205,10 @@ fn output_folders_are_checked_before_the_work_and_complete_or_absent() {
     let foreign = dir.path().join("foreign");
     std::fs::create_dir(&foreign).unwrap();
     std::fs::write(foreign.join("notes.txt"), "mine").unwrap();
-    for (out, message) in
-        [(&a_file, "exists and is not a folder"), (&foreign, "is not a waylay output folder")]
-    {
+    for (out, message) in [
+        (&a_file, "exists and is not a folder"),
+        (&foreign, "is not empty and is not a waylay output folder"),
+    ] {
         for cmd in ["simulate", "tune", "compare"] {
             let o = run(&[cmd, p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
             assert_eq!(o.status.code(), Some(2), "{cmd}: {}", stderr(&o));
@@ -213,18 +217,20 @@ fn output_folders_are_checked_before_the_work_and_complete_or_absent() {
     }
     assert_eq!(std::fs::read_to_string(&a_file).unwrap(), "mine");
     assert_eq!(std::fs::read_to_string(foreign.join("notes.txt")).unwrap(), "mine");
-    // A missing parent is created; a rerun replaces the whole folder, leaving nothing of the first.
+    // A missing parent is created; a rerun replaces the whole folder when it holds only what
+    // the first run wrote.
     let out = dir.path().join("deep/er/run");
     let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    std::fs::write(out.join("stale.svg"), "old").unwrap();
-    // What a killed run leaves beside it goes with the next run.
+    std::fs::remove_file(out.join("xy.svg")).unwrap();
+    // What a killed run leaves beside it (marked as a folder being built) goes with the next run.
     let killed = out.parent().unwrap().join(".waylay-partial-run-killed");
     std::fs::create_dir(&killed).unwrap();
     std::fs::write(killed.join("trace.csv"), "half").unwrap();
+    std::fs::write(killed.join(".waylay-staging"), "").unwrap();
     let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!out.join("stale.svg").exists() && out.join("trace.csv").exists());
+    assert!(out.join("xy.svg").exists() && out.join("trace.csv").exists());
     let names: Vec<String> = std::fs::read_dir(out.parent().unwrap())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

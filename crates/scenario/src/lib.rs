@@ -135,6 +135,16 @@ impl ScenarioFile {
 pub fn load(path: &Path) -> Result<ScenarioFile, InputError> {
     let name = path.display().to_string();
     let fail = |m: String| InputError::new(name.clone(), None, String::new(), m);
+    // A FIFO or a device would block the read or never end: only a regular file is a scenario.
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => {
+            return Err(fail(
+                "cannot read the scenario: not a regular file (a folder, a device, a FIFO or a socket)"
+                    .into(),
+            ))
+        }
+        _ => {}
+    }
     let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read the scenario: {e}")))?;
     let mut bytes = Vec::new();
     file.take(MAX_FILE_BYTES + 1)
@@ -143,8 +153,18 @@ pub fn load(path: &Path) -> Result<ScenarioFile, InputError> {
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(fail(format!("longer than {MAX_FILE_BYTES} bytes: not a scenario file")));
     }
-    let text = String::from_utf8(bytes)
-        .map_err(|e| fail(format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let column = String::from_utf8_lossy(&valid[line_start..]).chars().count() + 1;
+        InputError::new(
+            name.clone(),
+            Some((line, column)),
+            String::new(),
+            "not UTF-8 text: a scenario is UTF-8".into(),
+        )
+    })?;
     load_str(&name, &text)
 }
 

@@ -1,9 +1,9 @@
 //! `waylay plot TRACE.csv`: redraws the figures from a saved trace.
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use crate::export::csv::TraceTable;
-use crate::export::figures::{run_figures, Format, Run};
-use crate::output::OutDir;
+use crate::export::figures::{run_figure_names, run_figures, Format, Run};
+use crate::output::{is_intact_output, rerecord, OutDir};
 use crate::say;
 use std::path::Path;
 
@@ -26,12 +26,35 @@ pub fn run(trace: &Path, out: Option<&Path>, format: Format) -> CliResult<()> {
             (beside.clone(), beside)
         }
     };
+    let in_output = dir.is_none() && is_intact_output(&into);
+    if dir.is_none() && !in_output {
+        refuse_to_replace(&into, format)?;
+    }
     let figures = run_figures(&into, format, "", &title, &[run])?;
     if let Some(d) = dir {
         d.commit()?;
+    } else if in_output {
+        rerecord(&into)?;
     }
     for f in figures {
         say!("wrote {}", shown.join(f).display());
+    }
+    Ok(())
+}
+
+/// Beside a trace that is not in an intact waylay output folder, the figures may only be new
+/// files: one of their names taken there is refused before any work.
+fn refuse_to_replace(beside: &Path, format: Format) -> CliResult<()> {
+    for name in run_figure_names("").map(|n| format.file(&n)) {
+        let at = beside.join(&name);
+        if std::fs::symlink_metadata(&at).is_ok() {
+            return Err(CliError::Input(format!(
+                "{} exists, and {} is not a waylay output folder that holds only waylay's files: it is not \
+                 replaced; plot with --out DIR",
+                at.display(),
+                beside.display()
+            )));
+        }
     }
     Ok(())
 }

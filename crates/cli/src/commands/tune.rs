@@ -3,7 +3,7 @@
 
 use crate::error::{CliError, CliResult};
 use crate::export::{figures, json};
-use crate::output::{read_bounded, write_atomic, OutDir};
+use crate::output::{check_replaceable, read_bounded, write_atomic, write_new, OutDir};
 use crate::runner::{
     fingerprint, progress_bar, tune_scenario, Checkpoint, Start, TuneReport, CHECKPOINT_FORMAT,
     MAX_CHECKPOINT_BYTES,
@@ -121,17 +121,13 @@ fn read_checkpoint(
     Ok(c)
 }
 
-/// Checks before the work that `path` can be written (its folder exists or can be made).
-fn probe_writable(path: &Path, what: &str) -> CliResult<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let ok = std::fs::create_dir_all(dir).is_ok()
-        && !path.is_dir()
-        && tempfile::Builder::new().prefix(crate::output::TEMP_PREFIX).tempfile_in(dir).is_ok();
-    if ok {
-        Ok(())
-    } else {
-        Err(CliError::Input(format!("{what} {}: cannot be written there", path.display())))
-    }
+/// Whether `text` is a checkpoint waylay wrote (of any tuning problem): only those may be
+/// replaced by `--checkpoint`.
+fn is_checkpoint(text: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| {
+        v.get("format").is_some_and(serde_json::Value::is_u64)
+            && v.get("problem_fingerprint").is_some_and(serde_json::Value::is_string)
+    })
 }
 
 /// The command.
@@ -150,9 +146,10 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
             }
         }
     }
+    if let Some(p) = &args.checkpoint {
+        check_replaceable(p, "--checkpoint", path, is_checkpoint)?;
+    }
     let dir = args.out.as_deref().map(OutDir::prepare).transpose()?;
-    let checkpoint = args.checkpoint.clone().unwrap_or_else(|| fallback_checkpoint(args));
-    probe_writable(&checkpoint, "--checkpoint")?;
     let cancel = cancel_on_ctrl_c();
     objective.set_cancel(Arc::clone(&cancel));
     let saver = Saver { fingerprint: fingerprint(&file, &objective), seed: start.seed() };
@@ -164,14 +161,17 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
     let tuned = tune_scenario(&file, &file.scenario, &objective, start, &cancel, &bar, &mut save)?;
     let report = &tuned.report;
     if report.stop_reason == StopReason::Cancelled {
-        saver.write(&checkpoint, &tuned.swarm, tuned.counters, report.seconds)?;
-        let saved = checkpoint.display();
+        let saved = match &args.checkpoint {
+            Some(p) => saver.write(p, &tuned.swarm, tuned.counters, report.seconds).map(|()| p.clone()),
+            None => saver.write_new(&fallback_checkpoint(args), &tuned.swarm, tuned.counters, report.seconds),
+        }?;
+        let saved = saved.display();
         return Err(CliError::Run(format!(
             "interrupted after {} iterations; state saved to {saved}; continue with --resume {saved}",
             report.iterations
         )));
     }
-    refuse_all_failed(&file, report)?;
+    refuse_all_failed(&file, report, args.checkpoint.as_deref())?;
     if args.json {
         say!("{}", json::to_text(report)?);
     } else {
@@ -183,7 +183,8 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
     }
 }
 
-/// Where Ctrl-C saves the state without `--checkpoint`: where the user will find it.
+/// Where Ctrl-C saves the state without `--checkpoint`: where the user will find it (or, when
+/// that name is taken, the first free one after it: nothing is replaced).
 fn fallback_checkpoint(args: &TuneArgs) -> PathBuf {
     args.out.as_ref().map_or_else(
         || PathBuf::from("waylay-tune-checkpoint.json"),
@@ -207,7 +208,7 @@ struct Saver {
 }
 
 impl Saver {
-    fn write(&self, to: &Path, swarm: &Swarm, (runs, failures): (u64, u64), seconds: f64) -> CliResult<()> {
+    fn text(&self, swarm: &Swarm, (runs, failures): (u64, u64), seconds: f64) -> CliResult<String> {
         let c = Checkpoint {
             format: CHECKPOINT_FORMAT,
             problem_fingerprint: self.fingerprint.clone(),
@@ -217,21 +218,42 @@ impl Saver {
             seconds,
             swarm: swarm.clone(),
         };
-        write_atomic(to, serde_json::to_string(&c).map_err(CliError::run)?.as_bytes())
+        serde_json::to_string(&c).map_err(CliError::run)
+    }
+
+    fn write(&self, to: &Path, swarm: &Swarm, counters: (u64, u64), seconds: f64) -> CliResult<()> {
+        write_atomic(to, self.text(swarm, counters, seconds)?.as_bytes())
+    }
+
+    fn write_new(&self, to: &Path, swarm: &Swarm, counters: (u64, u64), seconds: f64) -> CliResult<PathBuf> {
+        write_new(to, self.text(swarm, counters, seconds)?.as_bytes())
     }
 }
 
-/// A tuning whose best position still failed tuned nothing: an error, and nothing is written.
-fn refuse_all_failed(file: &ScenarioFile, report: &TuneReport) -> CliResult<()> {
+/// A tuning whose best position still failed tuned nothing: an error, and no result is written.
+fn refuse_all_failed(file: &ScenarioFile, report: &TuneReport, checkpoint: Option<&Path>) -> CliResult<()> {
     if report.best_cost < file.tune.penalty {
         return Ok(());
     }
-    Err(CliError::Run(format!(
-        "every position the swarm tried failed ({} of {} runs diverged or left the command bound, each costing \
-         tune.penalty = {}); no gains were tuned and nothing was written. Narrow tune.params or raise \
-         tune.command_bound_v/w",
-        report.failed_runs, report.runs, file.tune.penalty
-    )))
+    let written = match checkpoint {
+        Some(p) => format!("nothing was written but the checkpoint {}", p.display()),
+        None => "nothing was written".to_string(),
+    };
+    let why = if report.failed_runs == report.runs {
+        format!(
+            "every position the swarm tried failed ({} of {} runs diverged or left the command bound, each costing \
+             tune.penalty = {}). Narrow tune.params or raise tune.command_bound_v/w",
+            report.failed_runs, report.runs, file.tune.penalty
+        )
+    } else {
+        format!(
+            "no position the swarm tried cost less than tune.penalty = {} ({} of {} runs failed; the others cost at \
+             least that much). Lower the cost's weights or the constraints' weight, loosen the constraints, or raise \
+             tune.penalty",
+            file.tune.penalty, report.failed_runs, report.runs
+        )
+    };
+    Err(CliError::Run(format!("{why}; no gains were tuned and {written}")))
 }
 
 /// The scenario text with the tuned values written into `[controller]` (comments kept) and a

@@ -102,6 +102,8 @@ impl TraceTable {
     /// needs the columns the figures draw and at least one row.
     pub fn read(path: &Path) -> CliResult<Self> {
         let bad = |m: String| CliError::Input(format!("{}{m}", path.display()));
+        crate::output::refuse_unreadable(path)
+            .map_err(|why| bad(format!(": cannot read the trace: {why}")))?;
         let f = std::fs::File::open(path).map_err(|e| bad(format!(": cannot read the trace: {e}")))?;
         let mut r = csv::ReaderBuilder::new().flexible(true).from_reader(Lines { inner: f, line: 0 });
         let header: Vec<String> = r

@@ -57,6 +57,30 @@ pub struct Metrics<T> {
     pub steps: u64,
 }
 
+impl<T: Real> Metrics<T> {
+    /// The name of the first metric that overflowed to infinity or NaN, if one did: every input
+    /// is finite, but a huge one (a gain or a mass of 1e300) can carry an integral past `f64`.
+    /// Such a run has no metrics to report, and is a failed run rather than a row of `inf`.
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let integrals = |e: &ErrorIntegrals<T>| {
+            let times = [e.convergence_time.unwrap_or(T::ZERO)];
+            [e.itse, e.ise, e.iae, e.final_error.x, e.final_error.y, e.final_error.theta, times[0]]
+        };
+        let named: [(&'static str, &[T]); 9] = [
+            ("tracking error's integrals", &integrals(&self.tracking)),
+            ("control error's integrals", &integrals(&self.control)),
+            ("torque energy", &[self.torque_energy]),
+            ("mechanical energy", &[self.mechanical_energy]),
+            ("total variation of the commands", &[self.tv_v, self.tv_w]),
+            ("peak torque", &[self.peak_torque]),
+            ("peak commands", &[self.peak_v, self.peak_w]),
+            ("final distance to the target", &[self.final_distance]),
+            ("reach time", &[self.reached_at.unwrap_or(T::ZERO)]),
+        ];
+        named.iter().find(|(_, values)| values.iter().any(|v| !v.is_finite())).map(|(name, _)| *name)
+    }
+}
+
 /// What the accumulator keeps of the previous sample.
 #[derive(Clone, Copy, Debug, Default)]
 struct Previous<T> {

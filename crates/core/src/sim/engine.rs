@@ -190,7 +190,13 @@ impl<T: Real> Simulation<T> {
     /// Runs to the horizon, showing every sample to `observer`.
     pub fn run(mut self, observer: &mut impl Observer<T>) -> Result<RunResult<T>, SimError> {
         while self.step(observer)? {}
-        Ok(RunResult { metrics: self.run.metrics(), final_state: *self.run.state() })
+        let metrics = self.run.metrics();
+        if let Some(quantity) = metrics.first_non_finite() {
+            let config = self.run.config();
+            let time = (config.dt.to_f64()) * config.steps as f64;
+            return Err(SimError::NonFinite { time, quantity });
+        }
+        Ok(RunResult { metrics, final_state: *self.run.state() })
     }
 
     /// Runs to the horizon, recording a trace decimated by `decimation`.

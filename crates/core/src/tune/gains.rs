@@ -220,8 +220,9 @@ impl GainObjective {
                 return None;
             }
         }
-        let c = self.cost.value(&sim.metrics(), horizon);
-        c.is_finite().then_some(c)
+        let metrics = sim.metrics();
+        let c = self.cost.value(&metrics, horizon);
+        (c.is_finite() && metrics.first_non_finite().is_none()).then_some(c)
     }
 
     /// Runs evaluated so far.

@@ -211,10 +211,14 @@ pub fn run_figures(
     title: &str,
     runs: &[Run<'_>],
 ) -> CliResult<Vec<String>> {
-    let [xy, errors, controls] =
-        [format!("{stem}xy.svg"), format!("{stem}errors.svg"), format!("{stem}controls.svg")];
+    let [xy, errors, controls] = run_figure_names(stem);
     xy_figure(&dir.join(&xy), format, title, runs)?;
     errors_figure(&dir.join(&errors), format, title, runs, false)?;
     controls_figure(&dir.join(&controls), format, title, runs)?;
     Ok([xy, errors, controls].iter().map(|n| format.file(n)).collect())
+}
+
+/// The names [`run_figures`] gives its three figures (as SVG; [`Format::file`] gives the PNG's).
+pub fn run_figure_names(stem: &str) -> [String; 3] {
+    [format!("{stem}xy.svg"), format!("{stem}errors.svg"), format!("{stem}controls.svg")]
 }

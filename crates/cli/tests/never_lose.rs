@@ -1,0 +1,208 @@
+//! Nothing of the user's is lost: `--out` replaces only a folder that holds exactly what waylay
+//! wrote there, `--checkpoint` only a checkpoint waylay wrote, and neither follows a link nor
+//! writes into a device, a FIFO or the scenario. Each case is refused before any work, with
+//! exit code 2, and leaves what was there as it was.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn waylay(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_waylay")).args(args).output().expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A scratch folder with the paper's scenario, shortened to 2 s so that each run is quick.
+fn scratch() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("scenarios/paper-circle.toml")).unwrap();
+    let text = text.replace("horizon = 10.0", "horizon = 2.0")
+        + "\n[tune.swarm]\nswarm_size = 4\nmax_iterations = 2\n";
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, text).unwrap();
+    (dir, p)
+}
+
+fn refused(o: &Output, names: &str) {
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(o));
+    assert!(stderr(o).contains(names), "expected {names:?} in: {}", stderr(o));
+}
+
+/// Every name in `dir`, sorted (what a command left beside its output).
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_users_file_added_to_an_earlier_output_keeps_the_folder() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("ver");
+    let args = ["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    assert!(waylay(&args).status.success());
+    assert!(waylay(&args).status.success(), "an untouched earlier output is replaced");
+    std::fs::write(out.join("notes.txt"), "n\n").unwrap();
+    refused(&waylay(&args), "holds notes.txt, which waylay did not write");
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "n\n");
+    // A file waylay wrote and the user changed is the user's too.
+    std::fs::remove_file(out.join("notes.txt")).unwrap();
+    std::fs::write(out.join("trace.csv"), "my edits\n").unwrap();
+    refused(&waylay(&args), "trace.csv was changed after waylay wrote it");
+    assert_eq!(std::fs::read_to_string(out.join("trace.csv")).unwrap(), "my edits\n");
+    assert_eq!(names(dir.path()), ["s.toml", "ver"], "no temporary folder or lock is left");
+}
+
+#[test]
+fn a_hand_written_marker_is_not_trusted() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("mine");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("important.txt"), "keep").unwrap();
+    std::fs::write(out.join(".waylay-output"), "written by waylay\n").unwrap();
+    for cmd in ["simulate", "tune", "compare", "landscape"] {
+        let o = waylay(&[cmd, s.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        refused(&o, "its .waylay-output was not written by waylay");
+    }
+    assert_eq!(std::fs::read_to_string(out.join("important.txt")).unwrap(), "keep");
+}
+
+#[test]
+fn out_is_never_followed_through_a_link() {
+    let (dir, s) = scratch();
+    let real = dir.path().join("real");
+    std::fs::create_dir(&real).unwrap();
+    std::fs::write(real.join("keep.txt"), "k").unwrap();
+    let link = dir.path().join("link");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    let dangling = dir.path().join("dangling");
+    std::os::unix::fs::symlink(dir.path().join("nowhere"), &dangling).unwrap();
+    for out in [&link, &dangling] {
+        let o = waylay(&["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        refused(&o, "is a symbolic link");
+        assert!(o.stdout.is_empty(), "refused before the run: {}", String::from_utf8_lossy(&o.stdout));
+        assert!(std::fs::symlink_metadata(out).unwrap().file_type().is_symlink());
+    }
+    assert_eq!(names(&real), ["keep.txt"]);
+    assert_eq!(names(dir.path()), ["dangling", "link", "real", "s.toml"]);
+}
+
+#[test]
+fn a_link_planted_as_the_lock_is_not_followed() {
+    let (dir, s) = scratch();
+    let victim = dir.path().join("victim.txt");
+    std::fs::write(&victim, "precious").unwrap();
+    std::os::unix::fs::symlink(&victim, dir.path().join(".run.waylay-lock")).unwrap();
+    let out = dir.path().join("run");
+    let o = waylay(&["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    refused(&o, "cannot write the lock");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+}
+
+#[test]
+fn checkpoints_replace_only_checkpoints() {
+    let (dir, s) = scratch();
+    let s_arg = s.to_str().unwrap();
+    let notes = dir.path().join("notes.json");
+    std::fs::write(&notes, "{\"mine\": true}").unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink(&notes, &link).unwrap();
+    let cases: [(&Path, &str); 5] = [
+        (&s, "is the scenario itself"),
+        (&notes, "was not written by waylay"),
+        (&link, "is a symbolic link"),
+        (Path::new("/dev/null"), "is not a regular file"),
+        (dir.path(), "is a folder"),
+    ];
+    for (p, message) in cases {
+        let o = waylay(&["tune", s_arg, "--quiet", "--checkpoint", p.to_str().unwrap()]);
+        refused(&o, message);
+    }
+    assert_eq!(std::fs::read_to_string(&notes).unwrap(), "{\"mine\": true}");
+    assert!(std::fs::read_to_string(&s).unwrap().contains("[robot]"), "the scenario is intact");
+    // A checkpoint waylay wrote is replaced by the next run's.
+    let ck = dir.path().join("ck.json");
+    for _ in 0..2 {
+        let o = waylay(&["tune", s_arg, "--quiet", "--checkpoint", ck.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_fifo_is_neither_read_as_a_scenario_nor_written_as_a_checkpoint() {
+    let (dir, s) = scratch();
+    let fifo = dir.path().join("fifo");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+        .args(["validate", fifo.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    refused(&o, "not a regular file");
+    let o = waylay(&["tune", s.to_str().unwrap(), "--checkpoint", fifo.to_str().unwrap()]);
+    refused(&o, "is not a regular file");
+    let o = waylay(&["tune", s.to_str().unwrap(), "--resume", fifo.to_str().unwrap()]);
+    refused(&o, "not a regular file");
+}
+
+#[test]
+fn ctrl_c_without_a_checkpoint_saves_beside_any_file_of_that_name() {
+    let (dir, s) = scratch();
+    // 200 s runs and 2,000 iterations: minutes of work, interrupted after the initial swarm.
+    let text = std::fs::read_to_string(&s)
+        .unwrap()
+        .replace("horizon = 2.0", "horizon = 200.0\ntrace_decimation = 100");
+    let text = text.replace("max_iterations = 2", "max_iterations = 2000\nmax_stall_iterations = 2000");
+    let long = dir.path().join("long.toml");
+    std::fs::write(&long, text).unwrap();
+    let victim = dir.path().join("victim-checkpoint.json");
+    std::fs::write(&victim, "mine").unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+        .args(["tune", long.to_str().unwrap(), "--quiet", "--out"])
+        .arg(dir.path().join("victim"))
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "mine");
+    assert!(
+        stderr(&o).contains("state saved to") && stderr(&o).contains("victim-checkpoint-2.json"),
+        "{}",
+        stderr(&o)
+    );
+    let saved = std::fs::read_to_string(dir.path().join("victim-checkpoint-2.json")).unwrap();
+    assert!(saved.starts_with("{\"format\""), "{saved}");
+}
+
+#[test]
+fn plot_beside_its_trace_replaces_only_waylays_figures() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("run");
+    assert!(waylay(&["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()]).status.success());
+    let trace = out.join("trace.csv");
+    let o = waylay(&["plot", trace.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The folder is still waylay's whole: a rerun may replace it.
+    assert!(waylay(&["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()]).status.success());
+    // Beside a trace the user copied among files of their own, an xy.svg of theirs stays.
+    let mine = dir.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::copy(&trace, mine.join("trace.csv")).unwrap();
+    std::fs::write(mine.join("xy.svg"), "my figure").unwrap();
+    refused(&waylay(&["plot", mine.join("trace.csv").to_str().unwrap()]), "xy.svg exists");
+    assert_eq!(std::fs::read_to_string(mine.join("xy.svg")).unwrap(), "my figure");
+    std::fs::remove_file(mine.join("xy.svg")).unwrap();
+    assert!(waylay(&["plot", mine.join("trace.csv").to_str().unwrap()]).status.success());
+    assert!(mine.join("xy.svg").exists());
+}
