@@ -206,8 +206,38 @@ fn run(cli: Cli) -> CliResult<()> {
     }
 }
 
+/// Parses the arguments; help and version go to standard output through [`say`], so that a
+/// closed pipe ends quietly and a full disk is an error, and a usage error exits with 2.
+fn parse() -> Result<Cli, ExitCode> {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(cli) => Ok(cli),
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            match waylay_cli::output::say(&e.render().to_string()) {
+                Ok(()) | Err(CliError::BrokenPipe) => Err(ExitCode::SUCCESS),
+                Err(w) => {
+                    let _ = writeln!(std::io::stderr(), "error: {w}");
+                    Err(ExitCode::from(1))
+                }
+            }
+        }
+        Err(e) => {
+            let _ = e.print();
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = match parse() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    if let Err(e) = waylay_cli::output::keep_stdout_for_results() {
+        let _ = writeln!(std::io::stderr(), "error: {e}");
+        return ExitCode::from(1);
+    }
+    match run(cli) {
         Ok(()) | Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         Err(e) => {
             // A closed standard error must not turn the error into a panic.

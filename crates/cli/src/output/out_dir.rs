@@ -52,7 +52,7 @@ fn take_lock(path: &Path) -> Result<File, String> {
         .write(true)
         .create(true)
         .truncate(false)
-        .custom_flags(libc::O_NOFOLLOW)
+        .custom_flags(rustix::fs::OFlags::NOFOLLOW.bits() as i32)
         .open(path)
         .map_err(|e| format!("cannot write the lock {} beside it: {e}", path.display()))?;
     let meta = file.metadata().map_err(|e| e.to_string())?;

@@ -2,12 +2,16 @@
 use super::*;
 use crate::error::CliResult;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// Box plots of one quantity per configuration: median, quartiles, and whiskers at the Tukey
 /// fences (1.5 interquartile ranges, as plotters' `Quartiles` computes them).
 pub fn box_figure(path: &Path, format: Format, title: &str, groups: &[(String, Vec<f64>)]) -> CliResult<()> {
     let groups: Vec<&(String, Vec<f64>)> = groups.iter().filter(|g| !g.1.is_empty()).collect();
+    if groups.is_empty() {
+        return empty_figure(path, format, title, "no configuration has a finished run with this quantity");
+    }
     render(path, format, (1000, 600), |root| {
         let labels: Vec<String> = groups.iter().map(|g| g.0.clone()).collect();
         let (lo, hi) = range(groups.iter().flat_map(|g| g.1.iter().copied()));
@@ -30,6 +34,17 @@ pub fn box_figure(path: &Path, format: Format, title: &str, groups: &[(String, V
                 ))
                 .map_err(draw_err)?;
         }
+        Ok(())
+    })
+}
+
+/// A figure that says, under its title, why it has nothing to draw.
+fn empty_figure(path: &Path, format: Format, title: &str, why: &str) -> CliResult<()> {
+    render(path, format, (1000, 600), |root| {
+        let area = root.titled(title, ("sans-serif", 20)).map_err(draw_err)?;
+        let (w, h) = area.dim_in_pixel();
+        let style = TextStyle::from(("sans-serif", 18).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+        area.draw(&Text::new(why, (w as i32 / 2, h as i32 / 2), style)).map_err(draw_err)?;
         Ok(())
     })
 }

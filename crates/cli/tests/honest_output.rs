@@ -1,0 +1,111 @@
+//! What the binary prints is true: a run whose metrics overflow `f64` fails instead of printing
+//! `inf`, `--json` is JSON even when linked C code prints, help to a full disk is an error, and
+//! a tune that found only costly positions says so instead of claiming that every run failed.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn waylay(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_waylay")).args(args).output().expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn paper() -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    std::fs::read_to_string(root.join("scenarios/paper-circle.toml")).unwrap()
+}
+
+/// The paper's scenario, with `from` replaced by `to`, written into `dir`.
+fn edited(dir: &Path, from: &str, to: &str) -> PathBuf {
+    let text = paper();
+    assert!(text.contains(from), "{from}");
+    let p = dir.join("s.toml");
+    std::fs::write(&p, text.replace(from, to)).unwrap();
+    p
+}
+
+#[test]
+fn a_run_whose_metrics_overflow_fails_and_says_which() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("g1 = 13.1741", "g1 = 1e300", "the tracking error's integrals turned non-finite"),
+        ("[robot]\n", "[robot]\nmass = 1e300\n", "the torque energy turned non-finite"),
+        ("radius = 4.0", "radius = 1e300", "non-finite"),
+    ];
+    for (from, to, message) in cases {
+        let p = edited(dir.path(), from, to);
+        for json in [false, true] {
+            let mut args = vec!["simulate", p.to_str().unwrap()];
+            args.extend(json.then_some("--json"));
+            let o = waylay(&args);
+            assert_eq!(o.status.code(), Some(1), "{to}: {}", stderr(&o));
+            assert!(stderr(&o).contains(message), "{to}: {}", stderr(&o));
+            let out = String::from_utf8_lossy(&o.stdout);
+            assert!(!out.contains("inf") && !out.contains("NaN") && !out.contains("null"), "{to}: {out}");
+        }
+    }
+}
+
+#[test]
+fn a_sweep_over_huge_starts_counts_failed_runs_and_draws_its_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("scenarios/sweep-paper-circle.toml")).unwrap();
+    let text = text
+        .replace("start_x = [-8.0, 8.0]", "start_x = [-1e300, 1e300]")
+        .replace("cases = 2000", "cases = 6");
+    let p = dir.path().join("sweep.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = dir.path().join("out");
+    let o = waylay(&["sweep", p.to_str().unwrap(), "--quiet", "--json", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let failed: u64 =
+        summary["groups"].as_array().unwrap().iter().map(|g| g["failed"].as_u64().unwrap()).sum();
+    assert!(failed > 0, "{summary}");
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert!(!csv.contains("inf") && !csv.contains("NaN"), "{csv}");
+}
+
+#[test]
+fn json_stays_json_when_the_qp_solver_prints() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = paper()
+        .replace("kind = \"sliding_mode\"\ng1 = 13.1741\ng2 = 32.7398\n", "kind = \"mpc\"\nq_x = 1e300\n");
+    let text = &text[..text.find("[tune]").unwrap()];
+    let p = dir.path().join("mpc.toml");
+    std::fs::write(&p, text).unwrap();
+    let o = waylay(&["simulate", p.to_str().unwrap(), "--json"]);
+    let parsed: Result<Value, _> = serde_json::from_slice(&o.stdout);
+    assert!(parsed.is_ok(), "stdout is not JSON: {}", String::from_utf8_lossy(&o.stdout));
+    assert!(stderr(&o).contains("non-convex"), "OSQP's message goes to standard error");
+}
+
+#[test]
+fn help_to_a_full_disk_is_an_error_and_to_a_closed_pipe_is_not() {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_waylay")).arg("--help").stdout(full).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("No space left"), "{}", stderr(&o));
+    let o = waylay(&["--help"]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("Usage"));
+    assert_eq!(waylay(&["no-such-command"]).status.code(), Some(2));
+}
+
+#[test]
+fn a_tune_whose_costs_all_reach_the_penalty_says_no_run_failed() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = paper().replace("horizon = 10.0", "horizon = 2.0")
+        + "\n[tune.swarm]\nswarm_size = 4\nmax_iterations = 2\n";
+    let p = dir.path().join("s.toml");
+    let text = text.replace("cost = \"itse_control\"", "cost = { itse_tracking = 1e300 }");
+    std::fs::write(&p, text).unwrap();
+    let o = waylay(&["tune", p.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no position the swarm tried cost less than tune.penalty"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("every position the swarm tried failed"), "{}", stderr(&o));
+}
