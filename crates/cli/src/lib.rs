@@ -10,6 +10,7 @@
 pub mod commands;
 pub mod error;
 pub mod export;
+pub mod interrupt;
 pub mod output;
 pub mod reproduce;
 pub mod runner;

@@ -233,6 +233,7 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
+    waylay_cli::interrupt::install();
     if let Err(e) = waylay_cli::output::keep_stdout_for_results() {
         let _ = writeln!(std::io::stderr(), "error: {e}");
         return ExitCode::from(1);

@@ -206,3 +206,42 @@ fn plot_beside_its_trace_replaces_only_waylays_figures() {
     assert!(waylay(&["plot", mine.join("trace.csv").to_str().unwrap()]).status.success());
     assert!(mine.join("xy.svg").exists());
 }
+
+#[test]
+fn a_signal_during_a_sweep_or_a_landscape_leaves_nothing_behind() {
+    let (dir, s) = scratch();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("scenarios/sweep-paper-circle.toml")).unwrap();
+    let sweep = dir.path().join("sweep.toml");
+    std::fs::write(&sweep, text.replace("horizon = 10.0", "horizon = 100.0")).unwrap();
+    let runs: [(&str, Vec<String>); 2] = [
+        ("-INT", vec!["sweep".into(), sweep.display().to_string(), "--quiet".into(), "--out".into()]),
+        (
+            "-TERM",
+            vec![
+                "landscape".into(),
+                s.display().to_string(),
+                "--grid".into(),
+                "400x400".into(),
+                "--quiet".into(),
+                "--out".into(),
+            ],
+        ),
+    ];
+    for (signal, args) in runs {
+        let out = dir.path().join("out");
+        let child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+            .args(&args)
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let _ = Command::new("kill").args([signal, &child.id().to_string()]).status();
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{signal} {args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("interrupted; nothing was written"), "{}", stderr(&o));
+        assert_eq!(names(dir.path()), ["s.toml", "sweep.toml"], "{signal}: nothing is left beside");
+    }
+}

@@ -10,7 +10,6 @@ use crate::runner::{
 };
 use crate::say;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use waylay_core::tune::{GainObjective, StopReason, Swarm};
 use waylay_scenario::{edit, load, load_str, ScenarioFile};
@@ -150,7 +149,7 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
         check_replaceable(p, "--checkpoint", path, is_checkpoint)?;
     }
     let dir = args.out.as_deref().map(OutDir::prepare).transpose()?;
-    let cancel = cancel_on_ctrl_c();
+    let cancel = crate::interrupt::cancel_flag();
     objective.set_cancel(Arc::clone(&cancel));
     let saver = Saver { fingerprint: fingerprint(&file, &objective), seed: start.seed() };
     let mut save = |swarm: &Swarm, runs: u64, failures: u64, seconds: f64| match &args.checkpoint {
@@ -190,15 +189,6 @@ fn fallback_checkpoint(args: &TuneArgs) -> PathBuf {
         || PathBuf::from("waylay-tune-checkpoint.json"),
         |d| PathBuf::from(format!("{}-checkpoint.json", d.display())),
     )
-}
-
-/// A flag that Ctrl-C sets.
-fn cancel_on_ctrl_c() -> Arc<AtomicBool> {
-    let cancel = Arc::new(AtomicBool::new(false));
-    let c = Arc::clone(&cancel);
-    // A second handler cannot be installed (tests call this repeatedly in one process).
-    let _ = ctrlc::set_handler(move || c.store(true, Ordering::SeqCst));
-    cancel
 }
 
 /// Writes checkpoints of one tuning problem.

@@ -105,6 +105,8 @@ impl OutDir {
             .map_err(|e| bad(format!("cannot write beside it: {e}")))?;
         std::fs::write(staging.path().join(STAGING_MARK), b"")
             .map_err(|e| bad(format!("cannot write: {e}")))?;
+        crate::interrupt::remove_on_interrupt(staging.path());
+        crate::interrupt::remove_on_interrupt(&lock_path);
         Ok(Self { target: target.to_path_buf(), staging: Some(staging), lock: Some((lock, lock_path)) })
     }
 
@@ -152,6 +154,7 @@ impl OutDir {
         std::fs::remove_file(built.join(STAGING_MARK)).map_err(io)?;
         manifest::record(&built).map_err(io)?;
         let built = staging.keep();
+        crate::interrupt::keep(&built);
         if let Some(why) = refusal(&self.target) {
             return Err(CliError::Run(format!(
                 "--out {}: {why}; it was left as it is, and the results are in {}",
@@ -180,7 +183,8 @@ impl Drop for OutDir {
         // Not committed: the temporary folder goes (TempDir's own drop). The lock file, which
         // this run holds and which is empty, goes too.
         if let Some((_, path)) = self.lock.take() {
-            let _ = std::fs::remove_file(path);
+            let _ = std::fs::remove_file(&path);
+            crate::interrupt::keep(&path);
         }
     }
 }

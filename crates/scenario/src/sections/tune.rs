@@ -170,6 +170,13 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
     for p in t.tables(&PARAMS)? {
         params.push(read_param(&p, controller, &params)?);
     }
+    if params.is_empty() && t.has(PARAMS.name) {
+        // An empty list would tune the controller's default parameters, which it does not name.
+        return Err(t.fail(
+            PARAMS.name,
+            "[] is not accepted: expected at least one parameter to tune; leave tune.params out to tune the controller's default ones",
+        ));
+    }
     let settings = TuneSettings {
         params,
         cost: read_cost(t)?,
