@@ -206,7 +206,7 @@ fn run(cli: Cli) -> CliResult<()> {
     }
 }
 
-/// Parses the arguments; help and version go to standard output through [`say`], so that a
+/// Parses the arguments; help and version go to standard output through `waylay_cli::output::say`, so that a
 /// closed pipe ends quietly and a full disk is an error, and a usage error exits with 2.
 fn parse() -> Result<Cli, ExitCode> {
     use clap::error::ErrorKind;
