@@ -38,21 +38,23 @@ fn on_signal() {
 
 /// Installs the handler once for the process (a second call does nothing).
 pub fn install() {
-    let _ = CANCEL.get_or_init(|| {
+    let _ = flag();
+}
+
+/// The flag, installing the handler the first time.
+fn flag() -> &'static Arc<AtomicBool> {
+    CANCEL.get_or_init(|| {
         // Fails only when a handler is already installed: then that one is in charge.
         let _ = ctrlc::set_handler(on_signal);
         Arc::new(AtomicBool::new(false))
-    });
+    })
 }
 
 /// The flag a signal sets, for a command that stops itself when it is set (the signal then
 /// neither removes anything nor exits).
 pub fn cancel_flag() -> Arc<AtomicBool> {
     STOPS_ITSELF.store(true, Ordering::SeqCst);
-    Arc::clone(CANCEL.get_or_init(|| {
-        let _ = ctrlc::set_handler(on_signal);
-        Arc::new(AtomicBool::new(false))
-    }))
+    Arc::clone(flag())
 }
 
 /// Removes `path` if a signal ends the command before [`keep`] is called for it.

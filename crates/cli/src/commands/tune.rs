@@ -146,7 +146,7 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
         }
     }
     if let Some(p) = &args.checkpoint {
-        check_replaceable(p, "--checkpoint", path, is_checkpoint)?;
+        check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, is_checkpoint)?;
     }
     let dir = args.out.as_deref().map(OutDir::prepare).transpose()?;
     let cancel = crate::interrupt::cancel_flag();

@@ -44,8 +44,14 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// Checks before any work that `path` may be replaced by what the command writes there (`what`
 /// names the flag, as `--checkpoint`): absent, or a regular file that is not `keep` (the
-/// scenario) and that `ours` recognises as waylay's. Exit code 2 otherwise.
-pub fn check_replaceable(path: &Path, what: &str, keep: &Path, ours: impl Fn(&str) -> bool) -> CliResult<()> {
+/// scenario), of at most `max` bytes, that `ours` recognises as waylay's. Exit code 2 otherwise.
+pub fn check_replaceable(
+    path: &Path,
+    what: &str,
+    keep: &Path,
+    max: u64,
+    ours: impl Fn(&str) -> bool,
+) -> CliResult<()> {
     let bad = |why: &str| CliError::Input(format!("{what} {}: {why}", path.display()));
     if path.as_os_str().is_empty() {
         return Err(bad("an empty path"));
@@ -57,7 +63,7 @@ pub fn check_replaceable(path: &Path, what: &str, keep: &Path, ours: impl Fn(&st
     if same_file(path, keep) {
         return Err(bad("is the scenario itself; name another file"));
     }
-    let text = super::read_bounded(path, 1 << 30, "file").ok();
+    let text = super::read_bounded(path, max, "file").ok();
     if !text.as_deref().is_some_and(ours) {
         return Err(bad("exists and was not written by waylay for this; waylay replaces only its own files: move it or name another"));
     }
@@ -114,7 +120,9 @@ mod tests {
         let scenario = dir.path().join("s.toml");
         std::fs::write(&scenario, "[robot]\n").unwrap();
         let ours = |t: &str| t.starts_with("{\"format\"");
-        let err = |p: &Path| check_replaceable(p, "--checkpoint", &scenario, ours).unwrap_err().to_string();
+        let err = |p: &Path| {
+            check_replaceable(p, "--checkpoint", &scenario, 1 << 20, ours).unwrap_err().to_string()
+        };
         assert!(err(&scenario).contains("is the scenario itself"));
         std::fs::write(dir.path().join("notes"), "n").unwrap();
         assert!(err(&dir.path().join("notes")).contains("was not written by waylay"));
@@ -122,7 +130,11 @@ mod tests {
         assert!(err(&dir.path().join("link")).contains("symbolic link"));
         assert!(err(Path::new("/dev/null")).contains("not a regular file"));
         std::fs::write(dir.path().join("c.json"), "{\"format\":3}").unwrap();
-        assert!(check_replaceable(&dir.path().join("c.json"), "--checkpoint", &scenario, ours).is_ok());
-        assert!(check_replaceable(&dir.path().join("new.json"), "--checkpoint", &scenario, ours).is_ok());
+        assert!(
+            check_replaceable(&dir.path().join("c.json"), "--checkpoint", &scenario, 1 << 20, ours).is_ok()
+        );
+        assert!(
+            check_replaceable(&dir.path().join("new.json"), "--checkpoint", &scenario, 1 << 20, ours).is_ok()
+        );
     }
 }

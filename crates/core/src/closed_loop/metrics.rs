@@ -63,8 +63,8 @@ impl<T: Real> Metrics<T> {
     /// Such a run has no metrics to report, and is a failed run rather than a row of `inf`.
     pub fn first_non_finite(&self) -> Option<&'static str> {
         let integrals = |e: &ErrorIntegrals<T>| {
-            let times = [e.convergence_time.unwrap_or(T::ZERO)];
-            [e.itse, e.ise, e.iae, e.final_error.x, e.final_error.y, e.final_error.theta, times[0]]
+            let converged = e.convergence_time.unwrap_or(T::ZERO);
+            [e.itse, e.ise, e.iae, e.final_error.x, e.final_error.y, e.final_error.theta, converged]
         };
         let named: [(&'static str, &[T]); 9] = [
             ("tracking error's integrals", &integrals(&self.tracking)),
