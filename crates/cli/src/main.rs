@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use waylay_cli::error::{CliError, CliResult};
 use waylay_cli::export::Format;
 use waylay_cli::{commands, reproduce};
+use waylay_core::{ControllerKind, HeadingKind};
 
 #[derive(Parser)]
 #[command(name = "waylay", version, about = "Interception and trajectory tracking of differential-drive robots", long_about = None)]
@@ -80,6 +81,12 @@ enum Command {
         /// No progress bars.
         #[arg(long)]
         quiet: bool,
+        /// Only these controllers, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',', value_parser = controller_kind)]
+        controllers: Vec<ControllerKind>,
+        /// Only these headings, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',', value_parser = heading_kind)]
+        headings: Vec<HeadingKind>,
     },
     /// Checks a scenario and prints it with every default filled in.
     ///
@@ -91,7 +98,12 @@ enum Command {
     /// Prints a commented scenario to start from.
     ///
     /// Example: waylay example > my-scenario.toml
-    Example,
+    Example {
+        /// Every key of every section and kind (each controller, reference, [tune.constraints],
+        /// [tune.robust], [sweep]) as Markdown: the text of docs/SCENARIO.md.
+        #[arg(long)]
+        all: bool,
+    },
     /// The paper's six tunings on both plants, side by side with its Tables 3-6, and Figs. 7-14.
     ///
     /// Example: waylay reproduce --out reproduction/
@@ -151,6 +163,18 @@ enum Command {
     },
 }
 
+/// A controller's name as in scenario files (`--controllers`).
+fn controller_kind(name: &str) -> Result<ControllerKind, String> {
+    ControllerKind::from_name(name)
+        .ok_or_else(|| format!("{name:?} is not accepted: expected {}", ControllerKind::NAMES.join(", ")))
+}
+
+/// A heading's name as in scenario files (`--headings`).
+fn heading_kind(name: &str) -> Result<HeadingKind, String> {
+    HeadingKind::from_name(name)
+        .ok_or_else(|| format!("{name:?} is not accepted: expected {}", HeadingKind::NAMES.join(", ")))
+}
+
 /// The most worker threads `--threads` accepts.
 const MAX_THREADS: usize = 256;
 
@@ -187,13 +211,13 @@ fn run(cli: Cli) -> CliResult<()> {
             &file,
             &commands::tune::TuneArgs { out, seed, checkpoint, resume, quiet, json, format },
         ),
-        Command::Compare { file, tune, out, json, quiet } => commands::compare::run(
+        Command::Compare { file, tune, out, json, quiet, controllers, headings } => commands::compare::run(
             &file,
             out.as_deref(),
-            commands::compare::CompareArgs { tune, json, quiet, format },
+            commands::compare::CompareArgs { tune, controllers, headings, json, quiet, format },
         ),
         Command::Validate { file } => commands::inspect::validate(&file),
-        Command::Example => commands::inspect::example(),
+        Command::Example { all } => commands::inspect::example(all),
         // The report links SVG figures: --png does not apply.
         Command::Reproduce { out, quick, quiet } => reproduce::run(&out, quick, quiet),
         Command::Sweep { file, out, json, quiet } => {

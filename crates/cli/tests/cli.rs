@@ -386,3 +386,59 @@ proptest! {
         prop_assert!(matches!(out.status.code(), Some(0) | Some(2)), "exit {:?}: {err}", out.status.code());
     }
 }
+
+#[test]
+fn compare_runs_the_pairs_it_is_given_and_tells_each_tuned_one() {
+    let paper = scenario("paper-circle.toml");
+    let p = paper.to_str().unwrap();
+    let args = [
+        "compare",
+        p,
+        "--json",
+        "--controllers",
+        "kanayama,backstepping",
+        "--headings",
+        "intercept,reference",
+    ];
+    let v: Value = serde_json::from_str(&ok(&args)).unwrap();
+    let pairs: Vec<(String, String)> = v["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["controller"].as_str().unwrap().into(), r["strategy"].as_str().unwrap().into()))
+        .collect();
+    assert_eq!(pairs.len(), 4, "{pairs:?}");
+    assert!(pairs.iter().all(|(c, _)| c == "kanayama" || c == "backstepping"), "{pairs:?}");
+    assert_eq!(v["reductions"].as_array().unwrap().len(), 2, "theta_TVR against theta_r, per controller");
+
+    let bad = run(&["compare", p, "--controllers", "pid"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("\"pid\" is not accepted: expected sliding_mode, backstepping, kanayama, mpc"),
+        "{err}"
+    );
+
+    // Tuning, each pair is told with the time left (the file's swarm, kept small here).
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(&paper).unwrap().replace("horizon = 10.0", "horizon = 2.0")
+        + "\n[tune.swarm]\nswarm_size = 4\nmax_iterations = 2\n";
+    let small = dir.path().join("small.toml");
+    std::fs::write(&small, text).unwrap();
+    let o = run(&[
+        "compare",
+        small.to_str().unwrap(),
+        "--tune",
+        "--controllers",
+        "sliding_mode",
+        "--headings",
+        "reference,intercept",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("compare: 1/2 sliding_mode with reference tuned;") && err.contains("s left"),
+        "{err}"
+    );
+    assert!(err.contains("compare: 2/2 sliding_mode with intercept tuned;"), "{err}");
+}

@@ -58,6 +58,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[simulation]\ntrace_decimation = -3\n", "simulation.trace_decimation", ":2:20"),
     ("[tune]\nseed = 99999999999999999999999\n", "tune.seed", ":2:8"),
     ("[sweep]\ncases = 0\n", "sweep.cases", ":2:9"),
+    ("[tune]\nparams = [{ name = \"kappa\" }]\n", "as configured: g1, g2, phi, lambda1, lambda2, lambda3, singularity_margin (", ":2:20"),
     ("[tune]\nparams = []\n", "tune.params: [] is not accepted: expected at least one parameter", ":2:10"),
     ("[sweep]\ncases = 5000000\n", "sweep.cases", ":2:9"),
     ("[sweep]\nmode = \"grid\"\ngrid_points = 0\n", "sweep.grid_points", ":3:15"),

@@ -3,7 +3,9 @@
 
 use crate::fill::{candidates, default_text};
 use crate::key::Key;
+use crate::sections::{control, estimator, optimizer, plant, reference, robot, run, sweep, tune};
 use crate::sections::{NAME, SECTIONS};
+use waylay_core::ControllerKind;
 
 /// The example scenario's text: it validates, and every default is the one a file that leaves
 /// the key out gets.
@@ -54,4 +56,71 @@ fn line(so_far: &str, path: &str, key: &Key) -> String {
         (Some(v), false) => format!("{:<32} {comment}\n", format!("# {} = {v}", key.name)),
         (None, _) => format!("{:<32} {comment}\n", format!("# {} =", key.name)),
     }
+}
+
+/// Every key of every section and kind, as Markdown (`waylay example --all`, and
+/// `docs/SCENARIO.md`): where [`text`] shows the keys of one file, this shows every controller's,
+/// every reference's, the constraints', the robust tuning's and the campaign's too.
+pub fn reference_text() -> String {
+    let mut out = String::from(
+        "# Every key of a waylay scenario\n\n\
+         Written by `waylay example --all` from the keys `waylay-scenario` reads, so it is what the \
+         reader accepts (a test checks this file against the command). A key left out takes its \
+         default; a key that has no effect with the kind or mode chosen is refused. \
+         `waylay example` prints a commented file to start from.\n",
+    );
+    let mut table = |title: &str, doc: &str, keys: &[Key]| {
+        out.push_str(&format!(
+            "\n## {title}\n\n{doc}\n\n| key | default | accepted | meaning |\n| --- | --- | --- | --- |\n"
+        ));
+        for key in keys {
+            out.push_str(&row(key));
+        }
+    };
+    table("Top level", "The file's own keys.", &[NAME]);
+    let doc = |name: &str| SECTIONS.iter().find(|s| s.name == name).map_or("", |s| s.doc);
+    table("[robot]", doc("robot"), robot::KEYS);
+    table("[plant]", doc("plant"), plant::KEYS);
+    for kind in reference::KINDS {
+        table(&format!("[reference] with kind = \"{kind}\""), doc("reference"), reference::keys(kind));
+    }
+    table("[estimator]", doc("estimator"), estimator::KEYS);
+    table("[heading]", doc("heading"), &control::heading_keys());
+    for kind in ControllerKind::ALL {
+        let title = format!("[controller] with kind = \"{}\"", kind.name());
+        table(&title, doc("controller"), &control::controller_keys(kind));
+    }
+    table("[simulation]", doc("simulation"), run::SIMULATION_KEYS);
+    table("[metrics]", doc("metrics"), run::METRICS_KEYS);
+    table("[tune]", doc("tune"), tune::TUNE_KEYS);
+    table(
+        "[tune.swarm]",
+        "The particle swarm (`optimizer = \"particleswarm\"`), MATLAB's options.",
+        optimizer::SWARM_KEYS,
+    );
+    table(
+        "[tune.evolution]",
+        "Differential evolution (`optimizer = \"differential_evolution\"`), SciPy's defaults.",
+        optimizer::EVOLUTION_KEYS,
+    );
+    table(
+        "cost = { ... }",
+        "A weighted cost: a weight per metric (`cost = { itse_tracking = 1.0 }`).",
+        &tune::metric_keys(false),
+    );
+    table(
+        "[tune.constraints]",
+        "Upper bounds on metrics, each a graded penalty beyond it.",
+        &tune::metric_keys(true),
+    );
+    table("[tune.robust]", "Tuning over perturbed copies of the scenario.", &tune::robust_keys());
+    table("[sweep]", doc("sweep"), &sweep::keys());
+    out
+}
+
+/// One key's row of [`reference_text`].
+fn row(key: &Key) -> String {
+    let default = default_text(key).map_or_else(|| "none".to_string(), |v| format!("`{v}`"));
+    let cell = |s: &str| s.replace('|', "\\|");
+    format!("| `{}` | {} | {} | {} |\n", key.name, cell(&default), cell(&key.accepted()), cell(key.doc))
 }

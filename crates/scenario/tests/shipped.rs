@@ -96,3 +96,29 @@ fn the_estimator_section_is_read_and_its_keys_refused_without_it() {
         assert!(err.contains(names), "{bad:?}: {err}");
     }
 }
+
+#[test]
+fn docs_scenario_md_is_every_key_as_the_reader_has_them() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/SCENARIO.md");
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    let now = waylay_scenario::example::reference_text();
+    assert!(
+        committed == now,
+        "docs/SCENARIO.md is stale: regenerate it with `waylay example --all > docs/SCENARIO.md`"
+    );
+    // Every kind's keys are there, not only the example's.
+    for needle in [
+        "kind = \"backstepping\"",
+        "kind = \"mpc\"",
+        "`k3`",
+        "`q_x`",
+        "[tune.constraints]",
+        "`peak_torque`",
+        "[tune.robust]",
+        "[sweep]",
+        "`start_x`",
+        "kind = \"spline\"",
+    ] {
+        assert!(now.contains(needle), "{needle}");
+    }
+}

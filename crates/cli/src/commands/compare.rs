@@ -117,10 +117,14 @@ fn print_comparison(c: &Comparison) -> CliResult<()> {
 }
 
 /// Options of the command.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct CompareArgs {
     /// Tune each configuration first.
     pub tune: bool,
+    /// The controllers compared (all when empty).
+    pub controllers: Vec<ControllerKind>,
+    /// The headings compared (all when empty).
+    pub headings: Vec<HeadingKind>,
     /// Print JSON.
     pub json: bool,
     /// No progress bars.
@@ -129,20 +133,48 @@ pub struct CompareArgs {
     pub format: Format,
 }
 
+/// `chosen`, or every kind when it is empty, in the order of `all`.
+fn selected<K: Copy + PartialEq>(all: &[K], chosen: &[K]) -> Vec<K> {
+    all.iter().copied().filter(|k| chosen.is_empty() || chosen.contains(k)).collect()
+}
+
+/// Runs (and tunes) every selected pair; while tuning, a line per pair on standard error with
+/// the time left, unless `--quiet` asks for silence away from a terminal.
+fn run_all(file: &ScenarioFile, args: &CompareArgs) -> CliResult<Vec<Config>> {
+    use std::io::IsTerminal;
+    let pairs: Vec<(ControllerKind, HeadingKind)> = selected(&ControllerKind::ALL, &args.controllers)
+        .into_iter()
+        .flat_map(|c| selected(&HeadingKind::ALL, &args.headings).into_iter().map(move |h| (c, h)))
+        .collect();
+    let tell = args.tune && (!args.quiet || std::io::stderr().is_terminal());
+    let started = std::time::Instant::now();
+    let mut configs = Vec::with_capacity(pairs.len());
+    for (i, &(c, h)) in pairs.iter().enumerate() {
+        configs.push(run_one(file, c, h, args.tune, args.quiet)?);
+        if tell {
+            let spent = started.elapsed().as_secs_f64();
+            let left = spent / (i + 1) as f64 * (pairs.len() - i - 1) as f64;
+            eprintln!(
+                "compare: {}/{} {} with {} tuned; {spent:.0} s so far, about {left:.0} s left",
+                i + 1,
+                pairs.len(),
+                c.name(),
+                h.name()
+            );
+        }
+    }
+    Ok(configs)
+}
+
 /// The command.
 pub fn run(path: &Path, out: Option<&Path>, args: CompareArgs) -> CliResult<()> {
-    let CompareArgs { tune, json: json_out, quiet, format } = args;
     let file = load(path)?;
     if let Some(out) = out {
         OutDir::refuse_inside(out, path, "the scenario")?;
     }
     let dir = out.map(OutDir::prepare).transpose()?;
-    let mut configs = Vec::new();
-    for c in ControllerKind::ALL {
-        for h in HeadingKind::ALL {
-            configs.push(run_one(&file, c, h, tune, quiet)?);
-        }
-    }
+    let configs = run_all(&file, &args)?;
+    let CompareArgs { tune, json: json_out, format, .. } = args;
     let comparison = Comparison {
         scenario: file.title(),
         tuned: tune,
@@ -157,7 +189,7 @@ pub fn run(path: &Path, out: Option<&Path>, args: CompareArgs) -> CliResult<()> 
     let Some(dir) = dir else { return Ok(()) };
     json::write(&dir.path("compare.json"), &comparison)?;
     let mut written = vec!["compare.json".to_string()];
-    for c in ControllerKind::ALL {
+    for c in selected(&ControllerKind::ALL, &args.controllers) {
         let set: Vec<Run<'_>> = configs
             .iter()
             .filter(|r| r.controller == c)

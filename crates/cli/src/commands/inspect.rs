@@ -3,9 +3,14 @@
 use crate::error::CliResult;
 use crate::say;
 
-/// `example`: a commented scenario with every key, its default and its unit.
-pub fn example() -> CliResult<()> {
-    crate::output::say(&waylay_scenario::example::text())
+/// `example`: a commented scenario with every key, its default and its unit; with `all`, every
+/// key of every section and kind as Markdown (the text of docs/SCENARIO.md).
+pub fn example(all: bool) -> CliResult<()> {
+    if all {
+        crate::output::say(&waylay_scenario::example::reference_text())
+    } else {
+        crate::output::say(&waylay_scenario::example::text())
+    }
 }
 
 /// `validate`: checks the file (its `[sweep]` too) and prints it with every default that applies

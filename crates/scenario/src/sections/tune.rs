@@ -268,13 +268,18 @@ fn read_param(
         return Err(p.fail_here(format!("missing name: expected a parameter of {}", controller.name())));
     }
     if controller.param(&name).is_none() {
+        // Only the parameters the controller has as configured (kappa only with
+        // lambda2_mode = "state_dependent", lambda2 only without).
+        let in_effect: Vec<&str> =
+            controller.param_names().iter().copied().filter(|n| controller.param(n).is_some()).collect();
         return Err(p.fail(
             NAME.name,
             format!(
-                "{} is not accepted: expected a parameter of {}: {}",
+                "{} is not accepted: expected a parameter of {} as configured: {} (every command checks \
+                 the whole file, [tune] included: after changing controller.kind, change tune.params too)",
                 crate::error::quoted(&name),
                 controller.name(),
-                controller.param_names().join(", ")
+                in_effect.join(", ")
             ),
         ));
     }
