@@ -109,3 +109,42 @@ fn a_tune_whose_costs_all_reach_the_penalty_says_no_run_failed() {
     assert!(stderr(&o).contains("no position the swarm tried cost less than tune.penalty"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("every position the swarm tried failed"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_sweeps_head_to_head_names_only_what_was_swept_and_adds_up() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("scenarios/sweep-paper-circle.toml")).unwrap();
+    let text = text.replace("cases = 2000", "cases = 12").replace(
+        r#"strategies = ["reference", "line_of_sight", "intercept"]"#,
+        r#"strategies = ["pure_pursuit", "intercept"]"#,
+    );
+    let p = dir.path().join("sweep.toml");
+    std::fs::write(&p, text).unwrap();
+    let o = waylay(&["sweep", p.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let rows: Vec<&str> = out.lines().filter(|l| l.contains(" of 12 ")).collect();
+    assert_eq!(rows.len(), 2, "one row per controller against pure pursuit: {out}");
+    assert!(rows.iter().all(|r| r.contains("pure_pursuit")) && !out.contains("line_of_sight"), "{out}");
+    let higher: usize = rows
+        .iter()
+        .map(|r| r.split('|').nth(3).unwrap().trim().split(' ').next().unwrap().parse::<usize>().unwrap())
+        .sum();
+    assert!(out.contains(&format!("has the higher ITSE: {higher} (the column's sum)")), "{out}");
+    let json: Value =
+        serde_json::from_slice(&waylay(&["sweep", p.to_str().unwrap(), "--quiet", "--json"]).stdout).unwrap();
+    assert_eq!(json["interception_losses"].as_u64(), Some(higher as u64));
+    assert_eq!(json["head_to_head"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn small_energies_keep_their_digits() {
+    use waylay_cli::export::table::significant;
+    assert_eq!(significant(Some(0.01234)), "0.0123");
+    assert_eq!(significant(Some(0.5)), "0.500");
+    assert_eq!(significant(Some(12.345)), "12.3");
+    assert_eq!(significant(Some(37355.4)), "37355");
+    assert_eq!(significant(Some(0.0)), "0");
+    assert_eq!(significant(None), "-");
+}

@@ -3,7 +3,7 @@
 
 use crate::error::CliResult;
 use crate::export::figures::{box_figure, start_map_figure, Format};
-use crate::export::table::{markdown, num};
+use crate::export::table::{markdown, num, significant};
 use crate::export::{csv, json};
 use crate::output::OutDir;
 use crate::runner::progress_bar;
@@ -11,9 +11,9 @@ use crate::say;
 use serde::Serialize;
 use std::path::Path;
 use waylay_core::sweep::{
-    run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, Loss, RunRow,
+    head_to_head, run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, HeadToHead,
+    Loss, RunRow,
 };
-use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::{load, ScenarioFile, SweepSettings};
 
 #[derive(Serialize)]
@@ -52,6 +52,15 @@ struct LossJson {
 }
 
 #[derive(Serialize)]
+struct HeadToHeadJson {
+    controller: String,
+    versus: String,
+    cases: usize,
+    higher_itse: usize,
+    later_convergence: usize,
+}
+
+#[derive(Serialize)]
 struct SummaryJson {
     scenario: String,
     cases: usize,
@@ -59,6 +68,7 @@ struct SummaryJson {
     groups: Vec<GroupJson>,
     interception_losses: usize,
     losses: Vec<LossJson>,
+    head_to_head: Vec<HeadToHeadJson>,
 }
 
 fn summary_of(
@@ -67,6 +77,7 @@ fn summary_of(
     rows: &[RunRow],
     groups: &[GroupSummary],
     losses: &[Loss],
+    pairs: &[HeadToHead],
 ) -> SummaryJson {
     SummaryJson {
         scenario: file.title(),
@@ -96,14 +107,24 @@ fn summary_of(
                 itse_versus: l.itse_versus,
             })
             .collect(),
+        head_to_head: pairs
+            .iter()
+            .map(|h| HeadToHeadJson {
+                controller: h.controller.name().into(),
+                versus: h.versus.name().into(),
+                cases: h.cases,
+                higher_itse: h.higher_itse,
+                later_convergence: h.later_convergence,
+            })
+            .collect(),
     }
 }
 
 fn print_table(
     s: &SummaryJson,
-    sweep: &SweepSettings,
     groups: &[GroupSummary],
     losses: &[Loss],
+    pairs: &[HeadToHead],
 ) -> CliResult<()> {
     say!("{}: {} cases, {} runs (tracking error)\n", s.scenario, s.cases, s.runs);
     let body: Vec<Vec<String>> = groups
@@ -120,9 +141,9 @@ fn print_table(
                 num(g.itse.median, 4),
                 num(g.itse.p90, 4),
                 num(g.itse.worst, 4),
-                num(g.energy.median, 0),
-                num(g.energy.p90, 0),
-                num(g.energy.worst, 0),
+                significant(g.energy.median),
+                significant(g.energy.p90),
+                significant(g.energy.worst),
             ]
         })
         .collect();
@@ -142,15 +163,31 @@ fn print_table(
         "energy worst",
     ];
     crate::output::say(&markdown(&headers, &body))?;
-    say!("\ncases where the interception heading has a higher ITSE than a classical one: {}", losses.len());
-    let mut controllers: Vec<ControllerKind> = sweep.configs.iter().map(|c| c.1.kind()).collect();
-    controllers.dedup();
-    for c in controllers {
-        for v in [HeadingKind::Reference, HeadingKind::LineOfSight] {
-            let n = losses.iter().filter(|l| l.controller == c && l.versus == v).count();
-            say!("  {}: worse than {} in {n} of {} cases", c.name(), v.name(), s.cases);
-        }
+    print_head_to_head(pairs, losses.len())
+}
+
+/// The interception heading against each classical heading swept with it, ITSE and convergence
+/// counted apart; the ITSE column adds up to the total printed under it.
+fn print_head_to_head(pairs: &[HeadToHead], losses: usize) -> CliResult<()> {
+    if pairs.is_empty() {
+        say!("\nno classical heading was swept beside the interception heading: nothing to compare");
+        return Ok(());
     }
+    say!("\nthe interception heading against each classical heading swept, case by case:\n");
+    let body: Vec<Vec<String>> = pairs
+        .iter()
+        .map(|h| {
+            vec![
+                h.controller.name().into(),
+                h.versus.name().into(),
+                format!("{} of {}", h.higher_itse, h.cases),
+                format!("{} of {}", h.later_convergence, h.cases),
+            ]
+        })
+        .collect();
+    let headers = ["controller", "versus", "higher ITSE", "converged later or not at all"];
+    crate::output::say(&markdown(&headers, &body))?;
+    say!("comparisons where the interception heading has the higher ITSE: {losses} (the column's sum)");
     Ok(())
 }
 
@@ -242,11 +279,12 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format:
         });
     bar.finish_and_clear();
     let (groups, losses) = summarize(&rows);
-    let summary = summary_of(&file, cases, &rows, &groups, &losses);
+    let pairs = head_to_head(&rows);
+    let summary = summary_of(&file, cases, &rows, &groups, &losses, &pairs);
     if json_out {
         say!("{}", json::to_text(&summary)?);
     } else {
-        print_table(&summary, &sweep, &groups, &losses)?;
+        print_table(&summary, &groups, &losses, &pairs)?;
     }
     if let Some(dir) = dir {
         let written = write_all(&dir, format, &file, &sweep, &rows, &summary)?;

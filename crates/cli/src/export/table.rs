@@ -47,6 +47,19 @@ pub fn num(v: Option<f64>, digits: usize) -> String {
     }
 }
 
+/// A number with no decimals from 100 up, and with three significant digits below (a sub-joule
+/// energy is `0.0123`, not `0`); `-` for none, a non-finite number as itself.
+pub fn significant(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() && v != 0.0 && v.abs() < 100.0 => {
+            let decimals = (2.0 - v.abs().log10().floor()).clamp(0.0, 15.0) as usize;
+            format!("{v:.decimals$}")
+        }
+        Some(v) if v.is_finite() => format!("{v:.0}"),
+        other => num(other, 0),
+    }
+}
+
 /// The summary table of one or more runs.
 pub fn summary_table(rows: &[RunSummary]) -> String {
     let body: Vec<Vec<String>> = rows

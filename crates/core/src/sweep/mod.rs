@@ -15,7 +15,7 @@
 
 mod stats;
 
-pub use stats::{quantile, summarize, Distribution, GroupSummary, Loss};
+pub use stats::{head_to_head, quantile, summarize, Distribution, GroupSummary, HeadToHead, Loss};
 
 use crate::sim::{Reference, Scenario, Simulation};
 use crate::{Controller, ControllerKind, HeadingKind, HeadingStrategy, Pose};

@@ -136,3 +136,67 @@ pub fn summarize(rows: &[RunRow]) -> (Vec<GroupSummary>, Vec<Loss>) {
     }
     (groups, losses)
 }
+
+/// The interception heading against one classical heading with the same controller, case by
+/// case: the ITSE and the convergence counted apart, so that a case where it converged sooner
+/// but with a higher ITSE shows in one count and not in the other.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeadToHead {
+    /// Controller.
+    pub controller: ControllerKind,
+    /// The classical heading.
+    pub versus: HeadingKind,
+    /// Cases run with both headings.
+    pub cases: usize,
+    /// Cases where the interception heading's tracking ITSE is higher (a failed run is higher
+    /// than any finished one): the [`Loss`]es of this pair.
+    pub higher_itse: usize,
+    /// Cases where the interception heading's tracking error converged later, or not at all
+    /// while the classical heading's did.
+    pub later_convergence: usize,
+}
+
+/// Whether `ours` converged later than `theirs` (never converging is latest).
+fn later(ours: Option<f64>, theirs: Option<f64>) -> bool {
+    match (ours, theirs) {
+        (Some(a), Some(b)) => a > b,
+        (None, Some(_)) => true,
+        _ => false,
+    }
+}
+
+/// Every (controller, classical heading) pair swept beside the interception heading, in the
+/// order the rows first name them.
+pub fn head_to_head(rows: &[RunRow]) -> Vec<HeadToHead> {
+    let mut out: Vec<HeadToHead> = Vec::new();
+    for r in rows.iter().filter(|r| r.strategy == HeadingKind::Intercept) {
+        let same_case = |o: &&RunRow| {
+            o.case.index == r.case.index
+                && o.controller == r.controller
+                && o.strategy != HeadingKind::Intercept
+        };
+        for o in rows.iter().filter(same_case) {
+            let at = match out.iter().position(|h| h.controller == r.controller && h.versus == o.strategy) {
+                Some(i) => i,
+                None => {
+                    let fresh = HeadToHead {
+                        controller: r.controller,
+                        versus: o.strategy,
+                        cases: 0,
+                        higher_itse: 0,
+                        later_convergence: 0,
+                    };
+                    out.push(fresh);
+                    out.len() - 1
+                }
+            };
+            let ours = r.itse.unwrap_or(f64::INFINITY);
+            if let Some(h) = out.get_mut(at) {
+                h.cases += 1;
+                h.higher_itse += usize::from(o.itse.is_some_and(|t| t < ours));
+                h.later_convergence += usize::from(later(r.convergence, o.convergence));
+            }
+        }
+    }
+    out
+}
