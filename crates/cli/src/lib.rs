@@ -8,6 +8,7 @@
 //! another.
 
 pub mod commands;
+pub mod digest;
 pub mod error;
 pub mod export;
 pub mod interrupt;

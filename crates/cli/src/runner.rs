@@ -18,13 +18,13 @@ pub fn run_traced(scenario: &Scenario<f64>, decimation: usize) -> CliResult<(Run
     sim.run_traced(decimation).map_err(|e| CliError::Run(format!("the run failed: {e}")))
 }
 
-/// The checkpoint format this version writes and reads.
-pub const CHECKPOINT_FORMAT: u32 = 2;
+/// The checkpoint format this version writes and reads (3: a SHA-256 fingerprint and a seal).
+pub const CHECKPOINT_FORMAT: u32 = 3;
 /// The largest checkpoint read (bytes).
 pub const MAX_CHECKPOINT_BYTES: u64 = 256 << 20;
 
 /// A saved tuning: the swarm and the counters, tied to the tuning problem it was made from.
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Checkpoint {
     /// Format version ([`CHECKPOINT_FORMAT`]).
@@ -41,18 +41,27 @@ pub struct Checkpoint {
     pub seconds: f64,
     /// The whole swarm.
     pub swarm: Swarm,
+    /// SHA-256 of the checkpoint written with this field empty: a hand edit that keeps every
+    /// invariant (a generator position, a stop reason, a velocity) still breaks it.
+    pub seal: String,
 }
 
-/// FNV-1a over text written into it: a fingerprint of `Debug` output without building it.
-struct Fnv(u64);
+impl Checkpoint {
+    /// The seal of everything but the seal.
+    fn computed_seal(&self) -> Result<String, serde_json::Error> {
+        let unsealed = Self { seal: String::new(), ..self.clone() };
+        Ok(crate::digest::sha256_hex(serde_json::to_string(&unsealed)?.as_bytes()))
+    }
 
-impl std::fmt::Write for Fnv {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        for b in s.bytes() {
-            self.0 ^= u64::from(b);
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
-        Ok(())
+    /// The checkpoint as JSON, sealed.
+    pub fn to_sealed_json(mut self) -> Result<String, serde_json::Error> {
+        self.seal = self.computed_seal()?;
+        serde_json::to_string(&self)
+    }
+
+    /// Whether the seal is the one this content has.
+    pub fn seal_holds(&self) -> bool {
+        self.computed_seal().is_ok_and(|s| s == self.seal)
     }
 }
 
@@ -60,7 +69,7 @@ impl std::fmt::Write for Fnv {
 /// penalty and swarm options, as validated (a comment or a reordered key does not change it).
 pub fn fingerprint(file: &ScenarioFile, objective: &GainObjective) -> String {
     use std::fmt::Write;
-    let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+    let mut h = crate::digest::Hasher::default();
     let t = &file.tune;
     let _ = write!(
         h,
@@ -72,7 +81,7 @@ pub fn fingerprint(file: &ScenarioFile, objective: &GainObjective) -> String {
         t.penalty,
         t.swarm
     );
-    format!("{:016x}", h.0)
+    h.finish()
 }
 
 /// A tuned parameter in the result.

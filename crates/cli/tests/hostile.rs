@@ -411,6 +411,19 @@ fn edited_checkpoints_are_refused() {
         ("a NaN velocity", |v| v["swarm"]["v"][0][0] = Value::Null, "not a waylay tune checkpoint"),
         ("more failures than runs", |v| v["failures"] = 1_000_000.into(), "counters"),
         ("other swarm options", |v| v["swarm"]["options"]["self_weight"] = 2.0.into(), "options differ"),
+        // Edits that keep every invariant are caught by the seal.
+        (
+            "the generator one word on",
+            |v| v["swarm"]["rng"]["word_pos"] = 259.into(),
+            "was edited after waylay wrote it",
+        ),
+        (
+            "another stop reason",
+            |v| v["swarm"]["stopped"] = "stall".into(),
+            "was edited after waylay wrote it",
+        ),
+        ("a huge velocity", |v| v["swarm"]["v"][0][0] = 1e300.into(), "was edited after waylay wrote it"),
+        ("no seal", |v| v["seal"] = "".into(), "was edited after waylay wrote it"),
     ];
     for (what, edit, message) in edits {
         let mut v = good.clone();
@@ -427,6 +440,13 @@ fn edited_checkpoints_are_refused() {
         let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--resume", bad.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{text:?}: {}", stderr(&o));
     }
+    // The file's tune.seed, changed, is refused as --seed is.
+    let reseeded = dir.path().join("reseeded.toml");
+    std::fs::write(&reseeded, std::fs::read_to_string(&f).unwrap().replace("seed = 1\n", "seed = 2\n"))
+        .unwrap();
+    let o = run(&["tune", reseeded.to_str().unwrap(), "--quiet", "--resume", ck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("differs from the checkpoint's seed 1"), "{}", stderr(&o));
     // --seed beside --resume must agree with the checkpoint.
     let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--seed", "7", "--resume", ck.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));

@@ -95,7 +95,8 @@ fn read_checkpoint(
         .and_then(serde_json::Value::as_u64);
     if format != Some(u64::from(CHECKPOINT_FORMAT)) {
         return Err(bad(format!(
-            "checkpoint format {format:?} is not accepted: expected {CHECKPOINT_FORMAT}"
+            "checkpoint format {format:?} is not accepted: expected {CHECKPOINT_FORMAT} (a checkpoint of another \
+             version of waylay cannot be resumed: start the tune again)"
         )));
     }
     let c: Checkpoint =
@@ -109,13 +110,27 @@ fn read_checkpoint(
     }
     if let Some(s) = seed.filter(|s| *s != c.seed) {
         return Err(bad(format!(
-            "--seed {s} differs from the checkpoint's seed {}; leave --seed out to resume",
-            c.seed
+            "--seed {s} differs from the checkpoint's seed {}; resume with --seed {} or without --seed",
+            c.seed, c.seed
+        )));
+    }
+    if seed.is_none() && file.tune.seed != c.seed {
+        return Err(bad(format!(
+            "tune.seed = {} in {} differs from the checkpoint's seed {}; resume with --seed {}, as the run that \
+             wrote it",
+            file.tune.seed, file.file, c.seed, c.seed
         )));
     }
     c.swarm.verify(&file.tune.swarm, &objective.bounds()).map_err(|e| bad(e.to_string()))?;
     if !(c.seconds.is_finite() && c.seconds >= 0.0) || c.failures > c.runs {
         return Err(bad("the checkpoint's counters are not consistent".into()));
+    }
+    if !c.seal_holds() {
+        return Err(bad(
+            "the checkpoint was edited after waylay wrote it (its seal does not match its content); resume from \
+             the file as written, or start the tune again"
+                .into(),
+        ));
     }
     Ok(c)
 }
@@ -165,8 +180,9 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
             None => saver.write_new(&fallback_checkpoint(args), &tuned.swarm, tuned.counters, report.seconds),
         }?;
         let saved = saved.display();
+        let seed = args.seed.map(|s| format!(" --seed {s}")).unwrap_or_default();
         return Err(CliError::Run(format!(
-            "interrupted after {} iterations; state saved to {saved}; continue with --resume {saved}",
+            "interrupted after {} iterations; state saved to {saved}; continue with --resume {saved}{seed}",
             report.iterations
         )));
     }
@@ -207,8 +223,9 @@ impl Saver {
             failures,
             seconds,
             swarm: swarm.clone(),
+            seal: String::new(),
         };
-        serde_json::to_string(&c).map_err(CliError::run)
+        c.to_sealed_json().map_err(CliError::run)
     }
 
     fn write(&self, to: &Path, swarm: &Swarm, counters: (u64, u64), seconds: f64) -> CliResult<()> {

@@ -3,7 +3,7 @@
 //! exactly what it lists: a file added, changed, linked or of another kind is the user's, and
 //! the folder is refused. A marker that merely claims to be waylay's proves nothing.
 
-use sha2::{Digest, Sha256};
+use crate::digest::Hasher;
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::Read;
@@ -32,7 +32,7 @@ pub type Refusal = String;
 
 fn sha256_of(path: &Path) -> std::io::Result<(u64, String)> {
     let mut file = File::open(path)?;
-    let (mut hasher, mut buf, mut size) = (Sha256::new(), vec![0u8; 1 << 16], 0u64);
+    let (mut hasher, mut buf, mut size) = (Hasher::default(), vec![0u8; 1 << 16], 0u64);
     loop {
         let n = file.read(&mut buf)?;
         if n == 0 {
@@ -41,11 +41,7 @@ fn sha256_of(path: &Path) -> std::io::Result<(u64, String)> {
         hasher.update(&buf[..n]);
         size += n as u64;
     }
-    let hex = hasher.finalize().iter().fold(String::with_capacity(64), |mut s, b| {
-        let _ = write!(s, "{b:02x}");
-        s
-    });
-    Ok((size, hex))
+    Ok((size, hasher.finish()))
 }
 
 /// Every entry below `dir` (the manifest excepted) as `(relative path, kind)`, without following
