@@ -15,3 +15,4 @@ pub mod interrupt;
 pub mod output;
 pub mod reproduce;
 pub mod runner;
+pub mod work;

@@ -19,6 +19,10 @@ struct Cli {
     /// Write figures as PNG instead of SVG (not for `reproduce`, whose report links SVGs).
     #[arg(long, global = true)]
     png: bool,
+    /// The most a command may simulate, in integration steps (an MPC solve counts as 400):
+    /// a job estimated above it is refused before it starts [default: 3e10].
+    #[arg(long, global = true, value_parser = max_work)]
+    max_work: Option<f64>,
     #[command(subcommand)]
     command: Command,
 }
@@ -175,6 +179,14 @@ fn heading_kind(name: &str) -> Result<HeadingKind, String> {
         .ok_or_else(|| format!("{name:?} is not accepted: expected {}", HeadingKind::NAMES.join(", ")))
 }
 
+/// A positive, finite number of steps (`--max-work`).
+fn max_work(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("{text:?} is not accepted: expected a finite number of steps > 0, as 1e12")),
+    }
+}
+
 /// The most worker threads `--threads` accepts.
 const MAX_THREADS: usize = 256;
 
@@ -204,6 +216,9 @@ fn run(cli: Cli) -> CliResult<()> {
         }
     }
     start_pool(cli.threads, &cli.command)?;
+    if let Some(steps) = cli.max_work {
+        waylay_cli::work::set_max(steps);
+    }
     let format = if cli.png { Format::Png } else { Format::Svg };
     match cli.command {
         Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json, format),

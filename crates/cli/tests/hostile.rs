@@ -764,3 +764,58 @@ fn refused(f: &std::path::Path, cases: &[(&str, &str)]) {
         assert!(stderr(&o).contains(message), "{bad:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn a_job_whose_total_work_is_unbounded_is_refused_before_it_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    // Each size is accepted alone: an MPC solving every 0.1 ms step for 10,000 s (1e8 solves).
+    let mpc = paper().replace(
+        "kind = \"sliding_mode\"\ng1 = 13.1741\ng2 = 32.7398\n",
+        "kind = \"mpc\"\nperiod = 0.0001\n",
+    );
+    let mpc =
+        mpc.replace("dt = 0.001\nhorizon = 10.0", "dt = 0.0001\nhorizon = 10000.0\ntrace_decimation = 10000");
+    let mpc = &mpc[..mpc.find("[tune]").unwrap()];
+    let long = dir.path().join("mpc.toml");
+    std::fs::write(&long, mpc).unwrap();
+    let o = run(&["simulate", long.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("this run would simulate about 4.01e10 integration steps (1.000e0 run of"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).contains("above --max-work 3.00e10"), "{}", stderr(&o));
+    // A campaign of 900,000 runs of 100 s, a tune and a landscape are estimated the same way.
+    let sweep = std::fs::read_to_string(root().join("scenarios/sweep-paper-circle.toml")).unwrap();
+    let big = dir.path().join("sweep.toml");
+    std::fs::write(
+        &big,
+        sweep.replace("cases = 2000", "cases = 150000") + "\n[simulation]\nhorizon = 100.0\n",
+    )
+    .unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, paper()).unwrap();
+    let (p, big) = (p.to_str().unwrap(), big.to_str().unwrap());
+    for (args, what) in [
+        (
+            vec!["sweep", big],
+            "this campaign would simulate about 9.00e10 integration steps (1.500e5 cases of 6.000e5",
+        ),
+        (
+            vec!["--max-work", "1e6", "tune", p],
+            "this tune would simulate about 8.22e7 integration steps (8.220e3 evaluations of 1.000e4",
+        ),
+        (vec!["--max-work", "1e6", "landscape", p, "--grid", "10x10"], "this landscape would simulate"),
+        (vec!["--max-work", "1e6", "compare", p], "this comparison would simulate about"),
+        (vec!["--max-work=-1", "simulate", p], "expected a finite number of steps > 0"),
+        (vec!["--max-work", "inf", "simulate", p], "expected a finite number of steps > 0"),
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(what), "{args:?}: {}", stderr(&o));
+    }
+    assert!(!dir.path().join("landscape").exists());
+    // Raised, the bound lets the same job start.
+    assert!(run(&["--max-work", "1e6", "simulate", p]).status.success());
+}

@@ -11,7 +11,7 @@ use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
 use serde::Serialize;
 use std::path::Path;
-use waylay_core::sim::{time_reduction, RunSummary};
+use waylay_core::sim::{run_work, time_reduction, RunSummary, Scenario};
 use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::{load, ScenarioFile};
 
@@ -49,6 +49,32 @@ struct Config {
     table: TraceTable,
 }
 
+/// The file's scenario with controller `c` and heading `h`.
+fn pair_scenario(file: &ScenarioFile, c: ControllerKind, h: HeadingKind) -> Scenario<f64> {
+    let mut scenario = file.scenario.clone();
+    scenario.controller = file.controller(c);
+    scenario.strategy = file.strategy(h);
+    scenario
+}
+
+/// The most work the pairs take: each run, and with `tune` each pair's tuning.
+fn work_of(
+    file: &ScenarioFile,
+    pairs: &[(ControllerKind, HeadingKind)],
+    tune: bool,
+) -> CliResult<(f64, f64)> {
+    let mut runs = 0.0;
+    let mut steps = 0.0;
+    for &(c, h) in pairs {
+        let scenario = pair_scenario(file, c, h);
+        let (evaluations, per) =
+            if tune { crate::work::tuning(file, &file.objective(&scenario)?) } else { (0.0, 0.0) };
+        runs += 1.0 + evaluations;
+        steps += run_work(&scenario) + evaluations * per;
+    }
+    Ok((runs, if runs > 0.0 { steps / runs } else { 0.0 }))
+}
+
 fn run_one(
     file: &ScenarioFile,
     c: ControllerKind,
@@ -56,9 +82,7 @@ fn run_one(
     tune: bool,
     quiet: bool,
 ) -> CliResult<Config> {
-    let mut scenario = file.scenario.clone();
-    scenario.controller = file.controller(c);
-    scenario.strategy = file.strategy(h);
+    let mut scenario = pair_scenario(file, c, h);
     if tune {
         // Each controller over its own parameters: the file's tune.params for its own kind.
         let obj = file.objective(&scenario)?;
@@ -146,6 +170,8 @@ fn run_all(file: &ScenarioFile, args: &CompareArgs) -> CliResult<Vec<Config>> {
         .into_iter()
         .flat_map(|c| selected(&HeadingKind::ALL, &args.headings).into_iter().map(move |h| (c, h)))
         .collect();
+    let (runs, per_run) = work_of(file, &pairs, args.tune)?;
+    crate::work::check("this comparison", runs, "runs", per_run)?;
     let tell = args.tune && (!args.quiet || std::io::stderr().is_terminal());
     let started = std::time::Instant::now();
     let mut configs = Vec::with_capacity(pairs.len());

@@ -73,6 +73,8 @@ pub fn run(path: &Path, grid: &str, out: &Path, quiet: bool, format: Format) -> 
             )
             .into());
     };
+    let (evaluations, per_evaluation) = crate::work::tuning(&file, &objective);
+    crate::work::check("this landscape", evaluations + (nx * ny) as f64, "evaluations", per_evaluation)?;
     OutDir::refuse_inside(out, path, "the scenario")?;
     let dir = OutDir::prepare(out)?;
     let bar = progress_bar(1, quiet, "landscape");

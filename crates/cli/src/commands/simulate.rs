@@ -33,6 +33,7 @@ fn write_run(
 /// The command.
 pub fn run(path: &Path, out: Option<&Path>, json_out: bool, format: Format) -> CliResult<()> {
     let file = load(path)?;
+    crate::work::check("this run", 1.0, "run", waylay_core::sim::run_work(&file.scenario))?;
     if let Some(out) = out {
         OutDir::refuse_inside(out, path, "the scenario")?;
     }

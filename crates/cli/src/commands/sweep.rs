@@ -10,6 +10,7 @@ use crate::runner::progress_bar;
 use crate::say;
 use serde::Serialize;
 use std::path::Path;
+use waylay_core::sim::Scenario;
 use waylay_core::sweep::{
     head_to_head, run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, HeadToHead,
     Loss, RunRow,
@@ -272,6 +273,18 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format:
     }
     let dir = out.map(OutDir::prepare).transpose()?;
     let cases = sweep.spec.case_count(sweep.references.len());
+    let per_case: f64 = sweep
+        .configs
+        .iter()
+        .map(|(strategy, controller)| {
+            waylay_core::sim::run_work(&Scenario {
+                strategy: *strategy,
+                controller: *controller,
+                ..file.scenario.clone()
+            })
+        })
+        .sum();
+    crate::work::check("this campaign", cases as f64, "cases", per_case)?;
     let bar = progress_bar(cases as u64, quiet, "sweep");
     let rows =
         run_campaign_with_progress(&sweep.spec, &file.scenario, &sweep.references, &sweep.configs, &|| {

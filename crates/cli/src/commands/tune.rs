@@ -148,6 +148,8 @@ fn is_checkpoint(text: &str) -> bool {
 pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
     let file = load(path)?;
     let mut objective = file.objective(&file.scenario)?;
+    let (evaluations, per_evaluation) = crate::work::tuning(&file, &objective);
+    crate::work::check("this tune", evaluations, "evaluations", per_evaluation)?;
     let start = match &args.resume {
         Some(p) => Start::Resume(Box::new(read_checkpoint(p, &file, &objective, args.seed)?)),
         None => Start::Seed(args.seed.unwrap_or(file.tune.seed)),

@@ -18,6 +18,7 @@ mod scenario;
 mod spline;
 mod summary;
 mod trace;
+mod work;
 
 pub use crate::closed_loop::{
     relative_difference, time_reduction, CommandBound, ErrorIntegrals, Limits, Metrics, MetricsAccumulator,
@@ -31,3 +32,4 @@ pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
 pub use spline::SplinePath;
 pub use summary::{trace_row, Gains, RunSummary, TRACE_COLUMNS};
 pub use trace::Trace;
+pub use work::{run_work, QP_SOLVE_STEPS};

@@ -1,0 +1,46 @@
+//! How much a run costs before it is run, in integration-step equivalents, so that a command can
+//! refuse a job that would run for days (each size alone bounded, their product not).
+
+use super::Scenario;
+use crate::control::KinematicController;
+use crate::ControllerKind;
+
+/// What one MPC solve costs, in integration steps: a 10 s paper run at 50 Hz takes 41 ms with
+/// the MPC against about 2 ms with the other laws (`cargo bench -p waylay-core --bench mpc`),
+/// so a solve ((41 - 2) ms / 500 solves) costs what about 390 steps of 0.2 us do.
+pub const QP_SOLVE_STEPS: f64 = 400.0;
+
+/// The work of one run of `s`: its integration steps, plus [`QP_SOLVE_STEPS`] for each solve of
+/// the MPC (once per MPC period, or per control tick when that is longer).
+///
+/// ```
+/// use waylay_core::sim::{run_work, Scenario};
+/// let s = Scenario::<f64>::paper();
+/// assert_eq!(run_work(&s), 10_000.0); // 10 s at 1 ms
+/// ```
+pub fn run_work(s: &Scenario<f64>) -> f64 {
+    let steps = (s.horizon / s.dt).ceil();
+    if s.controller.kind() != ControllerKind::Mpc {
+        return steps;
+    }
+    let tick = s.dt * f64::from(s.control_every);
+    let period = s.controller.param("period").unwrap_or(tick).max(tick);
+    steps + QP_SOLVE_STEPS * (s.horizon / period).ceil()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Controller, KinematicController, ModelPredictive};
+
+    #[test]
+    fn an_mpc_run_counts_its_solves() {
+        let mut s = Scenario::<f64>::paper();
+        s.controller = Controller::Mpc(ModelPredictive::default());
+        // 10,000 steps and 500 solves at the default 20 ms period.
+        assert_eq!(run_work(&s), 10_000.0 + 500.0 * QP_SOLVE_STEPS);
+        let _ = s.controller.set_param("period", 1e-4);
+        // A period below the control tick solves once a tick.
+        assert_eq!(run_work(&s), 10_000.0 + 10_000.0 * QP_SOLVE_STEPS);
+    }
+}
