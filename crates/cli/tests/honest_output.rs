@@ -148,3 +148,30 @@ fn small_energies_keep_their_digits() {
     assert_eq!(significant(Some(0.0)), "0");
     assert_eq!(significant(None), "-");
 }
+
+#[test]
+fn compare_and_landscape_on_overflowing_runs_say_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = edited(dir.path(), "g1 = 13.1741", "g1 = 1e300");
+    let o = waylay(&["compare", p.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("turned non-finite"), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
+
+    let p = edited(dir.path(), "[robot]\n", "[robot]\nmass = 1e300\n");
+    let out = dir.path().join("landscape");
+    let o = waylay(&[
+        "landscape",
+        p.to_str().unwrap(),
+        "--grid",
+        "4x4",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(out.join("landscape.svg")).unwrap();
+    assert!(svg.contains("every cell is a failed run") && !svg.contains("cost inf"), "the legend is true");
+    let csv = std::fs::read_to_string(out.join("landscape.csv")).unwrap();
+    assert!(!csv.contains("inf") && !csv.contains("NaN"), "{csv}");
+}

@@ -29,6 +29,15 @@ fn colour(c: f64, lo: f64, hi: f64, penalty: f64) -> RGBColor {
     )
 }
 
+/// The colour scale's legend: the range of the finished runs' costs, or that none finished.
+fn scale_label(lo: f64, hi: f64) -> String {
+    if lo <= hi {
+        format!("cost {lo:.4e} (blue) to {hi:.4e} (red), log scale")
+    } else {
+        "no point finished a run below the penalty: every cell is a failed run".to_string()
+    }
+}
+
 /// Draws `l` with `marks` to `path`.
 pub fn landscape_figure(
     path: &Path,
@@ -68,13 +77,9 @@ pub fn landscape_figure(
         chart.draw_series(cells).map_err(draw_err)?;
         // Legend entries for the colour scale and the failed runs (no data of their own).
         let none = std::iter::empty::<Circle<(f64, f64), i32>>();
-        chart
-            .draw_series(none.clone())
-            .map_err(draw_err)?
-            .label(format!("cost {lo:.4e} (blue) to {hi:.4e} (red), log scale"))
-            .legend(|(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 18, y + 5)], colour(1.0, 1.0, 1.0, 2.0).filled())
-            });
+        chart.draw_series(none.clone()).map_err(draw_err)?.label(scale_label(lo, hi)).legend(|(x, y)| {
+            Rectangle::new([(x, y - 5), (x + 18, y + 5)], colour(1.0, 1.0, 1.0, 2.0).filled())
+        });
         chart
             .draw_series(none)
             .map_err(draw_err)?
