@@ -35,6 +35,11 @@ fn a_run_whose_metrics_overflow_fails_and_says_which() {
         ("g1 = 13.1741", "g1 = 1e300", "the tracking error's integrals turned non-finite"),
         ("[robot]\n", "[robot]\nmass = 1e300\n", "the torque energy turned non-finite"),
         ("radius = 4.0", "radius = 1e300", "non-finite"),
+        ("[robot]\n", "[robot]\nwheel_radius = 1e300\n", "non-finite"),
+        ("[robot]\n", "[robot]\ninertia = 1e300\n", "non-finite"),
+        ("[robot]\n", "[robot]\nhalf_track = 1e-300\n", "non-finite"),
+        ("[robot]\n", "[robot]\ninitial_velocity = [1e300, 0.0]\n", "non-finite"),
+        ("initial_pose = [6.0, 2.0", "initial_pose = [1e300, 2.0", "non-finite"),
     ];
     for (from, to, message) in cases {
         let p = edited(dir.path(), from, to);

@@ -84,6 +84,12 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
         ":3:15",
     ),
     ("[tune]\nparams = [{ name = \"kappa\" }]\n", "as configured: g1, g2, phi, lambda1, lambda2, lambda3, singularity_margin (", ":2:20"),
+    // The paper's tune.params after controller.kind changed: refused by every command, saying why.
+    (
+        "[controller]\nkind = \"backstepping\"\n[tune]\nparams = [{ name = \"g1\" }]\n",
+        "every command checks the whole file, [tune] included: after changing controller.kind",
+        ":4:20",
+    ),
     ("[tune]\nparams = []\n", "tune.params: [] is not accepted: expected at least one parameter", ":2:10"),
     ("[sweep]\ncases = 5000000\n", "sweep.cases", ":2:9"),
     ("[sweep]\nmode = \"grid\"\ngrid_points = 0\n", "sweep.grid_points", ":3:15"),
@@ -382,7 +388,18 @@ fn a_tune_in_which_every_run_fails_writes_nothing_and_exits_1() {
     let o = run(&["tune", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("every position the swarm tried failed"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("nothing was written"), "{}", stderr(&o));
     assert!(!out.exists());
+    // With --checkpoint, the message says the checkpoint was written, which it was.
+    let ck = dir.path().join("ck.json");
+    let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--checkpoint", ck.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("nothing was written but the checkpoint {}", ck.display())),
+        "{}",
+        stderr(&o)
+    );
+    assert!(ck.exists());
 }
 
 #[test]
