@@ -256,10 +256,7 @@ fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjec
         scenarios: objective.scenarios().len(),
         optimizer: file.tune.swarm.optimizer.name().into(),
         plant: PlantUsed {
-            model: match scenario.plant_kind {
-                waylay_core::closed_loop::PlantKind::Dynamic => "dynamic".into(),
-                waylay_core::closed_loop::PlantKind::Kinematic => "kinematic".into(),
-            },
+            model: scenario.plant_kind.name().into(),
             torque_limit_nm: scenario.limits.torque,
             wheel_speed_limit_radps: scenario.limits.wheel_speed,
             estimator: scenario.estimator.is_some(),

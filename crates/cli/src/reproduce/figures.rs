@@ -40,7 +40,7 @@ pub fn write_figures(out: &Path, r: &Results, traces: &Traces) -> CliResult<()> 
             .filter(|c| c.key.plant == plant)
             .map(|c| (format!("{} {}", c.controller, c.heading), c.tuned.best_history.clone()))
             .collect();
-        let p = super::results::plant_name(plant);
+        let p = plant.name();
         cost_figure(
             &dir.join(format!("pso-{p}.svg")),
             svg,

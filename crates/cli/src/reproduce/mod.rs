@@ -19,7 +19,7 @@ use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
 use figures::{write_figures, Traces};
 use paper::{conventions, paper_row};
-use results::{plant_name, reductions, Config, ConfigResult, Results, TuneOutcome, CONTROLLERS, PLANTS};
+use results::{reductions, Config, ConfigResult, Results, TuneOutcome, CONTROLLERS, PLANTS};
 use std::collections::BTreeMap;
 use std::path::Path;
 use waylay_core::sim::{relative_difference, RunSummary, Scenario};
@@ -62,7 +62,7 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
     let with_paper_gains = RunSummary::new(&file.title(), &at_paper, &theirs.metrics);
     let result = ConfigResult {
         key,
-        plant: plant_name(plant).into(),
+        plant: plant.name().into(),
         controller: kind.name().into(),
         heading: heading.symbol().into(),
         paper,

@@ -19,14 +19,6 @@ pub struct Config {
     pub heading: HeadingKind,
 }
 
-/// The plant's name in the report.
-pub fn plant_name(p: PlantKind) -> &'static str {
-    match p {
-        PlantKind::Dynamic => "dynamic",
-        PlantKind::Kinematic => "kinematic",
-    }
-}
-
 /// The two plants, the paper's two controllers, its three headings.
 pub const PLANTS: [PlantKind; 2] = [PlantKind::Dynamic, PlantKind::Kinematic];
 /// The controllers the paper tunes.
@@ -143,7 +135,7 @@ pub fn reductions(configs: &[ConfigResult]) -> Vec<ReductionRow> {
                 };
                 out.push(ReductionRow {
                     key: Config { plant, controller: c, heading: versus },
-                    plant: plant_name(plant).into(),
+                    plant: plant.name().into(),
                     controller: c.name().into(),
                     versus: versus.symbol().into(),
                     paper_pct: paper_reduction(c, versus),

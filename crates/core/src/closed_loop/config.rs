@@ -12,6 +12,26 @@ pub enum PlantKind {
     Kinematic,
 }
 
+impl PlantKind {
+    /// Every kind.
+    pub const ALL: [PlantKind; 2] = [Self::Dynamic, Self::Kinematic];
+    /// Their names, in the order of [`PlantKind::ALL`].
+    pub const NAMES: [&'static str; 2] = [Self::Dynamic.name(), Self::Kinematic.name()];
+
+    /// The name in scenario files (`plant.model`), summaries and reports.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Dynamic => "dynamic",
+            Self::Kinematic => "kinematic",
+        }
+    }
+
+    /// The kind named `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
 /// Actuator limits.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Limits<T> {

@@ -139,10 +139,7 @@ impl RunSummary {
             scenario: title.to_string(),
             controller: c.name().into(),
             strategy: scenario.strategy.name().into(),
-            plant: match scenario.plant_kind {
-                PlantKind::Dynamic => "dynamic".into(),
-                PlantKind::Kinematic => "kinematic".into(),
-            },
+            plant: scenario.plant_kind.name().into(),
             gains,
             itse_tracking: m.tracking.itse,
             itse_control: m.control.itse,

@@ -11,8 +11,8 @@ use waylay_core::{Accepted, RobotParams, VelocityLoop};
 const SEED_MAX: i64 = i64::MAX;
 const MODEL: Key = choice(
     "model",
-    &["dynamic", "kinematic"],
-    "dynamic",
+    &PlantKind::NAMES,
+    PlantKind::Dynamic.name(),
     "\"dynamic\": eq. 8 driven by torques; \"kinematic\": v = v_c, w = w_c",
 );
 const VELOCITY_GAIN: Key = num(
@@ -100,10 +100,7 @@ pub(crate) struct Plant {
 }
 
 pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>) -> Result<Plant, InputError> {
-    let kind = match t.choice(&MODEL)? {
-        "kinematic" => PlantKind::Kinematic,
-        _ => PlantKind::Dynamic,
-    };
+    let kind = PlantKind::from_name(t.choice(&MODEL)?).unwrap_or_default();
     let velocity_loop = if kind == PlantKind::Kinematic {
         for k in [&VELOCITY_GAIN, &VELOCITY_GAIN_V, &VELOCITY_GAIN_W] {
             t.forbid(k, "with model = \"kinematic\" (no velocity loop)")?;

@@ -2,7 +2,6 @@
 
 use super::super::results::{Config, ConfigResult, Results, CONTROLLERS, PLANTS};
 use super::controller_label;
-use crate::reproduce::results::plant_name;
 use std::fmt::Write;
 use waylay_core::closed_loop::PlantKind;
 use waylay_core::sim::RunSummary;
@@ -22,7 +21,7 @@ fn winners(r: &Results, title: &str, metric: impl Fn(&ConfigResult) -> f64) -> S
                     s,
                     "  - {}, {} plant: {} ({:.4})",
                     controller_label(c),
-                    plant_name(plant),
+                    plant.name(),
                     b.heading,
                     metric(b)
                 );
@@ -83,7 +82,7 @@ fn energy_lines(r: &Results) -> String {
                 lines.push(format!(
                     "{} on the {} plant: lowest energy with {}, lowest total variation of w_c with {}",
                     controller_label(c),
-                    plant_name(plant),
+                    plant.name(),
                     lowest(&set, ours, |m| m.mechanical_energy_j),
                     lowest(&set, ours, |m| m.tv_w)
                 ));
