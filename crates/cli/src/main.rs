@@ -145,9 +145,9 @@ enum Command {
     Landscape {
         /// The scenario file (TOML); its `[tune]` section names the two parameters.
         file: PathBuf,
-        /// Grid points along each parameter, NxM.
-        #[arg(long, default_value = "100x100")]
-        grid: String,
+        /// Grid points along each parameter, NxM (each 2 to 1000).
+        #[arg(long, default_value = "100x100", value_parser = commands::landscape::parse_grid)]
+        grid: (usize, usize),
         /// Where to write landscape.svg, landscape.csv and landscape.json.
         #[arg(long, default_value = "landscape")]
         out: PathBuf,
@@ -240,7 +240,7 @@ fn run(cli: Cli) -> CliResult<()> {
         }
         Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref(), format),
         Command::Landscape { file, grid, out, quiet } => {
-            commands::landscape::run(&file, &grid, &out, quiet, format)
+            commands::landscape::run(&file, grid, &out, quiet, format)
         }
     }
 }

@@ -16,12 +16,10 @@ use waylay_scenario::{load, ScenarioFile};
 pub const MAX_POINTS: usize = 1_000_000;
 
 /// `NxM` (each 2 to 1000, at most [`MAX_POINTS`] in all).
-pub fn parse_grid(grid: &str) -> CliResult<(usize, usize)> {
-    let bad = || {
-        CliError::Input(format!(
-            "--grid {grid:?} is not accepted: expected NxM with N, M in [2, 1000], e.g. 200x200"
-        ))
-    };
+/// It is `--grid`'s value parser: a bad grid is refused with the arguments, before anything runs.
+pub fn parse_grid(grid: &str) -> Result<(usize, usize), String> {
+    let bad =
+        || format!("--grid {grid:?} is not accepted: expected NxM with N, M in [2, 1000], e.g. 200x200");
     let (a, b) = grid.split_once(['x', 'X']).ok_or_else(bad)?;
     let (nx, ny): (usize, usize) =
         (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
@@ -56,9 +54,8 @@ fn swarm_path(file: &ScenarioFile, objective: &GainObjective) -> CliResult<(Vec<
 }
 
 /// The command.
-pub fn run(path: &Path, grid: &str, out: &Path, quiet: bool, format: Format) -> CliResult<()> {
+pub fn run(path: &Path, (nx, ny): (usize, usize), out: &Path, quiet: bool, format: Format) -> CliResult<()> {
     let file = load(path)?;
-    let (nx, ny) = parse_grid(grid)?;
     let objective = file.objective(&file.scenario)?;
     let names: Vec<String> = objective.params().iter().map(|p| p.name.clone()).collect();
     let [a, b] = names.as_slice() else {

@@ -1,7 +1,7 @@
 //! The summary of one run (stable keys, units in the names) and the columns of a trace: what the
 //! command line prints and writes and what the browser shows, computed once here.
 
-use super::{Metrics, PlantKind, Scenario, StepRecord};
+use super::{Metrics, Scenario, StepRecord};
 use crate::KinematicController;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
