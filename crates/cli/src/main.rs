@@ -103,8 +103,8 @@ enum Command {
     ///
     /// Example: waylay example > my-scenario.toml
     Example {
-        /// Every key of every section and kind (each controller, reference, [tune.constraints],
-        /// [tune.robust], [sweep]) as Markdown: the text of docs/SCENARIO.md.
+        /// Every key of every section and kind (each controller, reference, `[tune.constraints]`,
+        /// `[tune.robust]`, `[sweep]`) as Markdown: the text of docs/SCENARIO.md.
         #[arg(long)]
         all: bool,
     },
