@@ -130,16 +130,6 @@ impl<'a> Table<'a> {
             .or(self.at)
     }
 
-    /// Where the value at `name[index]` (and its `component`-th number, when given) starts: an
-    /// error about one entry of a list points at that entry, not at the list.
-    pub(crate) fn entry_offset(&self, name: &str, index: usize, component: Option<usize>) -> Option<usize> {
-        let array =
-            self.table.and_then(|t| t.get(name)).and_then(|i| i.as_value()).and_then(|v| v.as_array())?;
-        let entry = array.get(index)?;
-        let inner = component.and_then(|j| entry.as_array().and_then(|a| a.get(j)));
-        inner.unwrap_or(entry).span().map(|s| s.start)
-    }
-
     /// An error about the key `name` (at its value when the file has it, else at the table).
     pub(crate) fn fail(&self, name: &str, message: impl Into<String>) -> InputError {
         self.src.error(self.offset_of(name), &self.key_path(name), message)
@@ -198,8 +188,6 @@ impl<'a> Table<'a> {
         let Some((_, v)) = self.value(key)? else { return Ok(None) };
         match v {
             Value::Integer(i) if (min..=max).contains(i.value()) => Ok(Some(*i.value())),
-            // As written: a float's "4.0" is not an integer even where its value is.
-            Value::Float(_) => Err(self.reject(key, &format!("{} (a decimal number)", v.to_string().trim()))),
             other => Err(self.reject(key, &shown(other))),
         }
     }
@@ -507,12 +495,9 @@ impl<'a> Table<'a> {
             let here = if self.path.is_empty() { "the file".to_string() } else { format!("[{}]", self.path) };
             let accepted = if names.is_empty() { "none".to_string() } else { names.join(", ") };
             let at = t.get_key_value(name).and_then(|(k, _)| k.span()).map(|s| s.start).or(self.at);
-            // A key as long as the file is named by its start, not echoed whole.
-            let short: String = name.chars().take(80).collect();
-            let short = if short.len() < name.len() { format!("{short}...") } else { short };
             return Err(self.src.error(
                 at,
-                &self.key_path(&short),
+                &self.key_path(name),
                 format!("unknown key {} in {here}; accepted: {accepted}", quoted(name)),
             ));
         }

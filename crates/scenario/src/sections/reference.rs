@@ -196,11 +196,5 @@ fn core_error(t: &Table<'_>, e: &waylay_core::sim::ScenarioError) -> InputError 
     let key = field.split(['.', '[']).next().unwrap_or(field);
     let mut err = t.fail(key, format!("{} is not accepted: expected {}", e.value, e.accepted));
     err.path = t.key_path(field);
-    // `knots[2].t` is the first number of the third knot ([t, v_d, w_d]); `waypoints[2]` a point.
-    let index = field.split_once('[').and_then(|(_, r)| r.split_once(']')).and_then(|(i, _)| i.parse().ok());
-    let component = field.ends_with("].t").then_some(0);
-    if let Some(at) = index.and_then(|i| t.entry_offset(key, i, component)) {
-        err.position = Some(crate::error::line_col(t.src.text, at));
-    }
     err
 }

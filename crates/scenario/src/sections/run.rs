@@ -64,35 +64,34 @@ pub(crate) struct Run {
 
 pub(crate) fn read_simulation(t: &Table<'_>) -> Result<Run, InputError> {
     let (dt, horizon) = (t.num(&DT)?, t.num(&HORIZON)?);
-    // dt and the horizon are checked together: the message names the one the file writes, at
-    // its value, not the one left at its default (dt for a step longer than the run, the horizon
-    // for too many steps, when the file writes both).
-    let (h, d) = (Num(horizon), Num(dt));
     if dt > horizon {
-        return Err(if t.has(DT.name) || !t.has(HORIZON.name) {
-            t.fail(DT.name, format!("{d} is not accepted: expected at most the horizon ({h} s)"))
-        } else {
-            t.fail(HORIZON.name, format!("{h} is not accepted: expected at least dt ({d} s)"))
-        });
+        return Err(t.fail(
+            DT.name,
+            format!("{} is not accepted: expected at most the horizon ({} s)", Num(dt), Num(horizon)),
+        ));
     }
-    let written = if t.has(HORIZON.name) || !t.has(DT.name) { &HORIZON } else { &DT };
     let steps = horizon / dt;
     if steps > MAX_STEPS {
-        let why =
-            format!("expected at most {MAX_STEPS:e} steps (here {steps:.3e} steps of {d} s over {h} s)");
-        let shown = if written.name == "dt" { d } else { h };
-        return Err(t.fail(written.name, format!("{shown} is not accepted: {why}")));
+        return Err(t.fail(
+            HORIZON.name,
+            format!(
+                "{} is not accepted: expected at most {MAX_STEPS:e} steps of dt = {} s (here {steps:.3e})",
+                Num(horizon),
+                Num(dt)
+            ),
+        ));
     }
     let trace_decimation = t.size(&TRACE_DECIMATION)?;
     let rows = steps / trace_decimation as f64;
     if rows > MAX_TRACE_ROWS {
-        let shown = if written.name == "dt" { d } else { h };
         return Err(t.fail(
-            written.name,
+            HORIZON.name,
             format!(
-                "{shown} is not accepted: expected a run whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
-                 {rows:.3e} rows of dt = {d} s every {trace_decimation} steps over {h} s; raise \
-                 simulation.trace_decimation or shorten the horizon)"
+                "{} is not accepted: expected a horizon whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
+                 {rows:.3e} rows of dt = {} s every {trace_decimation} steps; raise simulation.trace_decimation \
+                 or shorten the horizon)",
+                Num(horizon),
+                Num(dt)
             ),
         ));
     }
