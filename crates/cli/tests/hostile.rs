@@ -58,6 +58,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[simulation]\ntrace_decimation = -3\n", "simulation.trace_decimation", ":2:20"),
     ("[tune]\nseed = 99999999999999999999999\n", "tune.seed", ":2:8"),
     ("[sweep]\ncases = 0\n", "sweep.cases", ":2:9"),
+    ("[tune.swarm]\nswarm_size = 4.0\n", "swarm_size: 4.0 (a decimal number) is not accepted: expected an integer", ":2:14"),
     // The paper's tune.params after controller.kind changed: refused by every command, saying why.
     (
         "[controller]\nkind = \"backstepping\"\n[tune]\nparams = [{ name = \"g1\" }]\n",

@@ -188,6 +188,12 @@ impl<'a> Table<'a> {
         let Some((_, v)) = self.value(key)? else { return Ok(None) };
         match v {
             Value::Integer(i) if (min..=max).contains(i.value()) => Ok(Some(*i.value())),
+            // As written: a float's "4.0" is not an integer even where its value is.
+            Value::Float(_) => {
+                let written =
+                    v.span().and_then(|r| self.src.text.get(r)).map_or_else(|| shown(v), str::to_string);
+                Err(self.reject(key, &(written + " (a decimal number)")))
+            }
             other => Err(self.reject(key, &shown(other))),
         }
     }
