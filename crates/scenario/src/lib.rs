@@ -182,8 +182,8 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     let name = root.text(&sections::NAME)?;
     let sim = run::read_simulation(&root.section("simulation")?)?;
     let robot = robot::read(&root.section("robot")?)?;
-    let plant = plant::read(&root.section("plant")?, &robot.model)?;
-    let reference = reference::read(&root.section("reference")?, sim.horizon, sim.dt)?;
+    let plant = plant::read(&root.section("plant")?, &robot.model, sim.dt)?;
+    let (reference, standoff) = reference::read(&root.section("reference")?, sim.horizon, sim.dt)?;
     let estimator = estimator::read(&root.section("estimator")?)?;
     let heading = control::read_heading(&root.section("heading")?)?;
     let controller = control::read_controller(&root.section("controller")?)?;
@@ -204,7 +204,11 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
         dt: sim.dt,
         horizon: sim.horizon,
         control_every: sim.control_every,
+        latency_ticks: plant.latency_ticks,
         noise: plant.noise,
+        encoder_counts: plant.encoder_counts,
+        target_sensing: plant.target_sensing,
+        standoff,
         estimator,
         disturbance: plant.disturbance,
         command_bound: sim.command_bound,

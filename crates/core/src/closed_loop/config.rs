@@ -1,6 +1,6 @@
 //! The plain settings of a closed-loop run.
 
-use crate::Real;
+use crate::{CommandLimits, Real};
 
 /// Which plant the simulator integrates.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -10,20 +10,30 @@ pub enum PlantKind {
     Dynamic,
     /// The ideal kinematic plant: `v = v_c`, `w = w_c` (after the wheel-speed limit).
     Kinematic,
+    /// A velocity servo on each wheel (a Dynamixel in velocity mode, a motor driver's speed
+    /// loop): the wheels follow the commanded `(v_c, w_c)` of a `cmd_vel` through a first-order
+    /// lag ([`super::servo_step`]); no torques are known.
+    Servo,
 }
 
 impl PlantKind {
     /// Every kind.
-    pub const ALL: [PlantKind; 2] = [Self::Dynamic, Self::Kinematic];
+    pub const ALL: [PlantKind; 3] = [Self::Dynamic, Self::Kinematic, Self::Servo];
     /// Their names, in the order of [`PlantKind::ALL`].
-    pub const NAMES: [&'static str; 2] = [Self::Dynamic.name(), Self::Kinematic.name()];
+    pub const NAMES: [&'static str; 3] = [Self::Dynamic.name(), Self::Kinematic.name(), Self::Servo.name()];
 
     /// The name in scenario files (`plant.model`), summaries and reports.
     pub const fn name(self) -> &'static str {
         match self {
             Self::Dynamic => "dynamic",
             Self::Kinematic => "kinematic",
+            Self::Servo => "servo",
         }
+    }
+
+    /// Whether the plant is driven by wheel torques (the others have none to report).
+    pub const fn has_torques(self) -> bool {
+        matches!(self, Self::Dynamic)
     }
 
     /// The kind named `name`.
@@ -32,13 +42,17 @@ impl PlantKind {
     }
 }
 
-/// Actuator limits.
+/// The robot's limits (`None`: none). The wheel-speed and motion limits act on what the plant
+/// does, at every integration step: on the command the robot's driver takes and on the state
+/// the robot reaches ([`super::limit_velocity`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Limits<T> {
     /// Largest wheel torque magnitude (N m).
     pub torque: Option<T>,
     /// Largest wheel speed magnitude (rad/s).
     pub wheel_speed: Option<T>,
+    /// Largest `|v|` (m/s), `|w|` (rad/s), `|v'|` (m/s^2) and `|w'|` (rad/s^2) of the robot.
+    pub motion: CommandLimits<T>,
 }
 
 /// A bound on the commands: a run whose `abs(v_c)` or `abs(w_c)` exceeds it stops with

@@ -1,7 +1,52 @@
 //! Metrics of a run (docs/CONVENTIONS.md, conventions 5-7), accumulated step by step without allocation.
 
-use super::{StepRecord, Thresholds};
-use crate::{InterceptStatus, PostureError, Real, Torques, WheelSpeeds};
+use super::{LimitFlags, StepRecord, Thresholds};
+use crate::{InterceptStatus, PostureError, Real, Torques, Velocity, WheelSpeeds};
+
+/// The largest magnitudes the robot's true state reached (not its commands).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RealPeaks<T> {
+    /// Largest wheel speed of the plant (rad/s).
+    pub wheel_speed: T,
+    /// Largest `|v|` (m/s).
+    pub v: T,
+    /// Largest `|w|` (rad/s).
+    pub w: T,
+    /// Largest `|v'|` between samples (m/s^2).
+    pub accel: T,
+    /// Largest `|w'|` between samples (rad/s^2).
+    pub alpha: T,
+}
+
+/// Integration steps in which each of the robot's limits acted ([`LimitFlags`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LimitCounts {
+    /// The torque limit.
+    pub torque: u64,
+    /// The wheel-speed limit.
+    pub wheel_speed: u64,
+    /// `|v| <= v_max`.
+    pub v: u64,
+    /// `|w| <= w_max`.
+    pub w: u64,
+    /// `|v'| <= accel_max`.
+    pub accel: u64,
+    /// `|w'| <= alpha_max`.
+    pub alpha: u64,
+}
+
+impl LimitCounts {
+    /// Counts the flags of one step.
+    #[inline]
+    pub fn add(&mut self, f: LimitFlags) {
+        self.torque += u64::from(f.contains(LimitFlags::TORQUE));
+        self.wheel_speed += u64::from(f.contains(LimitFlags::WHEEL_SPEED));
+        self.v += u64::from(f.contains(LimitFlags::SPEED));
+        self.w += u64::from(f.contains(LimitFlags::RATE));
+        self.accel += u64::from(f.contains(LimitFlags::ACCEL));
+        self.alpha += u64::from(f.contains(LimitFlags::ALPHA));
+    }
+}
 
 /// Integrals of one posture error over the horizon (trapezoidal rule).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -55,6 +100,12 @@ pub struct Metrics<T> {
     pub saturated_ticks: u64,
     /// Integration steps taken.
     pub steps: u64,
+    /// The robot's true peaks.
+    pub real: RealPeaks<T>,
+    /// Steps in which each limit acted.
+    pub limited: LimitCounts,
+    /// Whether the plant has torques: without them the torque metrics do not apply.
+    pub has_torques: bool,
 }
 
 impl<T: Real> Metrics<T> {
@@ -66,7 +117,8 @@ impl<T: Real> Metrics<T> {
             let converged = e.convergence_time.unwrap_or(T::ZERO);
             [e.itse, e.ise, e.iae, e.final_error.x, e.final_error.y, e.final_error.theta, converged]
         };
-        let named: [(&'static str, &[T]); 9] = [
+        let r = &self.real;
+        let named: [(&'static str, &[T]); 10] = [
             ("tracking error's integrals", &integrals(&self.tracking)),
             ("control error's integrals", &integrals(&self.control)),
             ("torque energy", &[self.torque_energy]),
@@ -76,6 +128,7 @@ impl<T: Real> Metrics<T> {
             ("peak commands", &[self.peak_v, self.peak_w]),
             ("final distance to the target", &[self.final_distance]),
             ("reach time", &[self.reached_at.unwrap_or(T::ZERO)]),
+            ("robot's peak speeds and accelerations", &[r.wheel_speed, r.v, r.w, r.accel, r.alpha]),
         ];
         named.iter().find(|(_, values)| values.iter().any(|v| !v.is_finite())).map(|(name, _)| *name)
     }
@@ -89,6 +142,7 @@ struct Previous<T> {
     control: [T; 2],
     torques: Torques<T>,
     wheels: WheelSpeeds<T>,
+    velocity: Velocity<T>,
 }
 
 /// Accumulates [`Metrics`] from the stream of [`StepRecord`]s.
@@ -104,12 +158,13 @@ pub struct MetricsAccumulator<T> {
 }
 
 impl<T: Real> MetricsAccumulator<T> {
-    /// An empty accumulator with these thresholds, for samples `dt` (s) apart.
-    pub fn new(thresholds: Thresholds<T>, dt: T) -> Self {
+    /// An empty accumulator with these thresholds, for samples `dt` (s) apart, of a plant with
+    /// torques or without.
+    pub fn new(thresholds: Thresholds<T>, dt: T, has_torques: bool) -> Self {
         Self {
             thresholds,
             dt,
-            metrics: Metrics::default(),
+            metrics: Metrics { has_torques, ..Metrics::default() },
             prev: None,
             prev_command: None,
             last_violation: [None, None],
@@ -133,6 +188,7 @@ impl<T: Real> MetricsAccumulator<T> {
             control: [r.control_error.norm_sq(), l1(&r.control_error)],
             torques: r.torques,
             wheels: r.wheels,
+            velocity: r.velocity,
         };
         let m = &mut self.metrics;
         if let Some(p) = &self.prev {
@@ -151,7 +207,15 @@ impl<T: Real> MetricsAccumulator<T> {
             m.mechanical_energy += trap((tq.right * p.wheels.right).abs(), (tq.right * r.wheels.right).abs())
                 + trap((tq.left * p.wheels.left).abs(), (tq.left * r.wheels.left).abs());
             m.steps += 1;
+            if h > T::ZERO {
+                m.real.accel = m.real.accel.max(((r.velocity.v - p.velocity.v) / h).abs());
+                m.real.alpha = m.real.alpha.max(((r.velocity.w - p.velocity.w) / h).abs());
+            }
         }
+        let real = &mut m.real;
+        real.wheel_speed = real.wheel_speed.max(r.wheels.right.abs()).max(r.wheels.left.abs());
+        real.v = real.v.max(r.velocity.v.abs());
+        real.w = real.w.max(r.velocity.w.abs());
         if r.control_tick {
             if let Some((v, w)) = self.prev_command {
                 m.tv_v += (r.command.v - v).abs();
@@ -191,6 +255,12 @@ impl<T: Real> MetricsAccumulator<T> {
         self.metrics.guard_ticks += u64::from(guarded);
         self.metrics.fallback_ticks += u64::from(fallback);
         self.metrics.saturated_ticks += u64::from(saturated);
+    }
+
+    /// Counts the limits that acted over one integration step.
+    #[inline]
+    pub fn add_limits(&mut self, flags: LimitFlags) {
+        self.metrics.limited.add(flags);
     }
 
     /// The metrics so far (convergence times as if the run ended at the last sample).

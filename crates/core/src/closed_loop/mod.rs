@@ -16,17 +16,21 @@
 mod config;
 mod error;
 mod metrics;
+mod plant;
 mod record;
 
 pub use config::{CommandBound, Limits, PlantKind, Thresholds};
 pub use error::SimError;
-pub use metrics::{relative_difference, time_reduction, ErrorIntegrals, Metrics, MetricsAccumulator};
+pub use metrics::{
+    relative_difference, time_reduction, ErrorIntegrals, LimitCounts, Metrics, MetricsAccumulator, RealPeaks,
+};
+pub use plant::{kinematic_velocity, limit_velocity, servo_step, LimitFlags};
 pub use record::{Observer, StepRecord};
 
 use crate::trajectory::Trajectory;
 use crate::{
     wrap_angle, Controller, DynamicController, DynamicState, HeadingInput, HeadingStrategy, Lookahead, Pose,
-    PostureError, RateSource, Real, RobotParams, Tick, Torques, Tracker, Velocity, VelocityLoop,
+    PostureError, RateSource, Real, RobotParams, TargetState, Tick, Torques, Tracker, Velocity, VelocityLoop,
 };
 
 /// What the controller sees at a control tick instead of the truth.
@@ -37,6 +41,8 @@ pub struct Measurement<T> {
     /// The body velocity (m/s, rad/s): the encoders' or a filter's estimate; `None`: the true
     /// one.
     pub velocity: Option<Velocity<T>>,
+    /// The target as the robot's sensors see it; `None`: the true one.
+    pub target: Option<TargetState<T>>,
 }
 
 /// Everything a closed-loop run needs besides the reference and the noise.
@@ -66,6 +72,10 @@ pub struct LoopConfig<T> {
     pub steps: usize,
     /// The controller runs every this many steps (0 counts as 1).
     pub control_every: u32,
+    /// Control ticks between a command and the robot acting on it, at most
+    /// [`MAX_LATENCY_TICKS`]; until the first command arrives the robot holds its initial
+    /// velocity.
+    pub latency_ticks: u32,
     /// Command bound (a failed run beyond it).
     pub command_bound: Option<CommandBound<T>>,
     /// Metric thresholds.
@@ -92,9 +102,39 @@ impl<T: Real> LoopConfig<T> {
             dt: T::lit(1e-3),
             steps: 10_000,
             control_every: 1,
+            latency_ticks: 0,
             command_bound: None,
             thresholds: Thresholds::default(),
         }
+    }
+}
+
+/// The longest command latency (control ticks).
+pub const MAX_LATENCY_TICKS: u32 = 8;
+
+/// The commands on their way to the robot: a ring of the last [`MAX_LATENCY_TICKS`] + 1.
+#[derive(Clone, Copy, Debug)]
+struct Latency<T> {
+    ring: [Velocity<T>; MAX_LATENCY_TICKS as usize + 1],
+    next: usize,
+    ticks: usize,
+}
+
+impl<T: Real> Latency<T> {
+    fn new(ticks: u32, initial: Velocity<T>) -> Self {
+        let ticks = ticks.min(MAX_LATENCY_TICKS) as usize;
+        Self { ring: [initial; MAX_LATENCY_TICKS as usize + 1], next: 0, ticks }
+    }
+
+    /// Sends `command` and returns the one that arrives now, `ticks` ticks old.
+    fn pass(&mut self, command: Velocity<T>) -> Velocity<T> {
+        let n = self.ring.len();
+        if let Some(slot) = self.ring.get_mut(self.next) {
+            *slot = command;
+        }
+        let arrived = self.ring.get((self.next + n - self.ticks) % n).copied().unwrap_or(command);
+        self.next = (self.next + 1) % n;
+        arrived
     }
 }
 
@@ -110,6 +150,11 @@ pub struct ClosedLoop<T: Real, R> {
     commanded: Torques<T>,
     applied: Torques<T>,
     prev_command: Velocity<T>,
+    latency: Latency<T>,
+    /// The controller's output the robot's driver holds now (after the latency).
+    driver: Velocity<T>,
+    /// The velocity the driver's loop sees at this step: the measured one at a tick.
+    loop_velocity: Velocity<T>,
     metrics: MetricsAccumulator<T>,
     record: StepRecord<T>,
     has_record: bool,
@@ -125,18 +170,23 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             gains: config.velocity_loop,
             torque_limit: config.limits.torque,
             wheel_speed_limit: config.limits.wheel_speed,
+            motion: config.limits.motion,
         };
         let controller = config.controller.with_robot_limits(
             &config.model,
             config.limits.torque,
             config.limits.wheel_speed,
+            config.limits.motion,
         );
         let mut tracker = Tracker::new(config.strategy, controller, dynamic);
         tracker.rate_source = config.rate_source;
         tracker.reset();
         Self {
             state: config.initial,
-            metrics: MetricsAccumulator::new(config.thresholds, config.dt),
+            metrics: MetricsAccumulator::new(config.thresholds, config.dt, config.plant_kind.has_torques()),
+            latency: Latency::new(config.latency_ticks, config.initial.velocity),
+            driver: config.initial.velocity,
+            loop_velocity: config.initial.velocity,
             config,
             reference,
             tracker,
@@ -175,6 +225,10 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     pub fn step_index(&self) -> usize {
         self.step
     }
+    /// The time of the next sample (s).
+    pub fn time_now(&self) -> T {
+        self.time(self.step)
+    }
     /// Whether the next sample is a control tick (noise is drawn only for those).
     pub fn next_is_control_tick(&self) -> bool {
         let every = (self.config.control_every as usize).max(1);
@@ -198,6 +252,86 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         self.config.dt * T::lit(k as f64)
     }
 
+    /// Integrates the plant from this sample to the next (RK4 over `dt`) and holds its state
+    /// within the robot's limits; `driven` are the limits the driver applied at this step.
+    fn integrate(&mut self, driven: LimitFlags) -> Result<(), SimError> {
+        let cfg = &self.config;
+        let (next, reached) = match cfg.plant_kind {
+            PlantKind::Dynamic => {
+                let next = self.state.rk4_step(&cfg.plant, self.applied, cfg.dt);
+                let (velocity, reached) = limit_velocity(next.velocity, &cfg.limits, &cfg.plant);
+                (DynamicState { velocity, ..next }, reached)
+            }
+            PlantKind::Kinematic => {
+                let pose = self.state.pose.rk4_step(self.state.velocity, cfg.dt);
+                (DynamicState { pose, ..self.state }, LimitFlags::default())
+            }
+            PlantKind::Servo => {
+                let (target, _) = self.tracker.dynamic.limit_command(self.driver);
+                servo_step(&self.state, target, &cfg.velocity_loop, &cfg.limits, &cfg.plant, cfg.dt)
+            }
+        };
+        self.state = next;
+        self.metrics.add_limits(driven.union(reached));
+        if !self.state.pose.is_finite() {
+            return Err(SimError::NonFinite { time: self.time(self.step + 1).to_f64(), quantity: "pose" });
+        }
+        if !self.state.velocity.is_finite() {
+            return Err(SimError::NonFinite {
+                time: self.time(self.step + 1).to_f64(),
+                quantity: "velocity",
+            });
+        }
+        Ok(())
+    }
+
+    /// What the robot's driver does at this step with the command it holds, and the limits that
+    /// acted: the dynamic plant's velocity loop (eq. 8) gives the torques (plus `disturbance`),
+    /// at every step rather than only at the ticks; the kinematic plant takes the command as its
+    /// velocity, with the torques eq. 8 needs for that over `period`; the servo takes it as its
+    /// target and has no torques, but tells a filter the ones eq. 8's model expects of its lag.
+    fn drive(&mut self, tick_now: bool, period: T, disturbance: Torques<T>) -> LimitFlags {
+        let cfg = &self.config;
+        match cfg.plant_kind {
+            PlantKind::Dynamic => {
+                let fresh = tick_now && self.latency.ticks == 0;
+                let tc = if fresh {
+                    self.held.torque
+                } else {
+                    self.tracker.dynamic.torques(self.driver, self.loop_velocity)
+                };
+                (self.commanded, self.applied) = (tc.torques, tc.torques + disturbance);
+                tc.limited
+            }
+            PlantKind::Kinematic => {
+                let (cmd, scaled) = self.tracker.dynamic.limit_command(self.driver);
+                if tick_now {
+                    let accel = Velocity::new(
+                        (cmd.v - self.prev_command.v) / period,
+                        (cmd.w - self.prev_command.w) / period,
+                    );
+                    let t = cfg.model.torques_for(cmd, accel);
+                    (self.commanded, self.applied, self.prev_command) = (t, t, cmd);
+                }
+                let (velocity, flags) =
+                    kinematic_velocity(self.state.velocity, cmd, &cfg.limits, &cfg.plant, cfg.dt);
+                self.state.velocity = velocity;
+                flags.with(LimitFlags::WHEEL_SPEED, scaled)
+            }
+            PlantKind::Servo => {
+                if tick_now {
+                    let (target, _) = self.tracker.dynamic.limit_command(self.driver);
+                    let u = self.state.velocity;
+                    let k = &cfg.velocity_loop;
+                    let lag = Velocity::new(k.k_v * (target.v - u.v), k.k_w * (target.w - u.w));
+                    self.commanded = cfg.model.torques_for(u, lag);
+                }
+                self.applied = Torques::default();
+                LimitFlags::default()
+            }
+        }
+    }
+
     /// Takes one sample: observes the state at `t_k` and, unless it is the horizon, integrates to
     /// `t_k+1`. `measured` is the pose the controller sees at a control tick (`None`: the true
     /// one); `disturbance` is added to the torques the plant receives over the tick. Returns
@@ -208,7 +342,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         disturbance: Torques<T>,
         observer: &mut impl Observer<T>,
     ) -> Result<bool, SimError> {
-        let seen = measured.map(|pose| Measurement { pose, velocity: None });
+        let seen = measured.map(|pose| Measurement { pose, velocity: None, target: None });
         self.step_measured(seen, disturbance, observer)
     }
 
@@ -236,8 +370,9 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         if tick_now {
             let seen = measured.map_or(self.state.pose, |m| m.pose);
             let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
+            let target_seen = measured.and_then(|m| m.target).unwrap_or(target);
             let ahead = Lookahead { path: &self.reference, now: t, period };
-            let tick = self.tracker.tick_ahead(&seen, velocity, &target, Some(ahead), period);
+            let tick = self.tracker.tick_ahead(&seen, velocity, &target_seen, Some(ahead), period);
             let cmd = tick.torque.command;
             if !cmd.is_finite() {
                 return Err(fail("command"));
@@ -254,26 +389,16 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                     }
                 }
             }
-            (self.commanded, self.applied) = match cfg.plant_kind {
-                PlantKind::Dynamic => (tick.torque.torques, tick.torque.torques + disturbance),
-                PlantKind::Kinematic => {
-                    // The ideal plant jumps to the command; report the torques eq. 8 needs for
-                    // that jump over one control period.
-                    let accel = Velocity::new(
-                        (cmd.v - self.prev_command.v) / period,
-                        (cmd.w - self.prev_command.w) / period,
-                    );
-                    self.state.velocity = cmd;
-                    let t = cfg.model.torques_for(cmd, accel);
-                    (t, t)
-                }
-            };
-            if !self.applied.is_finite() {
-                return Err(fail("torque"));
-            }
-            self.prev_command = cmd;
+            self.driver = self.latency.pass(tick.control.command);
+            self.loop_velocity = velocity;
             self.metrics.add_flags(tick.control.guarded, tick.control.fallback, tick.torque.torque_saturated);
             self.held = tick;
+        } else {
+            self.loop_velocity = self.state.velocity;
+        }
+        let driven = self.drive(tick_now, period, disturbance);
+        if !self.applied.is_finite() {
+            return Err(fail("torque"));
         }
         // The errors on the true pose. When the controller saw the true pose at this tick, its
         // control error is the one to record.
@@ -301,7 +426,10 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             heading: self.held.heading,
             command: self.held.torque.command,
             torques: self.applied,
-            wheels: self.state.velocity.to_wheels(cfg.plant.half_track, cfg.plant.wheel_radius),
+            wheels: self
+                .state
+                .velocity
+                .to_wheels(self.config.plant.half_track, self.config.plant.wheel_radius),
             control_tick: tick_now,
         };
         self.has_record = true;
@@ -311,17 +439,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             self.finished = true;
             return Ok(false);
         }
-        let cfg = &self.config;
-        match cfg.plant_kind {
-            PlantKind::Dynamic => self.state = self.state.rk4_step(&cfg.plant, self.applied, cfg.dt),
-            PlantKind::Kinematic => self.state.pose = self.state.pose.rk4_step(self.state.velocity, cfg.dt),
-        }
-        if !self.state.pose.is_finite() {
-            return Err(SimError::NonFinite { time: self.time(k + 1).to_f64(), quantity: "pose" });
-        }
-        if !self.state.velocity.is_finite() {
-            return Err(SimError::NonFinite { time: self.time(k + 1).to_f64(), quantity: "velocity" });
-        }
+        self.integrate(driven)?;
         self.step = k + 1;
         Ok(true)
     }

@@ -218,17 +218,19 @@ impl<T: Real> Controller<T> {
         c
     }
 
-    /// This controller with the bounds a robot's actuators set where it has none (the MPC's
-    /// [`CommandLimits::or_robot`]; the other laws have no bounds).
+    /// This controller with the bounds the robot sets where it has none: its motion limits
+    /// `motion`, then those its actuators imply (the MPC's [`CommandLimits::or_robot`]; the other
+    /// laws have no bounds).
     pub fn with_robot_limits(
         self,
         robot: &crate::RobotParams<T>,
         torque: Option<T>,
         wheel_speed: Option<T>,
+        motion: CommandLimits<T>,
     ) -> Self {
         match self {
             Self::Mpc(mut m) => {
-                m.limits = m.limits.or_robot(robot, torque, wheel_speed);
+                m.limits = m.limits.or(motion).or_robot(robot, torque, wheel_speed);
                 Self::Mpc(m)
             }
             other => other,

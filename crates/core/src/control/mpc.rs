@@ -23,6 +23,16 @@ pub struct CommandLimits<T> {
 }
 
 impl<T: Real> CommandLimits<T> {
+    /// These bounds, each taken from `other` where this one has none.
+    pub fn or(self, other: Self) -> Self {
+        Self {
+            v: self.v.or(other.v),
+            w: self.w.or(other.w),
+            accel: self.accel.or(other.accel),
+            alpha: self.alpha.or(other.alpha),
+        }
+    }
+
     /// The bounds a robot's actuators set, each where this one has none: `|v| <= w_max R`,
     /// `|w| <= w_max R / L` from the wheel-speed limit `w_max` (rad/s), and
     /// `|v'| <= 2 T_max / (m R)`, `|w'| <= 2 L T_max / (R I)` from the torque limit `T_max`

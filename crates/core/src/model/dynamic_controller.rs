@@ -3,7 +3,8 @@
 //! `v' = K_v (v_c - v)`, `w' = K_w (w_c - w)`.
 
 use super::{RobotParams, Torques, Velocity};
-use crate::Real;
+use crate::closed_loop::LimitFlags;
+use crate::{CommandLimits, Real};
 
 /// Gains of the first-order velocity loop (1/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +38,9 @@ pub struct TorqueCommand<T> {
     pub torque_saturated: bool,
     /// Whether the wheel-speed limit scaled the command down.
     pub speed_limited: bool,
+    /// Every limit that acted: torque, wheel speed, and the motion limits on the command's
+    /// speeds and the loop's accelerations.
+    pub limited: LimitFlags,
 }
 
 /// Computed-torque dynamic controller: turns commanded `(v_c, w_c)` into wheel torques
@@ -60,12 +64,21 @@ pub struct DynamicController<T> {
     /// Largest magnitude of either wheel speed (rad/s); the command is scaled down, keeping its
     /// curvature, so that both wheels stay within it.
     pub wheel_speed_limit: Option<T>,
+    /// The robot's motion limits, as a motor driver applies them: the command's `|v|` and `|w|`,
+    /// and the loop's desired `|v'|` and `|w'|`.
+    pub motion: CommandLimits<T>,
 }
 
 impl<T: Real> DynamicController<T> {
     /// A controller on `model` with the default loop gains and no limits.
     pub fn new(model: RobotParams<T>) -> Self {
-        Self { model, gains: VelocityLoop::default(), torque_limit: None, wheel_speed_limit: None }
+        Self {
+            model,
+            gains: VelocityLoop::default(),
+            torque_limit: None,
+            wheel_speed_limit: None,
+            motion: CommandLimits::default(),
+        }
     }
 
     /// Scales `command` down so that neither wheel exceeds the wheel-speed limit; returns the
@@ -85,16 +98,21 @@ impl<T: Real> DynamicController<T> {
         }
     }
 
-    /// The wheel torques that drive the measured velocity `measured` towards `command`:
-    /// desired accelerations `K (command - measured)`, mapped to torques by eq. 8, then limited.
+    /// The wheel torques that drive the measured velocity `measured` towards `command`: the
+    /// command within the motion and wheel-speed limits, desired accelerations
+    /// `K (command - measured)` within the motion limits, mapped to torques by eq. 8, then
+    /// limited.
     #[inline]
     pub fn torques(&self, command: Velocity<T>, measured: Velocity<T>) -> TorqueCommand<T> {
-        let (command, speed_limited) = self.limit_command(command);
-        let accel = Velocity::new(
+        let m = &self.motion;
+        let ((v, v_held), (w, w_held)) = (within(command.v, m.v), within(command.w, m.w));
+        let (command, speed_limited) = self.limit_command(Velocity::new(v, w));
+        let wanted = Velocity::new(
             self.gains.k_v * (command.v - measured.v),
             self.gains.k_w * (command.w - measured.w),
         );
-        let raw = self.model.torques_for(measured, accel);
+        let ((av, a_held), (aw, alpha_held)) = (within(wanted.v, m.accel), within(wanted.w, m.alpha));
+        let raw = self.model.torques_for(measured, Velocity::new(av, aw));
         let (torques, torque_saturated) = match self.torque_limit {
             Some(limit) => {
                 let clip = |t: T| t.clamp_to(-limit, limit);
@@ -103,7 +121,23 @@ impl<T: Real> DynamicController<T> {
             }
             None => (raw, false),
         };
-        TorqueCommand { torques, command, torque_saturated, speed_limited }
+        let limited = LimitFlags::default()
+            .with(LimitFlags::TORQUE, torque_saturated)
+            .with(LimitFlags::WHEEL_SPEED, speed_limited)
+            .with(LimitFlags::SPEED, v_held)
+            .with(LimitFlags::RATE, w_held)
+            .with(LimitFlags::ACCEL, a_held)
+            .with(LimitFlags::ALPHA, alpha_held);
+        TorqueCommand { torques, command, torque_saturated, speed_limited, limited }
+    }
+}
+
+/// `x` within `±bound` (no bound: `x`), and whether the bound acted.
+#[inline]
+pub(crate) fn within<T: Real>(x: T, bound: Option<T>) -> (T, bool) {
+    match bound {
+        Some(b) if x.abs() > b => (x.clamp_to(-b, b), true),
+        _ => (x, false),
     }
 }
 

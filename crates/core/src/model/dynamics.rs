@@ -136,11 +136,18 @@ impl<T: Real> DynamicState<T> {
     /// ```
     #[inline]
     pub fn rk4_step(&self, params: &RobotParams<T>, tau: Torques<T>, h: T) -> DynamicState<T> {
+        self.rk4_with(h, |s| s.derivative(params, tau))
+    }
+
+    /// One classical fourth-order Runge-Kutta step of `h` seconds of the state whose time
+    /// derivative is `f` (its `pose` holding `(x', y', theta')`, its `velocity` `(v', w')`).
+    #[inline]
+    pub fn rk4_with(&self, h: T, f: impl Fn(&DynamicState<T>) -> DynamicState<T>) -> DynamicState<T> {
         let half = h * T::HALF;
-        let k1 = self.derivative(params, tau);
-        let k2 = self.add_scaled(&k1, half).derivative(params, tau);
-        let k3 = self.add_scaled(&k2, half).derivative(params, tau);
-        let k4 = self.add_scaled(&k3, h).derivative(params, tau);
+        let k1 = f(self);
+        let k2 = f(&self.add_scaled(&k1, half));
+        let k3 = f(&self.add_scaled(&k2, half));
+        let k4 = f(&self.add_scaled(&k3, h));
         let sixth = h / T::lit(6.0);
         let combine = |a: T, b: T, c: T, d: T| sixth * (a + T::TWO * (b + c) + d);
         DynamicState {

@@ -8,6 +8,7 @@ mod kinematics;
 mod odometry;
 mod params;
 
+pub(crate) use dynamic_controller::within;
 pub use dynamic_controller::{DynamicController, TorqueCommand, VelocityLoop};
 pub use dynamics::{DynamicState, Torques};
 pub use kinematics::{Pose, Velocity, WheelSpeeds};

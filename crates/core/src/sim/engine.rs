@@ -1,10 +1,12 @@
 //! The simulator: the no_std closed loop with seeded noise on the measured pose and seeded
 //! disturbance torques, over any reference trajectory.
 
+use super::sensors::{Encoders, TargetEstimate};
 use super::{Disturbance, Estimator, Reference, Scenario, ScenarioError, Trace};
 use crate::closed_loop::{ClosedLoop, LoopConfig, Measurement, Metrics, Observer, SimError, StepRecord};
 use crate::estimation::{DynamicEkf, EkfNoise};
-use crate::{DynamicController, DynamicState, Pose, Real, Torques, WheelSpeeds};
+use crate::trajectory::{Standoff, Trajectory};
+use crate::{DynamicController, DynamicState, Pose, Real, TargetState, Torques, WheelSpeeds};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -24,11 +26,14 @@ pub struct RunResult<T> {
 #[derive(Clone, Debug)]
 pub struct Simulation<T: Real> {
     scenario: Scenario<T>,
-    run: ClosedLoop<T, Reference<T>>,
+    run: ClosedLoop<T, Standoff<Reference<T>, T>>,
     noise_rng: ChaCha8Rng,
     disturbance_rng: ChaCha8Rng,
     disturbance: Torques<T>,
     filter: Option<Filter<T>>,
+    encoders: Option<Encoders<T>>,
+    target_rng: ChaCha8Rng,
+    target_estimate: TargetEstimate<T>,
 }
 
 /// The estimator's state in a run: the filter, its encoder noise and the ticks taken.
@@ -57,6 +62,7 @@ impl<T: Real> Simulation<T> {
             dt: scenario.dt,
             steps: scenario.steps(),
             control_every: scenario.control_every,
+            latency_ticks: scenario.latency_ticks,
             command_bound: scenario.command_bound,
             thresholds: scenario.thresholds,
         };
@@ -71,9 +77,14 @@ impl<T: Real> Simulation<T> {
             rng: ChaCha8Rng::seed_from_u64(noise_seed ^ 0x5EED_E5F1_17E2_0001),
             ticks: 0,
         });
+        let [_, lateral] = scenario.standoff;
+        let path = Standoff { path: scenario.reference.clone(), delay: scenario.standoff_delay(), lateral };
         Ok(Self {
-            run: ClosedLoop::new(config, scenario.reference.clone()),
+            run: ClosedLoop::new(config, path),
             filter,
+            encoders: scenario.encoder_counts.map(Encoders::new),
+            target_rng: ChaCha8Rng::seed_from_u64(noise_seed ^ 0x7A26_E7F1_C0DE_0002),
+            target_estimate: TargetEstimate::default(),
             scenario,
             noise_rng: ChaCha8Rng::seed_from_u64(noise_seed),
             disturbance_rng: ChaCha8Rng::seed_from_u64(dist_seed),
@@ -130,7 +141,11 @@ impl<T: Real> Simulation<T> {
     /// What the controller sees at this control tick through the filter: the commanded torques
     /// of the last tick predict, the encoders (the plant's wheel speeds with their noise)
     /// correct, and so does a fix (the noisy pose) every `fix_every` ticks.
-    fn filtered(&mut self, noisy: Option<Pose<T>>) -> Option<Measurement<T>> {
+    fn filtered(
+        &mut self,
+        noisy: Option<Pose<T>>,
+        counted: Option<WheelSpeeds<T>>,
+    ) -> Option<Measurement<T>> {
         let truth = *self.run.state();
         let plant = self.scenario.plant;
         let period = self.scenario.dt * T::lit(f64::from(self.scenario.control_every.max(1)));
@@ -139,7 +154,7 @@ impl<T: Real> Simulation<T> {
         if f.ticks > 0 {
             f.ekf.predict(torques, period);
         }
-        let w = truth.velocity.to_wheels(plant.half_track, plant.wheel_radius);
+        let w = counted.unwrap_or(truth.velocity.to_wheels(plant.half_track, plant.wheel_radius));
         let std = f.spec.wheel_speed_std;
         let encoders = WheelSpeeds {
             right: w.right + Self::gauss(&mut f.rng, std),
@@ -150,7 +165,7 @@ impl<T: Real> Simulation<T> {
             let _ = f.ekf.update_fix(&noisy.unwrap_or(truth.pose));
         }
         f.ticks += 1;
-        Some(Measurement { pose: f.ekf.state.pose, velocity: Some(f.ekf.state.velocity) })
+        Some(Measurement { pose: f.ekf.state.pose, velocity: Some(f.ekf.state.velocity), target: None })
     }
 
     fn gauss(rng: &mut ChaCha8Rng, std: T) -> T {
@@ -159,22 +174,11 @@ impl<T: Real> Simulation<T> {
     }
 
     /// Takes one sample (see [`ClosedLoop::step`]), drawing the noise and the disturbance of a
-    /// control tick first.
+    /// control tick first, and reading the encoders and the target there.
     pub fn step(&mut self, observer: &mut impl Observer<T>) -> Result<bool, SimError> {
         let mut measured = None;
         if self.run.next_is_control_tick() {
-            let pose = self.run.state().pose;
-            let noisy = self.scenario.noise.map(|n| {
-                Pose::new(
-                    pose.x + Self::gauss(&mut self.noise_rng, n.position),
-                    pose.y + Self::gauss(&mut self.noise_rng, n.position),
-                    pose.theta + Self::gauss(&mut self.noise_rng, n.heading),
-                )
-            });
-            measured = match self.filter {
-                Some(_) => self.filtered(noisy),
-                None => noisy.map(|pose| Measurement { pose, velocity: None }),
-            };
+            measured = self.measure();
             self.disturbance = match self.scenario.disturbance {
                 Disturbance::None => Torques::default(),
                 Disturbance::Constant { right, left } => Torques::new(right, left),
@@ -184,7 +188,67 @@ impl<T: Real> Simulation<T> {
                 ),
             };
         }
-        self.run.step_measured(measured, self.disturbance, observer)
+        let before = self.wheels();
+        let going = self.run.step_measured(measured, self.disturbance, observer)?;
+        let after = self.wheels();
+        if let Some(e) = &mut self.encoders {
+            let mean = |a: T, b: T| (a + b) * T::HALF;
+            e.advance(
+                WheelSpeeds { right: mean(before.right, after.right), left: mean(before.left, after.left) },
+                self.scenario.dt,
+            );
+        }
+        Ok(going)
+    }
+
+    /// The plant's wheel speeds now (rad/s).
+    fn wheels(&self) -> WheelSpeeds<T> {
+        let p = &self.scenario.plant;
+        self.run.state().velocity.to_wheels(p.half_track, p.wheel_radius)
+    }
+
+    /// What the controller sees at this tick, or `None` for the truth: the noisy pose, through
+    /// the filter when there is one; the encoders' velocity; the sensed target.
+    fn measure(&mut self) -> Option<Measurement<T>> {
+        let s = &self.scenario;
+        let period = s.dt * T::lit(f64::from(s.control_every.max(1)));
+        let pose = self.run.state().pose;
+        let noisy = s.noise.map(|n| {
+            Pose::new(
+                pose.x + Self::gauss(&mut self.noise_rng, n.position),
+                pose.y + Self::gauss(&mut self.noise_rng, n.position),
+                pose.theta + Self::gauss(&mut self.noise_rng, n.heading),
+            )
+        });
+        let counted = self.encoders.as_mut().map(|e| e.read(period));
+        let target = self.sensed_target(period);
+        let seen = match self.filter {
+            Some(_) => self.filtered(noisy, counted),
+            None if noisy.is_none() && counted.is_none() => None,
+            None => {
+                let m = &self.scenario.model;
+                let velocity = counted.map(|w| w.to_body(m.half_track, m.wheel_radius));
+                Some(Measurement { pose: noisy.unwrap_or(pose), velocity, target: None })
+            }
+        };
+        match (seen, target) {
+            (seen, None) => seen,
+            (Some(m), target) => Some(Measurement { target, ..m }),
+            (None, target) => Some(Measurement { pose, velocity: None, target }),
+        }
+    }
+
+    /// The target as the robot senses it at this tick, when it does not know it exactly.
+    fn sensed_target(&mut self, period: T) -> Option<TargetState<T>> {
+        let sensing = self.scenario.target_sensing?;
+        let truth = self.run.reference().sample(self.run.time_now());
+        let rng = &mut self.target_rng;
+        let fix = Pose::new(
+            truth.pose.x + Self::gauss(rng, sensing.position_std),
+            truth.pose.y + Self::gauss(rng, sensing.position_std),
+            truth.pose.theta + Self::gauss(rng, sensing.heading_std),
+        );
+        Some(self.target_estimate.update(fix, period, sensing.filter_time_constant))
     }
 
     /// Runs to the horizon, showing every sample to `observer`.

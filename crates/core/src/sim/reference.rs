@@ -43,6 +43,15 @@ impl<T: Real> Reference<T> {
         }
     }
 
+    /// The speed (m/s) when it is the same all along the path: circles and lines.
+    pub fn constant_speed(&self) -> Option<T> {
+        match self {
+            Self::Analytic(AnalyticTrajectory::Circle(c)) => Some(c.speed),
+            Self::Analytic(AnalyticTrajectory::Line(l)) => Some(l.speed),
+            _ => None,
+        }
+    }
+
     /// Checks the parameters.
     pub fn check(&self) -> Result<(), ScenarioError> {
         let finite = |f: &str, x: T| {

@@ -1,6 +1,6 @@
 //! A scenario: robot, plant, reference, strategy, controller and simulation settings.
 
-use super::{Reference, ScenarioError};
+use super::{Reference, ScenarioError, TargetSensing};
 use crate::closed_loop::{CommandBound, Limits, PlantKind, Thresholds};
 use crate::trajectory::{AnalyticTrajectory, Circle};
 use crate::{
@@ -97,8 +97,19 @@ pub struct Scenario<T> {
     pub horizon: T,
     /// The controller runs every this many integration steps (>= 1).
     pub control_every: u32,
+    /// Control ticks between a command and the robot acting on it (0 to
+    /// [`crate::closed_loop::MAX_LATENCY_TICKS`]).
+    pub latency_ticks: u32,
     /// Measurement noise (of the pose fixes, when there is an estimator).
     pub noise: Option<Noise<T>>,
+    /// Wheel encoders of this many counts per revolution: the velocity the controller sees
+    /// (and the filter's wheel speeds) come from their whole counts; `None`: exact.
+    pub encoder_counts: Option<u32>,
+    /// How the robot sees the target: noisy fixes and an estimated velocity; `None`: exactly.
+    pub target_sensing: Option<TargetSensing<T>>,
+    /// The stand-off the robot holds from the target: a distance behind it along its path (m,
+    /// for a reference of constant speed) and an offset to its left (m; negative: right).
+    pub standoff: [T; 2],
     /// A state filter between the sensors and the controller, if any.
     pub estimator: Option<Estimator<T>>,
     /// Disturbance torque.
@@ -136,7 +147,11 @@ impl<T: Real> Scenario<T> {
             dt: T::lit(crate::paper::STEP_S),
             horizon: T::lit(crate::paper::HORIZON_S),
             control_every: 1,
+            latency_ticks: 0,
             noise: None,
+            encoder_counts: None,
+            target_sensing: None,
+            standoff: [T::ZERO; 2],
             estimator: None,
             disturbance: Disturbance::None,
             command_bound: None,
@@ -279,9 +294,100 @@ impl<T: Real> Scenario<T> {
             pos("command_bound.v", b.v, "m/s")?;
             pos("command_bound.w", b.w, "rad/s")?;
         }
+        self.check_robot_side(&pos)?;
         pos("thresholds.position", self.thresholds.position, "m")?;
         pos("thresholds.heading", self.thresholds.heading, "rad")?;
         pos("thresholds.reach_radius", self.thresholds.reach_radius, "m")?;
-        self.reference.check()
+        self.reference.check()?;
+        self.check_standoff()
+    }
+
+    /// The plant's loop, limits, latency and sensors. A dynamic plant's velocity loop runs at
+    /// every integration step: `v_k+1 = v_k + K dt (v_c - v_k)` is deadbeat at `K dt = 1`,
+    /// overshoots beyond and diverges from `K dt = 2`.
+    fn check_robot_side(
+        &self,
+        pos: &impl Fn(&str, T, &str) -> Result<(), ScenarioError>,
+    ) -> Result<(), ScenarioError> {
+        let m = &self.limits.motion;
+        for (f, x, unit) in [
+            ("v", m.v, "m/s"),
+            ("w", m.w, "rad/s"),
+            ("accel", m.accel, "m/s^2"),
+            ("alpha", m.alpha, "rad/s^2"),
+        ] {
+            if let Some(x) = x {
+                pos(&format!("limits.motion.{f}"), x, unit)?;
+            }
+        }
+        if self.plant_kind == PlantKind::Dynamic {
+            for (f, k) in
+                [("velocity_loop.k_v", self.velocity_loop.k_v), ("velocity_loop.k_w", self.velocity_loop.k_w)]
+            {
+                if k * self.dt > T::ONE {
+                    let accepted = format!("K dt <= 1 with dt = {} s: the velocity loop runs at every step and overshoots beyond K = {}", crate::spec::Num(self.dt.to_f64()), crate::spec::Num(1.0 / self.dt.to_f64()));
+                    return Err(ScenarioError::new(f, k, accepted));
+                }
+            }
+        }
+        if self.plant_kind == PlantKind::Servo && self.velocity_loop.k_v * self.dt > T::ONE {
+            let accepted =
+                format!("a servo time constant of at least dt = {} s", crate::spec::Num(self.dt.to_f64()));
+            return Err(ScenarioError::new("velocity_loop.k_v", self.velocity_loop.k_v, accepted));
+        }
+        if self.latency_ticks > crate::closed_loop::MAX_LATENCY_TICKS {
+            let accepted = format!("0 to {} control ticks", crate::closed_loop::MAX_LATENCY_TICKS);
+            return Err(ScenarioError::new("latency_ticks", self.latency_ticks, accepted));
+        }
+        if self.encoder_counts == Some(0) {
+            return Err(ScenarioError::new("encoder_counts", 0, "at least 1 count per revolution"));
+        }
+        if let Some(s) = &self.target_sensing {
+            for (f, x) in [
+                ("target_sensing.position_std", s.position_std),
+                ("target_sensing.heading_std", s.heading_std),
+            ] {
+                if !(x.is_finite() && x >= T::ZERO) {
+                    return Err(ScenarioError::new(f, x, "finite and >= 0"));
+                }
+            }
+            pos("target_sensing.filter_time_constant", s.filter_time_constant, "s")?;
+        }
+        Ok(())
+    }
+
+    /// A stand-off behind needs a path of constant speed; one to the side of a circle stays
+    /// inside its radius (beyond it the point would run backwards).
+    fn check_standoff(&self) -> Result<(), ScenarioError> {
+        let [behind, lateral] = self.standoff;
+        if !(behind.is_finite() && behind >= T::ZERO) {
+            return Err(ScenarioError::new("standoff.behind", behind, "finite and >= 0 (m)"));
+        }
+        if !lateral.is_finite() {
+            return Err(ScenarioError::new("standoff.lateral", lateral, "finite (m)"));
+        }
+        if behind > T::ZERO && self.reference.constant_speed().is_none_or(|v| v == T::ZERO) {
+            let kind = self.reference.kind();
+            let accepted = format!("0 for this reference: a distance behind needs a moving reference of constant speed (circle, line), not {kind}");
+            return Err(ScenarioError::new("standoff.behind", behind, accepted));
+        }
+        if let Reference::Analytic(AnalyticTrajectory::Circle(c)) = &self.reference {
+            if lateral.abs() >= c.radius {
+                let accepted = format!(
+                    "less than the circle's radius ({} m) in magnitude",
+                    crate::spec::Num(c.radius.to_f64())
+                );
+                return Err(ScenarioError::new("standoff.lateral", lateral, accepted));
+            }
+        }
+        Ok(())
+    }
+
+    /// The delay (s) that puts the stand-off's distance behind the target along its path.
+    pub fn standoff_delay(&self) -> T {
+        match self.reference.constant_speed() {
+            Some(v) if v != T::ZERO => self.standoff[0] / v.abs(),
+            _ => T::ZERO,
+        }
     }
 }

@@ -8,11 +8,13 @@ mod analytic;
 mod circle;
 mod curves;
 mod line;
+mod standoff;
 
 pub use analytic::AnalyticTrajectory;
 pub use circle::Circle;
 pub use curves::{FigureEight, Lemniscate, Sinusoid};
 pub use line::{Line, Stationary};
+pub use standoff::Standoff;
 
 use crate::{Pose, Real, TargetState};
 

@@ -231,7 +231,7 @@ fn the_velocity_loop_acts_on_the_measured_velocity() {
         (first.0.unwrap(), run.commanded_torques())
     };
     let truth = config.initial;
-    let exact = Measurement { pose: truth.pose, velocity: Some(truth.velocity) };
+    let exact = Measurement { pose: truth.pose, velocity: Some(truth.velocity), target: None };
     assert_eq!(torques(None), torques(Some(exact)));
     assert_eq!(torques(None), torques(Some(Measurement { velocity: None, ..exact })));
     // A robot that believes it already moves at 1 m/s asks its wheels for less.

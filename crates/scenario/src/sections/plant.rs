@@ -1,11 +1,12 @@
 //! `[plant]`: which plant the controller drives (eq. 8 or the ideal kinematics), its velocity
 //! loop, its mismatch with the model, the measurement noise and the disturbance.
 
-use crate::key::{choice, int, num, opt_num, Key};
+use crate::key::{choice, int, num, opt_int, opt_num, Key};
 use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::PlantKind;
-use waylay_core::sim::{Disturbance, Noise};
+use waylay_core::sim::{Disturbance, Noise, TargetSensing};
+use waylay_core::spec::Num;
 use waylay_core::{Accepted, RobotParams, VelocityLoop};
 
 const SEED_MAX: i64 = i64::MAX;
@@ -13,7 +14,49 @@ const MODEL: Key = choice(
     "model",
     &PlantKind::NAMES,
     PlantKind::Dynamic.name(),
-    "\"dynamic\": eq. 8 driven by torques; \"kinematic\": v = v_c, w = w_c",
+    "\"dynamic\": eq. 8 driven by torques; \"kinematic\": v = v_c, w = w_c; \"servo\": wheels that follow a cmd_vel through a lag",
+);
+const SERVO_TIME_CONSTANT: Key = num(
+    "servo_time_constant",
+    "s",
+    0.05,
+    Accepted::Positive,
+    "time constant of each wheel's velocity servo, a first-order lag (model = \"servo\"; measure it from a step response)",
+);
+const LATENCY_TICKS: Key =
+    int("latency_ticks", 0, 0, 8, "control ticks between a command and the robot acting on it");
+const ENCODER_COUNTS: Key = opt_int(
+    "encoder_counts",
+    1,
+    1_000_000_000,
+    "counts per wheel revolution of the encoders the measured velocity comes from; exact unless given",
+);
+const TARGET_VELOCITY: Key = choice(
+    "target_velocity",
+    &["true", "estimated"],
+    "true",
+    "the target's speed and turn rate: known, or estimated from fixes of its pose",
+);
+const TARGET_NOISE_POSITION_STD: Key = num(
+    "target_noise_position_std",
+    "m",
+    0.0,
+    Accepted::NonNegative,
+    "standard deviation of the target's measured x and y (target_velocity = \"estimated\")",
+);
+const TARGET_NOISE_HEADING_STD: Key = num(
+    "target_noise_heading_std",
+    "rad",
+    0.0,
+    Accepted::NonNegative,
+    "standard deviation of the target's measured heading (target_velocity = \"estimated\")",
+);
+const TARGET_FILTER_TIME_CONSTANT: Key = num(
+    "target_filter_time_constant",
+    "s",
+    0.5,
+    Accepted::Positive,
+    "low-pass time constant of the target's estimated velocity (target_velocity = \"estimated\")",
 );
 const VELOCITY_GAIN: Key = num(
     "velocity_gain",
@@ -77,6 +120,13 @@ pub const KEYS: &[Key] = &[
     VELOCITY_GAIN,
     VELOCITY_GAIN_V,
     VELOCITY_GAIN_W,
+    SERVO_TIME_CONSTANT,
+    LATENCY_TICKS,
+    ENCODER_COUNTS,
+    TARGET_VELOCITY,
+    TARGET_NOISE_POSITION_STD,
+    TARGET_NOISE_HEADING_STD,
+    TARGET_FILTER_TIME_CONSTANT,
     MASS_SCALE,
     INERTIA_SCALE,
     WHEEL_RADIUS_SCALE,
@@ -97,22 +147,14 @@ pub(crate) struct Plant {
     pub(crate) velocity_loop: VelocityLoop<f64>,
     pub(crate) noise: Option<Noise<f64>>,
     pub(crate) disturbance: Disturbance<f64>,
+    pub(crate) latency_ticks: u32,
+    pub(crate) encoder_counts: Option<u32>,
+    pub(crate) target_sensing: Option<TargetSensing<f64>>,
 }
 
-pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>) -> Result<Plant, InputError> {
+pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<Plant, InputError> {
     let kind = PlantKind::from_name(t.choice(&MODEL)?).unwrap_or_default();
-    let velocity_loop = if kind == PlantKind::Kinematic {
-        for k in [&VELOCITY_GAIN, &VELOCITY_GAIN_V, &VELOCITY_GAIN_W] {
-            t.forbid(k, "with model = \"kinematic\" (no velocity loop)")?;
-        }
-        VelocityLoop::default()
-    } else {
-        let k = t.num(&VELOCITY_GAIN)?;
-        VelocityLoop {
-            k_v: t.opt_num(&VELOCITY_GAIN_V)?.unwrap_or(k),
-            k_w: t.opt_num(&VELOCITY_GAIN_W)?.unwrap_or(k),
-        }
-    };
+    let velocity_loop = read_velocity_loop(t, kind, dt)?;
     let (ms, is, rs) = (t.num(&MASS_SCALE)?, t.num(&INERTIA_SCALE)?, t.num(&WHEEL_RADIUS_SCALE)?);
     let params = RobotParams {
         mass: model.mass * ms,
@@ -129,8 +171,85 @@ pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>) -> Result<Plant, Inp
         None
     };
     let disturbance = read_disturbance(t)?;
+    if !kind.has_torques() && disturbance != Disturbance::None {
+        t.forbid(&DISTURBANCE, &format!("with model = \"{}\" (no torques to disturb)", kind.name()))?;
+    }
+    let latency_ticks = u32::try_from(t.int(&LATENCY_TICKS)?).map_err(|_| t.fail_here("latency_ticks"))?;
+    let encoder_counts = t.opt_int(&ENCODER_COUNTS)?.map(|n| u32::try_from(n).unwrap_or(u32::MAX));
+    let target_sensing = read_target_sensing(t)?;
     t.finish(KEYS)?;
-    Ok(Plant { kind, params, velocity_loop, noise, disturbance })
+    Ok(Plant {
+        kind,
+        params,
+        velocity_loop,
+        noise,
+        disturbance,
+        latency_ticks,
+        encoder_counts,
+        target_sensing,
+    })
+}
+
+/// The dynamic plant's velocity loop, which runs at every integration step `dt` (s) and so
+/// needs `K dt <= 1` (deadbeat at 1, overshooting beyond); a servo's lag, `K = 1 / tau`, which the step must resolve (`tau >= dt`).
+fn read_velocity_loop(t: &Table<'_>, kind: PlantKind, dt: f64) -> Result<VelocityLoop<f64>, InputError> {
+    let gains = [&VELOCITY_GAIN, &VELOCITY_GAIN_V, &VELOCITY_GAIN_W];
+    if kind != PlantKind::Servo {
+        t.forbid(&SERVO_TIME_CONSTANT, &format!("with model = \"{}\" (for model = \"servo\")", kind.name()))?;
+    }
+    match kind {
+        PlantKind::Kinematic => {
+            for k in gains {
+                t.forbid(k, "with model = \"kinematic\" (no velocity loop)")?;
+            }
+            Ok(VelocityLoop::default())
+        }
+        PlantKind::Servo => {
+            for k in gains {
+                t.forbid(k, "with model = \"servo\" (its loop is servo_time_constant)")?;
+            }
+            let tau = t.num(&SERVO_TIME_CONSTANT)?;
+            if tau < dt {
+                let why = format!("{} is not accepted: expected at least simulation.dt = {} s, so that the step resolves the servo's lag", Num(tau), Num(dt));
+                return Err(t.fail(SERVO_TIME_CONSTANT.name, why));
+            }
+            Ok(VelocityLoop { k_v: 1.0 / tau, k_w: 1.0 / tau })
+        }
+        PlantKind::Dynamic => {
+            let k = t.num(&VELOCITY_GAIN)?;
+            let pair = [
+                (&VELOCITY_GAIN_V, t.opt_num(&VELOCITY_GAIN_V)?.unwrap_or(k)),
+                (&VELOCITY_GAIN_W, t.opt_num(&VELOCITY_GAIN_W)?.unwrap_or(k)),
+            ];
+            for (key, gain) in pair {
+                if gain * dt > 1.0 {
+                    let named = if t.has(key.name) { key.name } else { VELOCITY_GAIN.name };
+                    let why = format!(
+                        "{} is not accepted: the velocity loop runs at every step of simulation.dt = {} s, and K dt = {} > 1 overshoots at every step (expected K <= {} 1/s, or a smaller dt)",
+                        Num(gain), Num(dt), Num(gain * dt), Num(1.0 / dt)
+                    );
+                    return Err(t.fail(named, why));
+                }
+            }
+            let [(_, k_v), (_, k_w)] = pair;
+            Ok(VelocityLoop { k_v, k_w })
+        }
+    }
+}
+
+/// How the robot sees the target: exactly, or noisy fixes with an estimated velocity.
+fn read_target_sensing(t: &Table<'_>) -> Result<Option<TargetSensing<f64>>, InputError> {
+    if t.choice(&TARGET_VELOCITY)? == "true" {
+        for k in [&TARGET_NOISE_POSITION_STD, &TARGET_NOISE_HEADING_STD, &TARGET_FILTER_TIME_CONSTANT] {
+            t.forbid(k, "with target_velocity = \"true\" (a target seen exactly)")?;
+        }
+        return Ok(None);
+    }
+    Ok(Some(TargetSensing {
+        position_std: t.num(&TARGET_NOISE_POSITION_STD)?,
+        heading_std: t.num(&TARGET_NOISE_HEADING_STD)?,
+        filter_time_constant: t.num(&TARGET_FILTER_TIME_CONSTANT)?,
+    }))
 }
 
 fn read_disturbance(t: &Table<'_>) -> Result<Disturbance<f64>, InputError> {

@@ -67,18 +67,32 @@ const WAYPOINTS: Key = Key {
     doc: "at least 2 waypoints [x, y] for a cubic spline",
 };
 const SPLINE_SPEED: Key = num("speed", "m/s", 1.0, Accepted::Positive, "constant speed along the spline");
+const STANDOFF_BEHIND: Key = num(
+    "standoff_behind",
+    "m",
+    0.0,
+    Accepted::NonNegative,
+    "the robot follows this far behind the target along its path (a path of constant speed)",
+);
+const STANDOFF_LATERAL: Key = num(
+    "standoff_lateral",
+    "m",
+    0.0,
+    Accepted::Finite,
+    "the robot follows this far to the target's left (negative: right), so that it ends beside it",
+);
 
 /// The keys of each kind (`kind` first).
 pub fn keys(kind: &str) -> &'static [Key] {
     match kind {
-        "line" => &[KIND, START, HEADING, SPEED],
-        "lemniscate" => &[KIND, CENTER, A, RATE, PHASE],
-        "figure_eight" => &[KIND, CENTER, A, B, RATE, PHASE],
-        "sinusoid" => &[KIND, START, HEADING, SPEED, AMPLITUDE, PERIOD],
+        "line" => &[KIND, START, HEADING, SPEED, STANDOFF_BEHIND, STANDOFF_LATERAL],
+        "lemniscate" => &[KIND, CENTER, A, RATE, PHASE, STANDOFF_LATERAL],
+        "figure_eight" => &[KIND, CENTER, A, B, RATE, PHASE, STANDOFF_LATERAL],
+        "sinusoid" => &[KIND, START, HEADING, SPEED, AMPLITUDE, PERIOD, STANDOFF_LATERAL],
         "stationary" => &[KIND, POSE],
-        "profile" => &[KIND, START_POSE, KNOTS],
-        "spline" => &[KIND, WAYPOINTS, SPLINE_SPEED],
-        _ => &[KIND, CENTER, RADIUS, CIRCLE_SPEED, START_ANGLE, CLOCKWISE],
+        "profile" => &[KIND, START_POSE, KNOTS, STANDOFF_LATERAL],
+        "spline" => &[KIND, WAYPOINTS, SPLINE_SPEED, STANDOFF_LATERAL],
+        _ => &[KIND, CENTER, RADIUS, CIRCLE_SPEED, START_ANGLE, CLOCKWISE, STANDOFF_BEHIND, STANDOFF_LATERAL],
     }
 }
 
@@ -95,12 +109,14 @@ pub fn anchor(kind: &str) -> &'static Key {
     }
 }
 
-/// Reads a reference table; `horizon` and `dt` (s) size a velocity profile's grid.
-pub(crate) fn read(t: &Table<'_>, horizon: f64, dt: f64) -> Result<Reference<f64>, InputError> {
+/// Reads a reference table; `horizon` and `dt` (s) size a velocity profile's grid. With it, the
+/// stand-off `[behind, lateral]` (m).
+pub(crate) fn read(t: &Table<'_>, horizon: f64, dt: f64) -> Result<(Reference<f64>, [f64; 2]), InputError> {
     let kind = t.choice(&KIND)?;
     let r = read_kind(t, kind, horizon, dt)?;
+    let standoff = [t.num(&STANDOFF_BEHIND)?, t.num(&STANDOFF_LATERAL)?];
     t.finish(keys(kind))?;
-    Ok(r)
+    Ok((r, standoff))
 }
 
 fn read_kind(t: &Table<'_>, kind: &str, horizon: f64, dt: f64) -> Result<Reference<f64>, InputError> {

@@ -5,7 +5,7 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::Limits;
 use waylay_core::spec::Num;
-use waylay_core::{paper, Accepted, Pose, RobotParams, Velocity};
+use waylay_core::{paper, Accepted, CommandLimits, Pose, RobotParams, Velocity};
 
 const HALF_TRACK: Key =
     num("half_track", "m", paper::ROBOT.half_track, Accepted::Positive, "half the track width L (Table 1)");
@@ -46,6 +46,26 @@ const WHEEL_SPEED_LIMIT: Key = opt_num(
     Accepted::Positive,
     "limit of each wheel's speed; none unless given",
 );
+const LINEAR_SPEED_LIMIT: Key = opt_num(
+    "linear_speed_limit",
+    "m/s",
+    Accepted::Positive,
+    "largest |v| the robot drives at, whatever it is commanded; none unless given",
+);
+const ANGULAR_SPEED_LIMIT: Key = opt_num(
+    "angular_speed_limit",
+    "rad/s",
+    Accepted::Positive,
+    "largest |w| the robot turns at; none unless given",
+);
+const LINEAR_ACCEL_LIMIT: Key = opt_num(
+    "linear_accel_limit",
+    "m/s^2",
+    Accepted::Positive,
+    "largest |v'| the robot accelerates at; none unless given",
+);
+const ANGULAR_ACCEL_LIMIT: Key =
+    opt_num("angular_accel_limit", "rad/s^2", Accepted::Positive, "largest |w'|; none unless given");
 const INITIAL_POSE: Key = point(
     "initial_pose",
     "m, m, rad",
@@ -72,6 +92,10 @@ pub const KEYS: &[Key] = &[
     COM_OFFSET,
     TORQUE_LIMIT,
     WHEEL_SPEED_LIMIT,
+    LINEAR_SPEED_LIMIT,
+    ANGULAR_SPEED_LIMIT,
+    LINEAR_ACCEL_LIMIT,
+    ANGULAR_ACCEL_LIMIT,
     INITIAL_POSE,
     INITIAL_VELOCITY,
 ];
@@ -106,7 +130,14 @@ pub(crate) fn read(t: &Table<'_>) -> Result<Robot, InputError> {
         wheel_inertia: t.num(&WHEEL_INERTIA)?,
         com_offset: t.num(&COM_OFFSET)?,
     };
-    let limits = Limits { torque: t.opt_num(&TORQUE_LIMIT)?, wheel_speed: t.opt_num(&WHEEL_SPEED_LIMIT)? };
+    let motion = CommandLimits {
+        v: t.opt_num(&LINEAR_SPEED_LIMIT)?,
+        w: t.opt_num(&ANGULAR_SPEED_LIMIT)?,
+        accel: t.opt_num(&LINEAR_ACCEL_LIMIT)?,
+        alpha: t.opt_num(&ANGULAR_ACCEL_LIMIT)?,
+    };
+    let limits =
+        Limits { torque: t.opt_num(&TORQUE_LIMIT)?, wheel_speed: t.opt_num(&WHEEL_SPEED_LIMIT)?, motion };
     let [x, y, theta] = t.point(&INITIAL_POSE)?;
     let [v, w] = t.point(&INITIAL_VELOCITY)?;
     t.finish(KEYS)?;

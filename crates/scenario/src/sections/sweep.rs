@@ -111,7 +111,12 @@ pub(crate) fn read(
     let spec = SweepSpec { mode, cases, grid_points, seed: t.uint(&SEED)?, ranges };
     let mut references = Vec::new();
     for r in t.tables(&REFERENCES)? {
-        references.push(reference::read(&r, horizon, dt)?);
+        let (path, standoff) = reference::read(&r, horizon, dt)?;
+        if standoff != [0.0, 0.0] {
+            let why = "a stand-off is the scenario's: set it in [reference], where every case keeps it";
+            return Err(r.fail_here(why));
+        }
+        references.push(path);
     }
     let strategies =
         t.opt_choices(&STRATEGIES)?.unwrap_or(HeadingKind::PAPER.map(HeadingKind::name).to_vec());
