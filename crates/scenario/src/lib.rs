@@ -188,7 +188,7 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     let heading = control::read_heading(&root.section("heading")?)?;
     let controller = control::read_controller(&root.section("controller")?)?;
     let thresholds = run::read_metrics(&root.section("metrics")?)?;
-    let tune = tune::read(&root.section("tune")?, &controller)?;
+    let tune = tune::read(&root.section("tune")?, &controller, plant.kind)?;
     let scenario = Scenario {
         model: robot.model,
         plant: plant.params,
@@ -226,9 +226,10 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     root.finish(&top)?;
     // The core's own check is the last net; its fields map to the file's keys once, here.
     scenario.check().map_err(|e| {
+        let key = specs::toml_key(&e.field);
         src.error(
-            None,
-            &specs::toml_key(&e.field),
+            edit::locate(src.text, &key),
+            &key,
             format!("{} is not accepted: expected {}", e.value, e.accepted),
         )
     })?;

@@ -5,7 +5,7 @@ use crate::error::CliResult;
 use crate::export::csv::TraceTable;
 use crate::export::figures::{run_figures, Format, Run};
 use crate::export::json;
-use crate::export::table::{markdown, num, summary_table};
+use crate::export::table::{markdown, num, robot_matters, robot_table, summary_table};
 use crate::output::OutDir;
 use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
@@ -123,9 +123,13 @@ fn reductions(configs: &[Config]) -> Vec<Reduction> {
     out
 }
 
-fn print_comparison(c: &Comparison) -> CliResult<()> {
+fn print_comparison(c: &Comparison, robot: bool) -> CliResult<()> {
     say!("{}{}\n", c.scenario, if c.tuned { " (each configuration tuned first)" } else { "" });
     crate::output::say(&summary_table(&c.runs))?;
+    if robot {
+        say!("\nthe robot's own state:\n");
+        crate::output::say(&robot_table(&c.runs))?;
+    }
     say!("\ngains:");
     for r in &c.runs {
         let g: Vec<String> = r.gains.iter().map(|(k, v)| format!("{k} = {v:.4}")).collect();
@@ -210,7 +214,7 @@ pub fn run(path: &Path, out: Option<&Path>, args: CompareArgs) -> CliResult<()> 
     if json_out {
         say!("{}", json::to_text(&comparison)?);
     } else {
-        print_comparison(&comparison)?;
+        print_comparison(&comparison, robot_matters(&file.scenario))?;
     }
     let Some(dir) = dir else { return Ok(()) };
     json::write(&dir.path("compare.json"), &comparison)?;

@@ -45,6 +45,10 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, format: Format) -> C
     } else {
         say!("{}\n", file.title());
         crate::output::say(&table::summary_table(std::slice::from_ref(&summary)))?;
+        if table::robot_matters(&file.scenario) {
+            say!("\nthe robot's own state:\n");
+            crate::output::say(&table::robot_table(std::slice::from_ref(&summary)))?;
+        }
     }
     let Some(dir) = dir else { return Ok(()) };
     let written = write_run(&dir, format, &file, &summary, &trace)?;

@@ -3,7 +3,7 @@
 
 use crate::error::CliResult;
 use crate::export::figures::{box_figure, start_map_figure, Format};
-use crate::export::table::{markdown, num, significant};
+use crate::export::table::{applicable, markdown, num, robot_matters, significant};
 use crate::export::{csv, json};
 use crate::output::OutDir;
 use crate::runner::progress_bar;
@@ -41,6 +41,32 @@ struct GroupJson {
     convergence_s: DistributionJson,
     itse_tracking: DistributionJson,
     energy_j: DistributionJson,
+    worst_robot: WorstJson,
+}
+
+/// The largest of the robot's true peaks over a group's finished runs.
+#[derive(Serialize)]
+struct WorstJson {
+    torque_nm: Option<f64>,
+    wheel_speed_radps: f64,
+    speed_mps: f64,
+    turn_rate_radps: f64,
+    accel_mps2: f64,
+    angular_accel_radps2: f64,
+}
+
+impl From<&GroupSummary> for WorstJson {
+    fn from(g: &GroupSummary) -> Self {
+        let p = &g.worst_peaks;
+        Self {
+            torque_nm: g.worst_torque,
+            wheel_speed_radps: p.wheel_speed,
+            speed_mps: p.v,
+            turn_rate_radps: p.w,
+            accel_mps2: p.accel,
+            angular_accel_radps2: p.alpha,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -95,6 +121,7 @@ fn summary_of(
                 convergence_s: (&g.convergence).into(),
                 itse_tracking: (&g.itse).into(),
                 energy_j: (&g.energy).into(),
+                worst_robot: g.into(),
             })
             .collect(),
         interception_losses: losses.len(),
@@ -126,6 +153,7 @@ fn print_table(
     groups: &[GroupSummary],
     losses: &[Loss],
     pairs: &[HeadToHead],
+    robot: bool,
 ) -> CliResult<()> {
     say!("{}: {} cases, {} runs (tracking error)\n", s.scenario, s.cases, s.runs);
     let body: Vec<Vec<String>> = groups
@@ -142,9 +170,9 @@ fn print_table(
                 num(g.itse.median, 4),
                 num(g.itse.p90, 4),
                 num(g.itse.worst, 4),
-                significant(g.energy.median),
-                significant(g.energy.p90),
-                significant(g.energy.worst),
+                energy(g, g.energy.median),
+                energy(g, g.energy.p90),
+                energy(g, g.energy.worst),
             ]
         })
         .collect();
@@ -164,7 +192,51 @@ fn print_table(
         "energy worst",
     ];
     crate::output::say(&markdown(&headers, &body))?;
+    if robot {
+        print_worst(groups)?;
+    }
     print_head_to_head(pairs, losses.len())
+}
+
+/// An energy of a group: `n/a` when its finished runs have no torques, `-` when none finished.
+fn energy(g: &GroupSummary, v: Option<f64>) -> String {
+    if g.energy.count == 0 && g.runs > g.failed {
+        "n/a".into()
+    } else {
+        significant(v)
+    }
+}
+
+/// The largest of the robot's true peaks over each group's finished runs.
+fn print_worst(groups: &[GroupSummary]) -> CliResult<()> {
+    say!("\nthe robot's own state, the worst case of each pair:\n");
+    let body: Vec<Vec<String>> = groups
+        .iter()
+        .map(|g| {
+            let p = &g.worst_peaks;
+            vec![
+                g.controller.name().into(),
+                g.strategy.name().into(),
+                applicable(g.worst_torque, 2),
+                num(Some(p.wheel_speed), 2),
+                num(Some(p.v), 3),
+                num(Some(p.w), 3),
+                num(Some(p.accel), 2),
+                num(Some(p.alpha), 2),
+            ]
+        })
+        .collect();
+    let headers = [
+        "controller",
+        "heading",
+        "peak T (N m)",
+        "peak wheel (rad/s)",
+        "peak v (m/s)",
+        "peak w (rad/s)",
+        "peak v' (m/s^2)",
+        "peak w' (rad/s^2)",
+    ];
+    crate::output::say(&markdown(&headers, &body))
 }
 
 /// The interception heading against each classical heading swept with it, ITSE and convergence
@@ -297,7 +369,7 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format:
     if json_out {
         say!("{}", json::to_text(&summary)?);
     } else {
-        print_table(&summary, &groups, &losses, &pairs)?;
+        print_table(&summary, &groups, &losses, &pairs, robot_matters(&file.scenario))?;
     }
     if let Some(dir) = dir {
         let written = write_all(&dir, format, &file, &sweep, &rows, &summary)?;

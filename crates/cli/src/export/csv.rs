@@ -36,12 +36,25 @@ pub fn write_trace(path: &Path, trace: &Trace<f64>) -> CliResult<()> {
     write_atomic(path, &trace_bytes(trace)?)
 }
 
+/// The columns of a run's peaks in `runs.csv`: its torque (empty without torques), then the
+/// robot's true state.
+pub const PEAK_COLUMNS: [&str; 6] = [
+    "peak_torque_nm",
+    "peak_wheel_speed_radps",
+    "peak_speed_mps",
+    "peak_turn_rate_radps",
+    "peak_accel_mps2",
+    "peak_angular_accel_radps2",
+];
+
 /// A campaign's runs as CSV: one row per run, a column per dimension.
 pub fn write_runs(path: &Path, rows: &[RunRow]) -> CliResult<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["case", "reference", "controller", "strategy"];
     header.extend(Dimension::ALL.map(Dimension::key));
-    header.extend(["itse_tracking", "convergence_s", "energy_j", "failure"]);
+    header.extend(["itse_tracking", "convergence_s", "energy_j"]);
+    header.extend(PEAK_COLUMNS);
+    header.push("failure");
     w.write_record(&header).map_err(CliError::run)?;
     for r in rows {
         let mut rec = vec![
@@ -51,12 +64,16 @@ pub fn write_runs(path: &Path, rows: &[RunRow]) -> CliResult<()> {
             r.strategy.name().into(),
         ];
         rec.extend(r.case.values.iter().map(|v| cell(*v)));
+        rec.extend([cell(r.itse), cell(r.convergence), cell(r.energy), cell(r.peak_torque)]);
+        let p = r.peaks;
         rec.extend([
-            cell(r.itse),
-            cell(r.convergence),
-            cell(r.energy),
-            r.failure.clone().unwrap_or_default(),
+            cell(p.map(|p| p.wheel_speed)),
+            cell(p.map(|p| p.v)),
+            cell(p.map(|p| p.w)),
+            cell(p.map(|p| p.accel)),
+            cell(p.map(|p| p.alpha)),
         ]);
+        rec.push(r.failure.clone().unwrap_or_default());
         w.write_record(&rec).map_err(CliError::run)?;
     }
     write_atomic(path, &w.into_inner().map_err(CliError::run)?)

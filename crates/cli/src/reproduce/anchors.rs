@@ -4,7 +4,7 @@
 //! paper's circle and dynamic plant.
 
 use crate::error::{CliError, CliResult};
-use crate::export::table::markdown;
+use crate::export::table::{applicable, markdown};
 use crate::runner::{run_traced, tune_once};
 use serde::Serialize;
 use waylay_core::sim::RunSummary;
@@ -82,8 +82,8 @@ pub fn section(rows: &[AnchorRow]) -> String {
                 gains.join(", "),
                 format!("{:.4}", r.run.itse_tracking),
                 opt(r.run.convergence_tracking_s),
-                format!("{:.1}", r.run.torque_energy),
-                format!("{:.1}", r.run.peak_torque_nm),
+                applicable(r.run.torque_energy, 1),
+                applicable(r.run.peak_torque_nm, 1),
             ]
         })
         .collect();

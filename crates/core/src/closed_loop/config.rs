@@ -31,9 +31,10 @@ impl PlantKind {
         }
     }
 
-    /// Whether the plant is driven by wheel torques (the others have none to report).
+    /// Whether the plant reports wheel torques: the dynamic plant's, and the ones eq. 8 needs
+    /// for the kinematic plant's jumps (the reproduction compares them); a servo has none.
     pub const fn has_torques(self) -> bool {
-        matches!(self, Self::Dynamic)
+        !matches!(self, Self::Servo)
     }
 
     /// The kind named `name`.

@@ -396,7 +396,12 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         } else {
             self.loop_velocity = self.state.velocity;
         }
-        let driven = self.drive(tick_now, period, disturbance);
+        // At the horizon nothing is integrated: the record shows the last control held.
+        let driven = if k < self.config.steps {
+            self.drive(tick_now, period, disturbance)
+        } else {
+            LimitFlags::default()
+        };
         if !self.applied.is_finite() {
             return Err(fail("torque"));
         }

@@ -22,8 +22,8 @@ mod trace;
 mod work;
 
 pub use crate::closed_loop::{
-    relative_difference, time_reduction, CommandBound, ErrorIntegrals, Limits, Metrics, MetricsAccumulator,
-    Observer, PlantKind, SimError, StepRecord, Thresholds,
+    relative_difference, time_reduction, CommandBound, ErrorIntegrals, LimitCounts, Limits, Metrics,
+    MetricsAccumulator, Observer, PlantKind, RealPeaks, SimError, StepRecord, Thresholds,
 };
 pub use engine::{RunResult, Simulation};
 pub use error::ScenarioError;
@@ -32,6 +32,6 @@ pub use reference::Reference;
 pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
 pub use sensors::TargetSensing;
 pub use spline::SplinePath;
-pub use summary::{trace_row, Gains, RunSummary, TRACE_COLUMNS};
+pub use summary::{trace_row, Gains, LimitShares, RunSummary, TRACE_COLUMNS};
 pub use trace::Trace;
 pub use work::{run_work, QP_SOLVE_STEPS};

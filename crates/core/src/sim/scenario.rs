@@ -299,7 +299,48 @@ impl<T: Real> Scenario<T> {
         pos("thresholds.heading", self.thresholds.heading, "rad")?;
         pos("thresholds.reach_radius", self.thresholds.reach_radius, "m")?;
         self.reference.check()?;
-        self.check_standoff()
+        self.check_standoff()?;
+        self.check_reachable()
+    }
+
+    /// A robot whose speed limits are below the reference's own speed or turn rate can never
+    /// keep up: refused before any run, with both values (the reference sampled over the
+    /// horizon, 200 times).
+    fn check_reachable(&self) -> Result<(), ScenarioError> {
+        use crate::trajectory::Trajectory;
+        let m = &self.limits.motion;
+        if m.v.is_none() && m.w.is_none() {
+            return Ok(());
+        }
+        let path = crate::trajectory::Standoff {
+            path: &self.reference,
+            delay: self.standoff_delay(),
+            lateral: self.standoff[1],
+        };
+        let (mut v, mut w) = ((T::ZERO, T::ZERO), (T::ZERO, T::ZERO));
+        for k in 0..=200u32 {
+            let t = self.horizon * T::lit(f64::from(k) / 200.0);
+            let s = path.sample(t);
+            if s.v.abs() > v.0 {
+                v = (s.v.abs(), t);
+            }
+            if s.w.abs() > w.0 {
+                w = (s.w.abs(), t);
+            }
+        }
+        for (field, limit, (peak, at), unit, what) in
+            [("limits.motion.v", m.v, v, "m/s", "speed"), ("limits.motion.w", m.w, w, "rad/s", "turn rate")]
+        {
+            if let Some(limit) = limit.filter(|l| *l < peak) {
+                let accepted = format!(
+                    "at least the reference's {what}, {} {unit} at t = {} s: below it the robot cannot keep up",
+                    crate::spec::Num(peak.to_f64()),
+                    crate::spec::Num(at.to_f64())
+                );
+                return Err(ScenarioError::new(field, limit, accepted));
+            }
+        }
+        Ok(())
     }
 
     /// The plant's loop, limits, latency and sensors. A dynamic plant's velocity loop runs at

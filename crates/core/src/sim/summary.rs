@@ -1,7 +1,7 @@
 //! The summary of one run (stable keys, units in the names) and the columns of a trace: what the
 //! command line prints and writes and what the browser shows, computed once here.
 
-use super::{Metrics, Scenario, StepRecord};
+use super::{LimitCounts, Metrics, Scenario, StepRecord};
 use crate::KinematicController;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
@@ -92,20 +92,32 @@ pub struct RunSummary {
     pub convergence_tracking_s: Option<f64>,
     /// Convergence time of the control error (s), null if none.
     pub convergence_control_s: Option<f64>,
-    /// integral (T_R^2 + T_L^2) dt (N^2 m^2 s).
-    pub torque_energy: f64,
-    /// Mechanical energy (J).
-    pub mechanical_energy_j: f64,
+    /// integral (T_R^2 + T_L^2) dt (N^2 m^2 s); null for a plant without torques.
+    pub torque_energy: Option<f64>,
+    /// Mechanical energy (J); null for a plant without torques.
+    pub mechanical_energy_j: Option<f64>,
     /// Total variation of v_c (m/s).
     pub tv_v: f64,
     /// Total variation of w_c (rad/s).
     pub tv_w: f64,
-    /// Largest wheel torque (N m).
-    pub peak_torque_nm: f64,
-    /// Largest |v_c| (m/s).
+    /// Largest wheel torque (N m); null for a plant without torques.
+    pub peak_torque_nm: Option<f64>,
+    /// Largest |v_c| commanded (m/s).
     pub peak_v_mps: f64,
-    /// Largest |w_c| (rad/s).
+    /// Largest |w_c| commanded (rad/s).
     pub peak_w_radps: f64,
+    /// Largest wheel speed the robot reached (rad/s): its true state, not its commands.
+    pub peak_wheel_speed_radps: f64,
+    /// Largest |v| the robot reached (m/s).
+    pub peak_speed_mps: f64,
+    /// Largest |w| the robot reached (rad/s).
+    pub peak_turn_rate_radps: f64,
+    /// Largest |v'| of the robot (m/s^2).
+    pub peak_accel_mps2: f64,
+    /// Largest |w'| of the robot (rad/s^2).
+    pub peak_angular_accel_radps2: f64,
+    /// The share of the integration steps (0 to 1) in which each of the robot's limits acted.
+    pub limited: LimitShares,
     /// First time within the reach radius (s), null if never.
     pub reached_at_s: Option<f64>,
     /// Distance at the horizon (m).
@@ -123,6 +135,50 @@ pub struct RunSummary {
     pub saturated_ticks: u64,
     /// Integration steps.
     pub steps: u64,
+}
+
+/// The share of a run's integration steps (0 to 1) in which each of the robot's limits acted.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct LimitShares {
+    /// The torque limit.
+    pub torque: f64,
+    /// The wheel-speed limit.
+    pub wheel_speed: f64,
+    /// The linear-speed limit.
+    pub linear_speed: f64,
+    /// The angular-speed limit.
+    pub angular_speed: f64,
+    /// The linear-acceleration limit.
+    pub linear_accel: f64,
+    /// The angular-acceleration limit.
+    pub angular_accel: f64,
+}
+
+impl LimitShares {
+    /// The shares of `counts` over `steps` steps.
+    pub fn of(counts: &LimitCounts, steps: u64) -> Self {
+        let share = |n: u64| if steps == 0 { 0.0 } else { n as f64 / steps as f64 };
+        Self {
+            torque: share(counts.torque),
+            wheel_speed: share(counts.wheel_speed),
+            linear_speed: share(counts.v),
+            angular_speed: share(counts.w),
+            linear_accel: share(counts.accel),
+            angular_accel: share(counts.alpha),
+        }
+    }
+
+    /// `(name, share)` of each limit, in a stable order.
+    pub fn named(&self) -> [(&'static str, f64); 6] {
+        [
+            ("torque", self.torque),
+            ("wheel_speed", self.wheel_speed),
+            ("linear_speed", self.linear_speed),
+            ("angular_speed", self.angular_speed),
+            ("linear_accel", self.linear_accel),
+            ("angular_accel", self.angular_accel),
+        ]
+    }
 }
 
 impl RunSummary {
@@ -147,13 +203,19 @@ impl RunSummary {
             iae_tracking: m.tracking.iae,
             convergence_tracking_s: m.tracking.convergence_time,
             convergence_control_s: m.control.convergence_time,
-            torque_energy: m.torque_energy,
-            mechanical_energy_j: m.mechanical_energy,
+            torque_energy: m.has_torques.then_some(m.torque_energy),
+            mechanical_energy_j: m.has_torques.then_some(m.mechanical_energy),
             tv_v: m.tv_v,
             tv_w: m.tv_w,
-            peak_torque_nm: m.peak_torque,
+            peak_torque_nm: m.has_torques.then_some(m.peak_torque),
             peak_v_mps: m.peak_v,
             peak_w_radps: m.peak_w,
+            peak_wheel_speed_radps: m.real.wheel_speed,
+            peak_speed_mps: m.real.v,
+            peak_turn_rate_radps: m.real.w,
+            peak_accel_mps2: m.real.accel,
+            peak_angular_accel_radps2: m.real.alpha,
+            limited: LimitShares::of(&m.limited, m.steps),
             reached_at_s: m.reached_at,
             final_distance_m: m.final_distance,
             final_error_tracking: [

@@ -17,7 +17,7 @@ mod stats;
 
 pub use stats::{head_to_head, quantile, summarize, Distribution, GroupSummary, HeadToHead, Loss};
 
-use crate::sim::{Reference, Scenario, Simulation};
+use crate::sim::{RealPeaks, Reference, Scenario, Simulation};
 use crate::{Controller, ControllerKind, HeadingKind, HeadingStrategy, Pose};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -79,10 +79,14 @@ pub enum Dimension {
     NoiseHeading,
     /// Wheel torque limit (N m).
     TorqueLimit,
+    /// The plant's servo time constant over the scenario's (a servo plant).
+    ServoTimeConstantScale,
+    /// Command latency (control ticks), rounded to a whole number.
+    LatencyTicks,
 }
 
 /// The number of dimensions.
-pub const DIMENSION_COUNT: usize = 10;
+pub const DIMENSION_COUNT: usize = 12;
 
 impl Dimension {
     /// Every dimension, in the order of [`Case::values`].
@@ -97,6 +101,8 @@ impl Dimension {
         Self::NoisePosition,
         Self::NoiseHeading,
         Self::TorqueLimit,
+        Self::ServoTimeConstantScale,
+        Self::LatencyTicks,
     ];
 
     /// The key in a scenario's `[sweep]` section (and a column of `runs.csv`).
@@ -112,6 +118,8 @@ impl Dimension {
             Self::NoisePosition => "noise_position_std",
             Self::NoiseHeading => "noise_heading_std",
             Self::TorqueLimit => "torque_limit",
+            Self::ServoTimeConstantScale => "servo_time_constant_scale",
+            Self::LatencyTicks => "latency_ticks",
         }
     }
 
@@ -121,6 +129,7 @@ impl Dimension {
             Self::StartX | Self::StartY | Self::NoisePosition => "m",
             Self::StartHeading | Self::NoiseHeading => "rad",
             Self::TorqueLimit => "N m",
+            Self::LatencyTicks => "control ticks",
             _ => "",
         }
     }
@@ -129,7 +138,7 @@ impl Dimension {
     pub const fn accepted(self) -> crate::Accepted {
         match self {
             Self::StartX | Self::StartY | Self::StartHeading => crate::Accepted::Finite,
-            Self::NoisePosition | Self::NoiseHeading => crate::Accepted::NonNegative,
+            Self::NoisePosition | Self::NoiseHeading | Self::LatencyTicks => crate::Accepted::NonNegative,
             _ => crate::Accepted::Positive,
         }
     }
@@ -291,6 +300,14 @@ fn apply_dimension(s: &mut Scenario<f64>, d: Dimension, x: f64) {
         Dimension::WheelRadiusScale => s.plant.wheel_radius = s.model.wheel_radius * x,
         Dimension::NoisePosition | Dimension::NoiseHeading => {}
         Dimension::TorqueLimit => s.limits.torque = Some(x),
+        Dimension::ServoTimeConstantScale => {
+            s.velocity_loop.k_v /= x;
+            s.velocity_loop.k_w /= x;
+        }
+        Dimension::LatencyTicks => {
+            let ticks = libm::round(x).clamp(0.0, f64::from(crate::closed_loop::MAX_LATENCY_TICKS));
+            s.latency_ticks = ticks as u32;
+        }
     }
 }
 
@@ -309,8 +326,12 @@ pub struct RunRow {
     pub itse: Option<f64>,
     /// Convergence time of the tracking error (s), `None` if it did not converge.
     pub convergence: Option<f64>,
-    /// Mechanical energy (J), `None` for a failed run.
+    /// Mechanical energy (J), `None` for a failed run or a plant without torques.
     pub energy: Option<f64>,
+    /// Largest wheel torque (N m), `None` for a failed run or a plant without torques.
+    pub peak_torque: Option<f64>,
+    /// The robot's true peaks, `None` for a failed run.
+    pub peaks: Option<RealPeaks<f64>>,
     /// Why the run failed, if it did.
     pub failure: Option<String>,
 }
@@ -355,7 +376,9 @@ pub fn run_campaign_with_progress(
                             start,
                             itse: Some(r.metrics.tracking.itse),
                             convergence: r.metrics.tracking.convergence_time,
-                            energy: Some(r.metrics.mechanical_energy),
+                            energy: r.metrics.has_torques.then_some(r.metrics.mechanical_energy),
+                            peak_torque: r.metrics.has_torques.then_some(r.metrics.peak_torque),
+                            peaks: Some(r.metrics.real),
                             failure: None,
                         },
                         Err(e) => RunRow {
@@ -366,6 +389,8 @@ pub fn run_campaign_with_progress(
                             itse: None,
                             convergence: None,
                             energy: None,
+                            peak_torque: None,
+                            peaks: None,
                             failure: Some(e),
                         },
                     }

@@ -1,6 +1,7 @@
 //! Distributions of a campaign's results.
 
 use super::RunRow;
+use crate::sim::RealPeaks;
 use crate::{ControllerKind, HeadingKind};
 use std::vec::Vec;
 
@@ -84,6 +85,21 @@ pub struct GroupSummary {
     pub itse: Distribution,
     /// Mechanical energy (J).
     pub energy: Distribution,
+    /// The largest of each of the robot's true peaks over the finished runs.
+    pub worst_peaks: RealPeaks<f64>,
+    /// The largest wheel torque over the finished runs (N m), `None` without torques.
+    pub worst_torque: Option<f64>,
+}
+
+/// The largest of each peak over `rows`.
+fn worst_peaks(rows: &[&RunRow]) -> RealPeaks<f64> {
+    rows.iter().filter_map(|r| r.peaks).fold(RealPeaks::default(), |a, p| RealPeaks {
+        wheel_speed: a.wheel_speed.max(p.wheel_speed),
+        v: a.v.max(p.v),
+        w: a.w.max(p.w),
+        accel: a.accel.max(p.accel),
+        alpha: a.alpha.max(p.alpha),
+    })
 }
 
 /// The summary of a campaign: one group per (controller, strategy) in first-seen order, and the
@@ -111,6 +127,8 @@ pub fn summarize(rows: &[RunRow]) -> (Vec<GroupSummary>, Vec<Loss>) {
                 convergence: Distribution::of(&conv),
                 itse: Distribution::of(&itse),
                 energy: Distribution::of(&energy),
+                worst_peaks: worst_peaks(&g),
+                worst_torque: g.iter().filter_map(|r| r.peak_torque).reduce(f64::max),
             }
         })
         .collect();

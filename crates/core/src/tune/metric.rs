@@ -28,11 +28,21 @@ pub enum Metric {
     TotalVariation,
     /// Largest wheel torque (N m).
     PeakTorque,
+    /// Largest wheel speed the robot reached (rad/s).
+    PeakWheelSpeed,
+    /// Largest `|v|` the robot reached (m/s).
+    PeakSpeed,
+    /// Largest `|w|` the robot reached (rad/s).
+    PeakTurnRate,
+    /// Largest `|v'|` of the robot (m/s^2).
+    PeakAccel,
+    /// Largest `|w'|` of the robot (rad/s^2).
+    PeakAngularAccel,
 }
 
 impl Metric {
     /// Every metric, in a stable order.
-    pub const ALL: [Metric; 10] = [
+    pub const ALL: [Metric; 15] = [
         Self::ItseTracking,
         Self::ItseControl,
         Self::IseTracking,
@@ -43,6 +53,11 @@ impl Metric {
         Self::MechanicalEnergy,
         Self::TotalVariation,
         Self::PeakTorque,
+        Self::PeakWheelSpeed,
+        Self::PeakSpeed,
+        Self::PeakTurnRate,
+        Self::PeakAccel,
+        Self::PeakAngularAccel,
     ];
 
     /// The metric's value; `horizon` (s) stands in for a convergence that did not happen.
@@ -63,16 +78,27 @@ impl Metric {
             Self::MechanicalEnergy => Some(m.mechanical_energy),
             Self::TotalVariation => Some(m.tv_v + m.tv_w),
             Self::PeakTorque => Some(m.peak_torque),
+            Self::PeakWheelSpeed => Some(m.real.wheel_speed),
+            Self::PeakSpeed => Some(m.real.v),
+            Self::PeakTurnRate => Some(m.real.w),
+            Self::PeakAccel => Some(m.real.accel),
+            Self::PeakAngularAccel => Some(m.real.alpha),
         }
+    }
+
+    /// Whether the metric is one of the plant's torques, which a plant without them does not
+    /// have.
+    pub const fn needs_torques(&self) -> bool {
+        matches!(self, Self::TorqueEnergy | Self::MechanicalEnergy | Self::PeakTorque)
     }
 
     /// Their names, in the order of [`Metric::ALL`].
     // Evaluated at compile time: an index out of range fails the build, it cannot panic.
     #[allow(clippy::indexing_slicing)]
-    pub const NAMES: [&'static str; 10] = {
-        let mut names = [""; 10];
+    pub const NAMES: [&'static str; 15] = {
+        let mut names = [""; 15];
         let mut i = 0;
-        while i < 10 {
+        while i < 15 {
             names[i] = Self::ALL[i].name();
             i += 1;
         }
@@ -95,6 +121,10 @@ impl Metric {
             Self::MechanicalEnergy => "J",
             Self::TotalVariation => "m/s + rad/s",
             Self::PeakTorque => "N m",
+            Self::PeakWheelSpeed | Self::PeakTurnRate => "rad/s",
+            Self::PeakSpeed => "m/s",
+            Self::PeakAccel => "m/s^2",
+            Self::PeakAngularAccel => "rad/s^2",
         }
     }
 
@@ -128,6 +158,11 @@ impl Metric {
                  commands chatter."
             }
             Self::PeakTorque => "peak torque: the largest wheel torque of the run.",
+            Self::PeakWheelSpeed => "peak wheel speed: the largest the robot's wheels turned at.",
+            Self::PeakSpeed => "peak speed: the largest |v| the robot drove at.",
+            Self::PeakTurnRate => "peak turn rate: the largest |w| the robot turned at.",
+            Self::PeakAccel => "peak acceleration: the largest |v'| of the robot.",
+            Self::PeakAngularAccel => "peak angular acceleration: the largest |w'| of the robot.",
         }
     }
 
@@ -144,6 +179,11 @@ impl Metric {
             Self::MechanicalEnergy => "mechanical_energy",
             Self::TotalVariation => "total_variation",
             Self::PeakTorque => "peak_torque",
+            Self::PeakWheelSpeed => "peak_wheel_speed",
+            Self::PeakSpeed => "peak_speed",
+            Self::PeakTurnRate => "peak_turn_rate",
+            Self::PeakAccel => "peak_accel",
+            Self::PeakAngularAccel => "peak_angular_accel",
         }
     }
 }

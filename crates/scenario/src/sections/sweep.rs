@@ -57,8 +57,30 @@ pub fn dimension_key(d: Dimension) -> Key {
         Dimension::NoisePosition => "standard deviation of the measured position",
         Dimension::NoiseHeading => "standard deviation of the measured heading",
         Dimension::TorqueLimit => "wheel torque limit",
+        Dimension::ServoTimeConstantScale => {
+            "the plant's velocity-loop time constant (the servo's, or 1/K) over the scenario's"
+        }
+        Dimension::LatencyTicks => "command latency, rounded to whole control ticks (0 to 8)",
     };
     Key { name: d.key(), ty: Ty::Interval(d.accepted()), default: Dv::None, unit: d.unit(), doc }
+}
+
+/// A latency range within what the loop holds (0 to 8 control ticks).
+pub(crate) fn check_latency(
+    t: &Table<'_>,
+    ranges: &[Option<Range>; DIMENSION_COUNT],
+) -> Result<(), InputError> {
+    let max = f64::from(waylay_core::closed_loop::MAX_LATENCY_TICKS);
+    match ranges.get(Dimension::LatencyTicks.index()).copied().flatten() {
+        Some(r) if r.max > max => {
+            let key = Dimension::LatencyTicks.key();
+            Err(t.fail(
+                key,
+                format!("[{}, {}] is not accepted: expected ticks within [0, {max}]", r.min, r.max),
+            ))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// The keys of `[sweep]`.
@@ -108,6 +130,7 @@ pub(crate) fn read(
     for (slot, d) in ranges.iter_mut().zip(Dimension::ALL) {
         *slot = t.opt_interval(&dimension_key(d))?.map(|[lo, hi]| Range::new(lo, hi));
     }
+    check_latency(t, &ranges)?;
     let spec = SweepSpec { mode, cases, grid_points, seed: t.uint(&SEED)?, ranges };
     let mut references = Vec::new();
     for r in t.tables(&REFERENCES)? {

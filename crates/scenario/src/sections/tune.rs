@@ -4,7 +4,7 @@
 use crate::key::{choice, int, num, opt_num, Dv, Key, Ty};
 use crate::reader::Table;
 use crate::InputError;
-use waylay_core::closed_loop::CommandBound;
+use waylay_core::closed_loop::{CommandBound, PlantKind};
 use waylay_core::spec::Num;
 use waylay_core::sweep::SweepSpec;
 use waylay_core::tune::{Aggregate, Constraint, Cost, Metric, PolishOptions, SwarmOptions, TunedParam};
@@ -165,7 +165,11 @@ pub struct TuneSettings {
     pub robust: Option<SweepSpec>,
 }
 
-pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSettings, InputError> {
+pub(crate) fn read(
+    t: &Table<'_>,
+    controller: &Controller<f64>,
+    plant: PlantKind,
+) -> Result<TuneSettings, InputError> {
     let mut params = Vec::new();
     for p in t.tables(&PARAMS)? {
         params.push(read_param(&p, controller, &params)?);
@@ -179,7 +183,7 @@ pub(crate) fn read(t: &Table<'_>, controller: &Controller<f64>) -> Result<TuneSe
     }
     let settings = TuneSettings {
         params,
-        cost: read_cost(t)?,
+        cost: read_cost(t, plant)?,
         aggregate: Aggregate::from_name(t.choice(&AGGREGATE)?).unwrap_or_default(),
         seed: t.uint(&SEED)?,
         penalty: t.num(&PENALTY)?,
@@ -206,6 +210,7 @@ fn read_robust(t: &Table<'_>) -> Result<SweepSpec, InputError> {
     for (slot, d) in ranges.iter_mut().zip(Dimension::ALL) {
         *slot = t.opt_interval(&super::sweep::dimension_key(d))?.map(|[lo, hi]| Range::new(lo, hi));
     }
+    super::sweep::check_latency(t, &ranges)?;
     let spec = SweepSpec {
         mode: SweepMode::MonteCarlo,
         cases: t.size(&ROBUST_CASES)?,
@@ -230,12 +235,26 @@ fn read_polish(t: &Table<'_>) -> Result<Option<PolishOptions>, InputError> {
     Ok(Some(PolishOptions { max_evaluations: t.size(&POLISH_EVALUATIONS)?, ..PolishOptions::default() }))
 }
 
-fn read_cost(t: &Table<'_>) -> Result<Cost, InputError> {
+/// Refuses a torque metric for a plant without torques, at the key that names it.
+fn applies(table: &Table<'_>, key: &str, m: Metric, plant: PlantKind) -> Result<(), InputError> {
+    if m.needs_torques() && !plant.has_torques() {
+        let why = format!(
+            "{} has no value with plant.model = \"{}\", which has no torques: expected a metric of the robot's motion",
+            m.name(),
+            plant.name()
+        );
+        return Err(table.fail(key, why));
+    }
+    Ok(())
+}
+
+fn read_cost(t: &Table<'_>, plant: PlantKind) -> Result<Cost, InputError> {
     let terms = if t.holds_table(COST.name) {
         let w = t.section("cost")?;
         let mut terms = Vec::new();
         for m in Metric::ALL {
             if let Some(v) = w.opt_num(&metric_key(m, false))? {
+                applies(&w, m.name(), m, plant)?;
                 terms.push((m, v));
             }
         }
@@ -245,12 +264,15 @@ fn read_cost(t: &Table<'_>) -> Result<Cost, InputError> {
         }
         terms
     } else {
-        vec![(Metric::from_name(t.choice(&COST)?).unwrap_or_default(), 1.0)]
+        let m = Metric::from_name(t.choice(&COST)?).unwrap_or_default();
+        applies(t, COST.name, m, plant)?;
+        vec![(m, 1.0)]
     };
     let c = t.section("constraints")?;
     let mut constraints = Vec::new();
     for m in Metric::ALL {
         if let Some(max) = c.opt_num(&metric_key(m, true))? {
+            applies(&c, m.name(), m, plant)?;
             constraints.push(Constraint { metric: m, max });
         }
     }

@@ -83,7 +83,7 @@ fn energy_lines(r: &Results) -> String {
                     "{} on the {} plant: lowest energy with {}, lowest total variation of w_c with {}",
                     controller_label(c),
                     plant.name(),
-                    lowest(&set, ours, |m| m.mechanical_energy_j),
+                    lowest(&set, ours, |m| m.mechanical_energy_j.unwrap_or(f64::INFINITY)),
                     lowest(&set, ours, |m| m.tv_w)
                 ));
             }

@@ -148,16 +148,16 @@ fn energy_table(r: &Results) -> String {
                 controller_label(c.key.controller).into(),
                 c.heading.clone(),
                 c.plant.clone(),
-                num(Some(s.torque_energy), 1),
-                num(Some(s.mechanical_energy_j), 1),
+                num(s.torque_energy, 1),
+                num(s.mechanical_energy_j, 1),
                 num(Some(s.tv_v), 2),
                 num(Some(s.tv_w), 1),
-                num(Some(s.peak_torque_nm), 1),
-                num(Some(p.torque_energy), 1),
-                num(Some(p.mechanical_energy_j), 1),
+                num(s.peak_torque_nm, 1),
+                num(p.torque_energy, 1),
+                num(p.mechanical_energy_j, 1),
                 num(Some(p.tv_v), 2),
                 num(Some(p.tv_w), 1),
-                num(Some(p.peak_torque_nm), 1),
+                num(p.peak_torque_nm, 1),
             ]
         })
         .collect();
