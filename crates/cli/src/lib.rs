@@ -15,4 +15,5 @@ pub mod interrupt;
 pub mod output;
 pub mod reproduce;
 pub mod runner;
+pub mod settings;
 pub mod work;

@@ -23,6 +23,10 @@ struct Cli {
     /// a job estimated above it is refused before it starts [default: 3e10].
     #[arg(long, global = true, value_parser = max_work)]
     max_work: Option<f64>,
+    /// A scenario value over the file's, `KEY=VALUE` with a TOML value (repeatable):
+    /// `--set simulation.control_every=100` runs the same robot at 10 Hz.
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    sets: Vec<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -219,6 +223,7 @@ fn run(cli: Cli) -> CliResult<()> {
     if let Some(steps) = cli.max_work {
         waylay_cli::work::set_max(steps);
     }
+    waylay_cli::settings::set(cli.sets);
     let format = if cli.png { Format::Png } else { Format::Svg };
     match cli.command {
         Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json, format),

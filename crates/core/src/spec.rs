@@ -92,6 +92,8 @@ pub(crate) const fn spec(
     typical: [f64; 2],
     doc: &'static str,
 ) -> ParamSpec {
+    // Without the `docs` feature (the browser's module) the line is left out of the binary.
+    let doc = if cfg!(feature = "docs") { doc } else { "" };
     ParamSpec { name, unit, default, accepted, typical, doc }
 }
 

@@ -130,6 +130,16 @@ pub fn list(of: &[&str]) -> String {
     }
 }
 
+/// A key's documentation: the line itself, or nothing in a build without the `docs` feature
+/// (the browser's module, whose controls read the lines from `specs.json` instead).
+pub const fn doc_of(line: &'static str) -> &'static str {
+    if cfg!(feature = "docs") {
+        line
+    } else {
+        ""
+    }
+}
+
 /// A number key.
 pub const fn num(
     name: &'static str,
@@ -138,22 +148,22 @@ pub const fn num(
     a: Accepted,
     doc: &'static str,
 ) -> Key {
-    Key { name, ty: Ty::Num(a), default: Dv::Num(default), unit, doc }
+    Key { name, ty: Ty::Num(a), default: Dv::Num(default), unit, doc: doc_of(doc) }
 }
 
 /// A number key that is off unless given.
 pub const fn opt_num(name: &'static str, unit: &'static str, a: Accepted, doc: &'static str) -> Key {
-    Key { name, ty: Ty::Num(a), default: Dv::None, unit, doc }
+    Key { name, ty: Ty::Num(a), default: Dv::None, unit, doc: doc_of(doc) }
 }
 
 /// An integer key.
 pub const fn int(name: &'static str, default: i64, min: i64, max: i64, doc: &'static str) -> Key {
-    Key { name, ty: Ty::Int { min, max }, default: Dv::Int(default), unit: "", doc }
+    Key { name, ty: Ty::Int { min, max }, default: Dv::Int(default), unit: "", doc: doc_of(doc) }
 }
 
 /// An integer key that is off unless given.
 pub const fn opt_int(name: &'static str, min: i64, max: i64, doc: &'static str) -> Key {
-    Key { name, ty: Ty::Int { min, max }, default: Dv::None, unit: "", doc }
+    Key { name, ty: Ty::Int { min, max }, default: Dv::None, unit: "", doc: doc_of(doc) }
 }
 
 /// A choice key.
@@ -163,7 +173,7 @@ pub const fn choice(
     default: &'static str,
     doc: &'static str,
 ) -> Key {
-    Key { name, ty: Ty::Choice(of), default: Dv::Str(default), unit: "", doc }
+    Key { name, ty: Ty::Choice(of), default: Dv::Str(default), unit: "", doc: doc_of(doc) }
 }
 
 /// A key of `N` numbers.
@@ -174,15 +184,15 @@ pub const fn point(
     a: Accepted,
     doc: &'static str,
 ) -> Key {
-    Key { name, ty: Ty::Point(default.len(), a), default: Dv::Nums(default), unit, doc }
+    Key { name, ty: Ty::Point(default.len(), a), default: Dv::Nums(default), unit, doc: doc_of(doc) }
 }
 
 /// A `[min, max]` key that is off unless given.
 pub const fn interval(name: &'static str, unit: &'static str, a: Accepted, doc: &'static str) -> Key {
-    Key { name, ty: Ty::Interval(a), default: Dv::None, unit, doc }
+    Key { name, ty: Ty::Interval(a), default: Dv::None, unit, doc: doc_of(doc) }
 }
 
 /// A section key.
 pub const fn section(name: &'static str, doc: &'static str) -> Key {
-    Key { name, ty: Ty::Section, default: Dv::None, unit: "", doc }
+    Key { name, ty: Ty::Section, default: Dv::None, unit: "", doc: doc_of(doc) }
 }

@@ -64,15 +64,27 @@ pub struct ScenarioFile {
     pub sweep: Option<SweepSettings>,
 }
 
+/// The file name of `path` without its extension, as `Path::file_stem` gives it (`a.b` of
+/// `dir/a.b.toml`, `.hidden` of `.hidden`): written out, since std's path parsing was a kilobyte
+/// of the browser's module for this one call.
+fn stem(path: &str) -> Option<&str> {
+    let name = path.trim_end_matches('/').rsplit('/').next()?;
+    if name.is_empty() || name == "." || name == ".." {
+        return None;
+    }
+    match name.rfind('.') {
+        None | Some(0) => Some(name),
+        Some(i) => name.get(..i),
+    }
+}
+
 impl ScenarioFile {
     /// The title: `name`, or the file's stem.
     pub fn title(&self) -> String {
         if !self.name.is_empty() {
             return self.name.clone();
         }
-        Path::new(&self.file)
-            .file_stem()
-            .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned())
+        stem(&self.file).unwrap_or("scenario").to_string()
     }
 
     /// The strategy of `kind` with the file's heading parameters.
@@ -133,6 +145,33 @@ impl ScenarioFile {
 
 /// Reads and validates the scenario file at `path` (at most [`MAX_FILE_BYTES`]).
 pub fn load(path: &Path) -> Result<ScenarioFile, InputError> {
+    let (name, text) = read_text(path)?;
+    load_str(&name, &text)
+}
+
+/// [`load`] with values set over the file's: each of `sets` is `key=value` with a key path
+/// (`simulation.control_every`) and a TOML value (`60`, `"servo"`, `[0, 1]`), written into the
+/// text as `waylay` writes a tuned file (comments kept) before it is read. Messages name the
+/// source as the file with its settings, since their lines are those of the edited text.
+pub fn load_with(path: &Path, sets: &[String]) -> Result<ScenarioFile, InputError> {
+    let (name, mut text) = read_text(path)?;
+    if sets.is_empty() {
+        return load_str(&name, &text);
+    }
+    for set in sets {
+        let fail =
+            |m: String| InputError::new(name.clone(), None, String::new(), format!("--set {set}: {m}"));
+        let Some((key, value)) = set.split_once('=') else {
+            return Err(fail("expected KEY=VALUE, such as simulation.control_every=60".into()));
+        };
+        text = edit::set_value(&text, key.trim(), value.trim()).map_err(|e| fail(e.to_string()))?;
+    }
+    load_str(&format!("{name} (with --set {})", sets.join(" --set ")), &text)
+}
+
+/// The name and the text of the scenario file at `path`: a regular file of valid UTF-8, at most
+/// [`MAX_FILE_BYTES`].
+fn read_text(path: &Path) -> Result<(String, String), InputError> {
     let name = path.display().to_string();
     let fail = |m: String| InputError::new(name.clone(), None, String::new(), m);
     // A FIFO or a device would block the read or never end: only a regular file is a scenario.
@@ -165,7 +204,7 @@ pub fn load(path: &Path) -> Result<ScenarioFile, InputError> {
             "not UTF-8 text: a scenario is UTF-8".into(),
         )
     })?;
-    load_str(&name, &text)
+    Ok((name, text))
 }
 
 /// Parses and validates scenario text; `file` names it in messages.
@@ -250,4 +289,15 @@ fn parse_error(src: Source<'_>, e: &toml_edit::TomlError) -> InputError {
     let at = e.span().map(|s| s.start);
     let path = at.map(|o| edit::path_of_line(src.text, o)).unwrap_or_default();
     src.error(at, &path, e.message().trim().replace('\n', " "))
+}
+
+#[cfg(test)]
+mod stem_tests {
+    #[test]
+    fn the_stem_is_what_path_file_stem_gives() {
+        for p in ["dir/a.b.toml", "a.toml", ".hidden", "x/", "foo.", "./s.toml", "a/b/c", "..", "", "/"] {
+            let std_stem = std::path::Path::new(p).file_stem().map(|s| s.to_string_lossy().into_owned());
+            assert_eq!(super::stem(p).map(str::to_string), std_stem, "{p}");
+        }
+    }
 }

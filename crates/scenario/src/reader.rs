@@ -298,27 +298,23 @@ impl<'a> Table<'a> {
         Ok(out)
     }
 
-    /// The `N` numbers of `key` (`None` when absent).
-    pub(crate) fn opt_point<const N: usize>(&self, key: &Key) -> Result<Option<[f64; N]>, InputError> {
+    /// The numbers of point key `key`, checked (`None` when absent): one body for every `N`.
+    fn point_values(&self, key: &Key) -> Result<Option<Vec<f64>>, InputError> {
         let Ty::Point(len, accepted) = key.ty else {
             return Err(self.fail_here(format!("{} is not a point key", key.name)));
         };
         let Some((_, v)) = self.value(key)? else { return Ok(None) };
-        let xs = self.numbers(key, v, len, |x| accepted.contains(x))?;
-        xs.try_into().map(Some).map_err(|_| self.reject(key, &shown(v)))
+        self.numbers(key, v, len, |x| accepted.contains(x)).map(Some)
     }
 
     /// The `N` numbers of `key`, its default when absent.
     pub(crate) fn point<const N: usize>(&self, key: &Key) -> Result<[f64; N], InputError> {
-        if let Some(p) = self.opt_point(key)? {
-            return Ok(p);
-        }
-        match key.default {
-            crate::key::Dv::Nums(d) => {
-                d.try_into().map_err(|_| self.fail_here("a default of the wrong length"))
-            }
-            _ => Err(self.fail(key.name, format!("missing: expected {}", key.accepted()))),
-        }
+        let values = match (self.point_values(key)?, key.default) {
+            (Some(xs), _) => xs,
+            (None, crate::key::Dv::Nums(d)) => d.to_vec(),
+            (None, _) => return Err(self.fail(key.name, format!("missing: expected {}", key.accepted()))),
+        };
+        values.try_into().map_err(|_| self.fail_here(format!("{} has the wrong length", key.name)))
     }
 
     /// The `[min, max]` of `key` (`None` when absent).

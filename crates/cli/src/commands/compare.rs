@@ -9,11 +9,12 @@ use crate::export::table::{markdown, num, robot_matters, robot_table, summary_ta
 use crate::output::OutDir;
 use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
+use crate::settings::load;
 use serde::Serialize;
 use std::path::Path;
 use waylay_core::sim::{run_work, time_reduction, RunSummary, Scenario};
 use waylay_core::{ControllerKind, HeadingKind};
-use waylay_scenario::{load, ScenarioFile};
+use waylay_scenario::ScenarioFile;
 
 /// The time reduction of the interception heading against a classical one (Table 4).
 #[derive(Clone, Debug, Serialize)]

@@ -16,7 +16,7 @@ pub fn example(all: bool) -> CliResult<()> {
 /// `validate`: checks the file (its `[sweep]` too) and prints it with every default that applies
 /// filled in, comments kept.
 pub fn validate(file: &std::path::Path) -> CliResult<()> {
-    let loaded = waylay_scenario::load(file)?;
+    let loaded = crate::settings::load(file)?;
     let filled = waylay_scenario::fill::filled(&loaded.file, &loaded.source)?;
     say!("# {}: valid; every default filled in", file.display().to_string().replace(['\n', '\r'], "?"));
     crate::output::say(&filled)

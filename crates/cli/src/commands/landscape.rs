@@ -7,10 +7,11 @@ use crate::export::json;
 use crate::output::{write_atomic, OutDir};
 use crate::runner::progress_bar;
 use crate::say;
+use crate::settings::load;
 use serde::Serialize;
 use std::path::Path;
 use waylay_core::tune::{landscape, GainObjective, IterationInfo, Landscape, Swarm};
-use waylay_scenario::{load, ScenarioFile};
+use waylay_scenario::ScenarioFile;
 
 /// The most grid points a landscape may ask for.
 pub const MAX_POINTS: usize = 1_000_000;

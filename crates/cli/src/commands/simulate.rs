@@ -7,9 +7,10 @@ use crate::export::{json, table};
 use crate::output::OutDir;
 use crate::runner::run_traced;
 use crate::say;
+use crate::settings::load;
 use std::path::{Path, PathBuf};
 use waylay_core::sim::{RunSummary, Trace};
-use waylay_scenario::{load, ScenarioFile};
+use waylay_scenario::ScenarioFile;
 
 /// Writes the trace, summary and figures of one run into `dir`; returns the final paths.
 fn write_run(

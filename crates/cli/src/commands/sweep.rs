@@ -8,6 +8,7 @@ use crate::export::{csv, json};
 use crate::output::OutDir;
 use crate::runner::progress_bar;
 use crate::say;
+use crate::settings::load;
 use serde::Serialize;
 use std::path::Path;
 use waylay_core::sim::Scenario;
@@ -15,7 +16,7 @@ use waylay_core::sweep::{
     head_to_head, run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, HeadToHead,
     Loss, RunRow,
 };
-use waylay_scenario::{load, ScenarioFile, SweepSettings};
+use waylay_scenario::{ScenarioFile, SweepSettings};
 
 #[derive(Serialize)]
 struct DistributionJson {

@@ -9,10 +9,11 @@ use crate::runner::{
     MAX_CHECKPOINT_BYTES,
 };
 use crate::say;
+use crate::settings::load;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use waylay_core::tune::{GainObjective, StopReason, Swarm};
-use waylay_scenario::{edit, load, load_str, ScenarioFile};
+use waylay_scenario::{edit, load_str, ScenarioFile};
 
 /// Options of the command.
 #[derive(Clone, Debug, Default)]

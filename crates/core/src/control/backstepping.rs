@@ -212,7 +212,7 @@ impl<T: Real> KinematicController<T> for Backstepping<T> {
         Ok(())
     }
     fn check(&self) -> Result<(), ParamError> {
-        check_specs(Self::SPECS, |n| self.param(n).map(Real::to_f64))?;
+        check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))?;
         let (b, d) = (self.shunting.b.to_f64(), self.shunting.d.to_f64());
         let v_x = self.v_x.to_f64();
         if !(v_x >= -d && v_x <= b) {

@@ -306,7 +306,7 @@ impl<T: Real> KinematicController<T> for ModelPredictive<T> {
         Ok(())
     }
     fn check(&self) -> Result<(), ParamError> {
-        super::params::check_specs(Self::SPECS, |n| self.param(n).map(Real::to_f64))
+        super::params::check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))
     }
     fn specs(&self) -> &'static [ParamSpec] {
         Self::SPECS

@@ -49,7 +49,7 @@ impl fmt::Display for ParamError {
 /// use with the controller's current mode).
 pub(crate) fn check_specs(
     specs: &'static [ParamSpec],
-    value: impl Fn(&str) -> Option<f64>,
+    value: &dyn Fn(&str) -> Option<f64>,
 ) -> Result<(), ParamError> {
     for s in specs {
         if let Some(v) = value(s.name) {

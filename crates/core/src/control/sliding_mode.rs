@@ -220,7 +220,7 @@ impl<T: Real> KinematicController<T> for SlidingMode<T> {
         Ok(())
     }
     fn check(&self) -> Result<(), ParamError> {
-        check_specs(Self::SPECS, |n| self.param(n).map(Real::to_f64))
+        check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))
     }
     fn specs(&self) -> &'static [ParamSpec] {
         Self::SPECS

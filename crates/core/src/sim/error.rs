@@ -17,11 +17,21 @@ pub struct ScenarioError {
 impl ScenarioError {
     /// An error for `field` with `value` and the accepted range `accepted`.
     pub fn new(field: impl Into<String>, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
-        // A number shows in exponent form where plain digits would run long.
-        let value = value.to_string();
-        let value = value.parse::<f64>().map_or(value, |x| crate::spec::Num(x).to_string());
-        Self { field: field.into(), value, accepted: accepted.into() }
+        Self::of(field.into(), value.to_string(), accepted.into())
     }
+
+    // One body for every caller's argument types: the browser's module has each generic copy.
+    fn of(field: String, value: String, accepted: String) -> Self {
+        // A number shows in exponent form where plain digits would run long.
+        let value = value.parse::<f64>().map_or(value, |x| crate::spec::Num(x).to_string());
+        Self { field, value, accepted }
+    }
+}
+
+/// Numbers as a list in a message, `[6, 2, NaN]`, each as [`crate::spec::Num`] shows it.
+pub(crate) fn listed(values: &[f64]) -> String {
+    let shown: std::vec::Vec<String> = values.iter().map(|v| crate::spec::Num(*v).to_string()).collect();
+    std::format!("[{}]", shown.join(", "))
 }
 
 impl fmt::Display for ScenarioError {

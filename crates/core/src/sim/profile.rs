@@ -69,13 +69,14 @@ impl<T: Real> VelocityProfile<T> {
             if !(k.t.is_finite() && k.v.is_finite() && k.w.is_finite()) {
                 return Err(ScenarioError::new(
                     format!("reference.knots[{i}]"),
-                    format!("{k:?}"),
+                    super::error::listed(&[k.t.to_f64(), k.v.to_f64(), k.w.to_f64()]),
                     "finite numbers",
                 ));
             }
         }
         if !start.is_finite() {
-            return Err(ScenarioError::new("reference.start", format!("{start:?}"), "finite numbers"));
+            let shown = super::error::listed(&[start.x.to_f64(), start.y.to_f64(), start.theta.to_f64()]);
+            return Err(ScenarioError::new("reference.start", shown, "finite numbers"));
         }
         let mut p = Self { knots, grid_dt, grid: Vec::new() };
         let n = (horizon / grid_dt).to_f64().ceil().max(1.0) as usize + 1;

@@ -109,7 +109,8 @@ impl<T: Real> Reference<T> {
                 if s.pose.is_finite() {
                     Ok(())
                 } else {
-                    Err(ScenarioError::new("reference.pose", format!("{:?}", s.pose), "finite numbers"))
+                    let shown = super::error::listed(&[s.pose.x, s.pose.y, s.pose.theta].map(Real::to_f64));
+                    Err(ScenarioError::new("reference.pose", shown, "finite numbers"))
                 }
             }
             Self::Profile(_) | Self::Spline(_) => Ok(()), // checked when built

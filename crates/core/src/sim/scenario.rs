@@ -228,17 +228,18 @@ impl<T: Real> Scenario<T> {
         if let Some(w) = self.limits.wheel_speed {
             pos("limits.wheel_speed", w, "rad/s")?;
         }
-        if !self.initial_pose.is_finite() {
+        let p = &self.initial_pose;
+        if !p.is_finite() {
             return Err(ScenarioError::new(
                 "initial_pose",
-                format!("{:?}", self.initial_pose),
+                super::error::listed(&[p.x.to_f64(), p.y.to_f64(), p.theta.to_f64()]),
                 "finite numbers",
             ));
         }
         if !self.initial_velocity.is_finite() {
             return Err(ScenarioError::new(
                 "initial_velocity",
-                format!("{:?}", self.initial_velocity),
+                super::error::listed(&[self.initial_velocity.v.to_f64(), self.initial_velocity.w.to_f64()]),
                 "finite",
             ));
         }
@@ -272,8 +273,8 @@ impl<T: Real> Scenario<T> {
             {
                 return Err(ScenarioError::new(
                     "estimator",
-                    format!("{e:?}"),
-                    "finite standard deviations >= 0 and fix_every >= 1",
+                    super::error::listed(&[e.wheel_speed_std, e.torque_std, e.torque_fraction, e.radius_scale_std].map(Real::to_f64)),
+                    "finite standard deviations >= 0 and fix_every >= 1 (wheel_speed_std, torque_std, torque_fraction, radius_scale_std)",
                 ));
             }
         }

@@ -47,7 +47,7 @@ impl<T: Real> SplinePath<T> {
                 if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
                     return Err(ScenarioError::new(
                         format!("reference.waypoints[{}]", i + 1),
-                        format!("{b:?}"),
+                        super::error::listed(&[b.0.to_f64(), b.1.to_f64()]),
                         "finite",
                     ));
                 }
@@ -55,7 +55,7 @@ impl<T: Real> SplinePath<T> {
                 if !(d > T::ZERO) {
                     return Err(ScenarioError::new(
                         format!("reference.waypoints[{}]", i + 1),
-                        format!("{b:?}"),
+                        super::error::listed(&[b.0.to_f64(), b.1.to_f64()]),
                         "a point distinct from the one before",
                     ));
                 }

@@ -19,7 +19,7 @@ pub const NAME: Key = Key {
     ty: Ty::Text { max_len: 200 },
     default: Dv::Str(""),
     unit: "",
-    doc: "a title for tables and figures (default: the file's stem)",
+    doc: crate::key::doc_of("a title for tables and figures (default: the file's stem)"),
 };
 
 /// The sections, in the order of the example.

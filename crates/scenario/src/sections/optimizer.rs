@@ -29,7 +29,7 @@ const INERTIA_RANGE: Key = Key {
     ty: Ty::Interval(Accepted::NonNegative),
     default: Dv::Nums(&[M.inertia_range.0, M.inertia_range.1]),
     unit: "",
-    doc: "range of the adaptive inertia W",
+    doc: crate::key::doc_of("range of the adaptive inertia W"),
 };
 const SELF_WEIGHT: Key =
     num("self_weight", "", M.self_weight, Accepted::NonNegative, "self adjustment weight y_1 of eq. 25");
@@ -95,7 +95,9 @@ const DIFFERENTIAL_WEIGHT: Key = Key {
     ty: Ty::Interval(Accepted::Between(0.0, 2.0)),
     default: Dv::Nums(&[0.5, 1.0]),
     unit: "",
-    doc: "range of the weight F of p_r1 - p_r2, drawn anew each generation (SciPy's dither)",
+    doc: crate::key::doc_of(
+        "range of the weight F of p_r1 - p_r2, drawn anew each generation (SciPy's dither)",
+    ),
 };
 const CROSSOVER: Key = num(
     "crossover",

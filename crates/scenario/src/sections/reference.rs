@@ -37,7 +37,7 @@ const CLOCKWISE: Key = Key {
     ty: Ty::Bool,
     default: Dv::Bool(false),
     unit: "",
-    doc: "clockwise instead of counter-clockwise",
+    doc: crate::key::doc_of("clockwise instead of counter-clockwise"),
 };
 const START: Key = point("start", "m", &[0.0, 0.0], Accepted::Finite, "start [x, y]");
 const HEADING: Key = num("heading", "rad", 0.0, Accepted::Finite, "direction");
@@ -57,14 +57,14 @@ const KNOTS: Key = Key {
     ty: Ty::Points { len: 3, max: MAX_POINTS },
     default: Dv::None,
     unit: "s, m/s, rad/s",
-    doc: "knots [t, v_d, w_d], the first at t = 0, times increasing; linear in between",
+    doc: crate::key::doc_of("knots [t, v_d, w_d], the first at t = 0, times increasing; linear in between"),
 };
 const WAYPOINTS: Key = Key {
     name: "waypoints",
     ty: Ty::Points { len: 2, max: MAX_POINTS },
     default: Dv::None,
     unit: "m",
-    doc: "at least 2 waypoints [x, y] for a cubic spline",
+    doc: crate::key::doc_of("at least 2 waypoints [x, y] for a cubic spline"),
 };
 const SPLINE_SPEED: Key = num("speed", "m/s", 1.0, Accepted::Positive, "constant speed along the spline");
 const STANDOFF_BEHIND: Key = num(

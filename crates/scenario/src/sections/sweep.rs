@@ -33,7 +33,7 @@ const STRATEGIES: Key = Key {
     ty: Ty::Choices { of: &HeadingKind::NAMES, max: 5 },
     default: Dv::None,
     unit: "",
-    doc: "the headings compared; default: the paper's three",
+    doc: crate::key::doc_of("the headings compared; default: the paper's three"),
 };
 const CONTROLLERS: Key = Key { name: "controllers", ty: Ty::Choices { of: &ControllerKind::NAMES, max: 4 }, default: Dv::None, unit: "", doc: "the controllers compared (the file's parameters for its own kind, defaults otherwise); default: sliding_mode, backstepping" };
 const REFERENCES: Key = Key {
@@ -41,7 +41,7 @@ const REFERENCES: Key = Key {
     ty: Ty::Tables { max: 100 },
     default: Dv::Empty,
     unit: "",
-    doc: "references drawn from, each as a [reference] table; default: the scenario's",
+    doc: crate::key::doc_of("references drawn from, each as a [reference] table; default: the scenario's"),
 };
 
 /// The `[min, max]` key of a dimension.
@@ -62,7 +62,13 @@ pub fn dimension_key(d: Dimension) -> Key {
         }
         Dimension::LatencyTicks => "command latency, rounded to whole control ticks (0 to 8)",
     };
-    Key { name: d.key(), ty: Ty::Interval(d.accepted()), default: Dv::None, unit: d.unit(), doc }
+    Key {
+        name: d.key(),
+        ty: Ty::Interval(d.accepted()),
+        default: Dv::None,
+        unit: d.unit(),
+        doc: crate::key::doc_of(doc),
+    }
 }
 
 /// A latency range within what the loop holds (0 to 8 control ticks).

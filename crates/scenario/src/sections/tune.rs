@@ -18,7 +18,7 @@ const PARAMS: Key = Key {
     ty: Ty::Tables { max: 16 },
     default: Dv::Empty,
     unit: "",
-    doc: "the tuned parameters [{ name, min, max }]; default: the paper's, in [0.1, 100]",
+    doc: crate::key::doc_of("the tuned parameters [{ name, min, max }]; default: the paper's, in [0.1, 100]"),
 };
 const COST: Key = choice(
     "cost",
@@ -92,7 +92,9 @@ const STARTS: Key = Key {
     ty: Ty::Points { len: 3, max: MAX_STARTS },
     default: Dv::Empty,
     unit: "m, m, rad",
-    doc: "further initial poses [x, y, theta]: the cost combines the scenario's start and these",
+    doc: crate::key::doc_of(
+        "further initial poses [x, y, theta]: the cost combines the scenario's start and these",
+    ),
 };
 
 /// The keys of `[tune]` (with its section `swarm`).
@@ -119,7 +121,7 @@ fn metric_key(m: Metric, bound: bool) -> Key {
     } else {
         (Accepted::NonNegative, "its weight in the cost")
     };
-    Key { name: m.name(), ty: Ty::Num(a), default: Dv::None, unit: "", doc }
+    Key { name: m.name(), ty: Ty::Num(a), default: Dv::None, unit: "", doc: crate::key::doc_of(doc) }
 }
 
 /// The keys of `[tune.constraints]` (and of a weighted `cost`): one per metric.
@@ -132,7 +134,7 @@ const NAME: Key = Key {
     ty: Ty::Text { max_len: 64 },
     default: Dv::None,
     unit: "",
-    doc: "a parameter of the controller",
+    doc: crate::key::doc_of("a parameter of the controller"),
 };
 const MIN: Key = opt_num("min", "", Accepted::Finite, "lower bound");
 const MAX: Key = opt_num("max", "", Accepted::Finite, "upper bound");
