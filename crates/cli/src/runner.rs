@@ -95,6 +95,9 @@ pub struct TunedValue {
     pub max: f64,
     /// Tuned value.
     pub value: f64,
+    /// `min` or `max` when the value ended on that bound of its range (widen it).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub on_bound: Option<String>,
 }
 
 /// The result file (`result.json`), with stable keys.
@@ -350,7 +353,13 @@ pub fn tune_scenario(
             .params()
             .iter()
             .zip(&position)
-            .map(|(p, v)| TunedValue { name: p.name.clone(), min: p.min, max: p.max, value: *v })
+            .map(|(p, v)| TunedValue {
+                name: p.name.clone(),
+                min: p.min,
+                max: p.max,
+                value: *v,
+                on_bound: p.on_bound(*v).map(String::from),
+            })
             .collect(),
         best_cost: polished.as_ref().map_or(result.best_cost, |p| p.cost),
         swarm_best_cost: result.best_cost,

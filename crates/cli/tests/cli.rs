@@ -46,15 +46,14 @@ fn simulate_every_shipped_scenario_as_json() {
     assert!(files.len() >= 7, "the paper's circle and at least six more");
     for f in files {
         let s: Value = serde_json::from_str(&ok(&["simulate", f.to_str().unwrap(), "--json"])).unwrap();
-        for key in [
-            "itse_tracking",
-            "itse_control",
-            "torque_energy",
-            "mechanical_energy_j",
-            "tv_v",
-            "peak_torque_nm",
-        ] {
+        for key in ["itse_tracking", "itse_control", "tv_v", "peak_wheel_speed_radps", "peak_accel_mps2"] {
             assert!(s[key].as_f64().is_some_and(f64::is_finite), "{}: {key} = {}", f.display(), s[key]);
+        }
+        // A plant with torques reports them as numbers; a servo as null, never as a 0 it did not measure.
+        let servo = s["plant"] == "servo";
+        for key in ["torque_energy", "mechanical_energy_j", "peak_torque_nm"] {
+            let finite = s[key].as_f64().is_some_and(f64::is_finite);
+            assert!(if servo { s[key].is_null() } else { finite }, "{}: {key} = {}", f.display(), s[key]);
         }
         assert!(s["steps"].as_u64().unwrap() >= 10_000, "{}", f.display());
         assert!(["sliding_mode", "backstepping", "kanayama"].contains(&s["controller"].as_str().unwrap()));

@@ -26,6 +26,11 @@ const ELSEWHERE: &[(&str, &str)] = &[
         "crates/cli/tests/reproduce.rs runs it and checks it against docs/reproduction",
     ),
     ("cargo test -- --ignored", "the slow tier; .ci/run runs it after the README's test command"),
+    (
+        "tune scenarios/turtlebot3-burger.toml",
+        "crates/cli/tests/velocity_robots.rs runs both tunes and checks docs/turtlebot3-burger",
+    ),
+    ("sweep runs/tb3", "crates/cli/tests/velocity_robots.rs runs both campaigns on the committed gains"),
 ];
 
 /// The commands of the README's `sh` blocks, comments removed, in order.

@@ -36,6 +36,7 @@ use reader::{Source, Table};
 use sections::{control, estimator, plant, reference, robot, run, sweep, tune};
 use std::io::Read;
 use std::path::Path;
+use waylay_core::closed_loop::PlantKind;
 use waylay_core::sim::Scenario;
 use waylay_core::tune::{default_params, GainObjective, TunedParam};
 use waylay_core::{Controller, ControllerKind, HeadingKind, HeadingStrategy};
@@ -260,6 +261,8 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     } else {
         None
     };
+    refuse_load_dimensions(src, plant.kind, tune.robust.as_ref(), "tune.robust")?;
+    refuse_load_dimensions(src, plant.kind, sweep.as_ref().map(|s| &s.spec), "sweep")?;
     let mut top = vec![sections::NAME];
     top.extend(sections::SECTIONS);
     root.finish(&top)?;
@@ -282,6 +285,26 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
         tune,
         sweep,
     })
+}
+
+/// A servo plant's motion does not depend on its mass or inertia: varying them would vary
+/// nothing, so a campaign or a robust tune that asks for it is refused at the key.
+fn refuse_load_dimensions(
+    src: Source<'_>,
+    plant: PlantKind,
+    spec: Option<&waylay_core::sweep::SweepSpec>,
+    section: &str,
+) -> Result<(), InputError> {
+    use waylay_core::sweep::Dimension;
+    let Some(spec) = spec.filter(|_| plant == PlantKind::Servo) else { return Ok(()) };
+    for d in [Dimension::MassScale, Dimension::InertiaScale] {
+        if spec.ranges.get(d.index()).copied().flatten().is_some() {
+            let path = format!("{section}.{}", d.key());
+            let why = "has no effect with plant.model = \"servo\" (its wheels follow their speeds whatever the load; vary servo_time_constant_scale); remove it";
+            return Err(src.error(edit::locate(src.text, &path), &path, why));
+        }
+    }
+    Ok(())
 }
 
 /// A parse error, at its span, under the key of the line it is on when there is one.

@@ -24,7 +24,7 @@ pub use error::SimError;
 pub use metrics::{
     relative_difference, time_reduction, ErrorIntegrals, LimitCounts, Metrics, MetricsAccumulator, RealPeaks,
 };
-pub use plant::{kinematic_velocity, limit_velocity, servo_step, LimitFlags};
+pub use plant::{hold_state, kinematic_velocity, limit_velocity, servo_step, LimitFlags};
 pub use record::{Observer, StepRecord};
 
 use crate::trajectory::Trajectory;
@@ -259,7 +259,8 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let (next, reached) = match cfg.plant_kind {
             PlantKind::Dynamic => {
                 let next = self.state.rk4_step(&cfg.plant, self.applied, cfg.dt);
-                let (velocity, reached) = limit_velocity(next.velocity, &cfg.limits, &cfg.plant);
+                let (velocity, reached) =
+                    hold_state(self.state.velocity, next.velocity, &cfg.limits, &cfg.plant, cfg.dt);
                 (DynamicState { velocity, ..next }, reached)
             }
             PlantKind::Kinematic => {

@@ -80,6 +80,34 @@ pub(crate) fn limit_acceleration<T: Real>(a: Velocity<T>, m: &CommandLimits<T>) 
     (Velocity::new(v, w), flags)
 }
 
+/// The velocity after one step `h` (s) from `prev` towards `next`, held within the robot's
+/// speed limits and then moved only as far along the way as its acceleration limits allow. The
+/// speed limits bound a convex set (a box in `(v, w)`, a diamond for the wheels) that holds
+/// `prev` and the held `next`, so every point between them is inside it too: scaling the
+/// step keeps both the speeds and the accelerations within their limits.
+pub fn hold_state<T: Real>(
+    prev: Velocity<T>,
+    next: Velocity<T>,
+    limits: &Limits<T>,
+    robot: &RobotParams<T>,
+    h: T,
+) -> (Velocity<T>, LimitFlags) {
+    let (held, flags) = limit_velocity(next, limits, robot);
+    let m = &limits.motion;
+    let (dv, dw) = (held.v - prev.v, held.w - prev.w);
+    let share = |d: T, rate: Option<T>| match rate {
+        Some(r) if d.abs() > r * h => r * h / d.abs(),
+        _ => T::ONE,
+    };
+    let (sv, sw) = (share(dv, m.accel), share(dw, m.alpha));
+    let s = sv.min(sw);
+    if s >= T::ONE {
+        return (held, flags);
+    }
+    let moved = Velocity::new(prev.v + s * dv, prev.w + s * dw);
+    (moved, flags.with(LimitFlags::ACCEL, sv < T::ONE).with(LimitFlags::ALPHA, sw < T::ONE))
+}
+
 /// One integration step `h` (s) of the velocity-servo plant: each wheel follows its commanded
 /// speed through the servo's closed loop, a first-order lag of time constant `1 / K`
 /// (`v' = K_v (v_t - v)`, `w' = K_w (w_t - w)` with `K_v = K_w` when both wheels have the same
@@ -102,13 +130,13 @@ pub fn servo_step<T: Real>(
     let (_, accel_flags) = rate(state.velocity);
     let next = state
         .rk4_with(h, |s| DynamicState { pose: s.pose.derivative(s.velocity), velocity: rate(s.velocity).0 });
-    let (velocity, state_flags) = limit_velocity(next.velocity, limits, robot);
+    let (velocity, state_flags) = hold_state(state.velocity, next.velocity, limits, robot, h);
     (DynamicState { velocity, ..next }, target_flags.union(accel_flags).union(state_flags))
 }
 
 /// The ideal kinematic plant's velocity after one integration step `h` (s) from `velocity`:
 /// the command within the robot's speed limits, reached at once or, with acceleration limits,
-/// at those rates.
+/// as fast as they allow ([`hold_state`]).
 pub fn kinematic_velocity<T: Real>(
     velocity: Velocity<T>,
     command: Velocity<T>,
@@ -116,14 +144,10 @@ pub fn kinematic_velocity<T: Real>(
     robot: &RobotParams<T>,
     h: T,
 ) -> (Velocity<T>, LimitFlags) {
-    let (target, speed_flags) = limit_velocity(command, limits, robot);
     if limits.motion.accel.is_none() && limits.motion.alpha.is_none() {
-        return (target, speed_flags);
+        return limit_velocity(command, limits, robot);
     }
-    let step = Velocity::new((target.v - velocity.v) / h, (target.w - velocity.w) / h);
-    let (rate, accel_flags) = limit_acceleration(step, &limits.motion);
-    let next = Velocity::new(velocity.v + rate.v * h, velocity.w + rate.w * h);
-    (next, speed_flags.union(accel_flags))
+    hold_state(velocity, command, limits, robot, h)
 }
 
 #[cfg(test)]
@@ -180,6 +204,30 @@ mod tests {
             limit_velocity(Velocity::new(0.6, 2.0), &limits(Some(20.0), None, None), &RobotParams::paper());
         assert!((u.v - 0.45).abs() < 1e-12 && (u.w - 1.0).abs() < 1e-12);
         assert_eq!(f, LimitFlags::WHEEL_SPEED);
+    }
+
+    #[test]
+    fn a_step_held_at_a_wheel_limit_keeps_the_accelerations_within_theirs() {
+        // From (0.2, 0) towards (0.1, 1.5) on the paper's robot (R 0.03 m, L 0.15 m), wheels at
+        // most 10 rad/s: (0.1, 1.5) has its right wheel at 10.83 rad/s, held to 10 with the left
+        // at -4.17: (0.0875, 1.41667). A step of 1 ms at 2 m/s^2 and 50 rad/s^2 moves at most
+        // 2 mm/s and 0.05 rad/s: v's share, 0.002 / 0.1125, is the smaller and scales both,
+        // w = 1.41667 * 0.002 / 0.1125 = 0.0251852.
+        let l = Limits {
+            wheel_speed: Some(10.0),
+            motion: CommandLimits { accel: Some(2.0), alpha: Some(50.0), ..Default::default() },
+            ..Default::default()
+        };
+        let p = RobotParams::paper();
+        let (u, f) = hold_state(Velocity::new(0.2, 0.0), Velocity::new(0.1, 1.5), &l, &p, 1e-3);
+        assert!((u.v - 0.198).abs() < 1e-12 && (u.w - 0.0251852).abs() < 1e-7, "{u:?}");
+        let wheels = u.to_wheels(p.half_track, p.wheel_radius);
+        assert!(wheels.right.abs() <= 10.0 && wheels.left.abs() <= 10.0);
+        assert!(
+            f.contains(LimitFlags::WHEEL_SPEED)
+                && f.contains(LimitFlags::ACCEL)
+                && f.contains(LimitFlags::ALPHA)
+        );
     }
 
     #[test]

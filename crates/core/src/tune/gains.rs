@@ -20,6 +20,30 @@ pub struct TunedParam {
     pub max: f64,
 }
 
+impl TunedParam {
+    /// The share of the range within which a tuned value counts as on its bound.
+    pub const ON_BOUND: f64 = 1e-3;
+
+    /// `"min"` or `"max"` when `value` ended within [`TunedParam::ON_BOUND`] of the range of
+    /// that bound: the optimum may lie beyond it, and the range should be widened.
+    ///
+    /// ```
+    /// use waylay_core::tune::TunedParam;
+    /// let k = TunedParam { name: "k1".into(), min: 0.1, max: 20.0 };
+    /// assert_eq!((k.on_bound(0.1), k.on_bound(19.99), k.on_bound(5.0)), (Some("min"), Some("max"), None));
+    /// ```
+    pub fn on_bound(&self, value: f64) -> Option<&'static str> {
+        let near = Self::ON_BOUND * (self.max - self.min);
+        if value - self.min <= near {
+            Some("min")
+        } else if self.max - value <= near {
+            Some("max")
+        } else {
+            None
+        }
+    }
+}
+
 /// How the costs of several scenarios combine.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -10,3 +10,4 @@ mod mpc;
 mod simulator;
 mod sweep;
 mod tuner;
+mod velocity_robots;

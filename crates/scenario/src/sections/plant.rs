@@ -155,6 +155,13 @@ pub(crate) struct Plant {
 pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<Plant, InputError> {
     let kind = PlantKind::from_name(t.choice(&MODEL)?).unwrap_or_default();
     let velocity_loop = read_velocity_loop(t, kind, dt)?;
+    if kind == PlantKind::Servo {
+        // The servo's own loop holds the wheels' speeds whatever the load: a heavier robot shows
+        // as a slower servo (servo_time_constant), not through its mass.
+        for k in [&MASS_SCALE, &INERTIA_SCALE] {
+            t.forbid(k, "with model = \"servo\" (its wheels follow their speeds whatever the load; vary servo_time_constant)")?;
+        }
+    }
     let (ms, is, rs) = (t.num(&MASS_SCALE)?, t.num(&INERTIA_SCALE)?, t.num(&WHEEL_RADIUS_SCALE)?);
     let params = RobotParams {
         mass: model.mass * ms,
