@@ -125,7 +125,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[plant]\nmodel = \"servo\"\nservo_time_constant = -1.0\n", "plant.servo_time_constant: -1 is not accepted", ":3:23"),
     ("[plant]\nservo_time_constant = 0.1\n", "plant.servo_time_constant: has no effect with model = \"dynamic\"", ":2:23"),
     ("[plant]\nmodel = \"servo\"\nvelocity_gain = 20.0\n", "plant.velocity_gain: has no effect with model = \"servo\"", ":3:17"),
-    ("[plant]\nmodel = \"servo\"\nmass_scale = 1.2\n", "plant.mass_scale: has no effect with model = \"servo\"", ":3:14"),
+    ("[plant]\nmodel = \"servo\"\nmass_scale = 1.2\n", "plant.mass_scale: has no effect with plant.model = \"servo\" (its wheels follow their speeds whatever the load", ":3:14"),
     ("[plant]\nmodel = \"servo\"\ndisturbance = \"random\"\ndisturbance_std = 0.1\n", "plant.disturbance: has no effect with model = \"servo\"", ":3:15"),
     ("[plant]\nlatency_ticks = 9\n", "plant.latency_ticks: 9 is not accepted: expected an integer in [0, 8]", ":2:17"),
     ("[plant]\nlatency_ticks = 1.5\n", "plant.latency_ticks", ":2:17"),

@@ -300,7 +300,7 @@ fn refuse_load_dimensions(
     for d in [Dimension::MassScale, Dimension::InertiaScale] {
         if spec.ranges.get(d.index()).copied().flatten().is_some() {
             let path = format!("{section}.{}", d.key());
-            let why = "has no effect with plant.model = \"servo\" (its wheels follow their speeds whatever the load; vary servo_time_constant_scale); remove it";
+            let why = format!("has no effect {}; remove it", sections::plant::SERVO_LOAD);
             return Err(src.error(edit::locate(src.text, &path), &path, why));
         }
     }

@@ -352,30 +352,26 @@ impl<T: Real> Scenario<T> {
         pos: &impl Fn(&str, T, &str) -> Result<(), ScenarioError>,
     ) -> Result<(), ScenarioError> {
         let m = &self.limits.motion;
+        let tau = self.target_sensing.map(|s| s.filter_time_constant);
         for (f, x, unit) in [
-            ("v", m.v, "m/s"),
-            ("w", m.w, "rad/s"),
-            ("accel", m.accel, "m/s^2"),
-            ("alpha", m.alpha, "rad/s^2"),
+            ("limits.motion.v", m.v, "m/s"),
+            ("limits.motion.w", m.w, "rad/s"),
+            ("limits.motion.accel", m.accel, "m/s^2"),
+            ("limits.motion.alpha", m.alpha, "rad/s^2"),
+            ("target_sensing.filter_time_constant", tau, "s"),
         ] {
             if let Some(x) = x {
-                pos(&format!("limits.motion.{f}"), x, unit)?;
+                pos(f, x, unit)?;
             }
         }
-        if self.plant_kind == PlantKind::Dynamic {
-            for (f, k) in
-                [("velocity_loop.k_v", self.velocity_loop.k_v), ("velocity_loop.k_w", self.velocity_loop.k_w)]
-            {
+        // A servo's K is 1 / its time constant, which the step must resolve: the same bound.
+        if self.plant_kind != PlantKind::Kinematic {
+            for (f, k) in [("velocity_loop.k_v", self.velocity_loop.k_v), ("velocity_loop.k_w", self.velocity_loop.k_w)] {
                 if k * self.dt > T::ONE {
-                    let accepted = format!("K dt <= 1 with dt = {} s: the velocity loop runs at every step and overshoots beyond K = {}", crate::spec::Num(self.dt.to_f64()), crate::spec::Num(1.0 / self.dt.to_f64()));
+                    let accepted = format!("K dt <= 1 (dt = {} s): the plant's velocity loop runs at every step", self.dt);
                     return Err(ScenarioError::new(f, k, accepted));
                 }
             }
-        }
-        if self.plant_kind == PlantKind::Servo && self.velocity_loop.k_v * self.dt > T::ONE {
-            let accepted =
-                format!("a servo time constant of at least dt = {} s", crate::spec::Num(self.dt.to_f64()));
-            return Err(ScenarioError::new("velocity_loop.k_v", self.velocity_loop.k_v, accepted));
         }
         if self.latency_ticks > crate::closed_loop::MAX_LATENCY_TICKS {
             let accepted = format!("0 to {} control ticks", crate::closed_loop::MAX_LATENCY_TICKS);
@@ -385,15 +381,11 @@ impl<T: Real> Scenario<T> {
             return Err(ScenarioError::new("encoder_counts", 0, "at least 1 count per revolution"));
         }
         if let Some(s) = &self.target_sensing {
-            for (f, x) in [
-                ("target_sensing.position_std", s.position_std),
-                ("target_sensing.heading_std", s.heading_std),
-            ] {
+            for (f, x) in [("target_sensing.position_std", s.position_std), ("target_sensing.heading_std", s.heading_std)] {
                 if !(x.is_finite() && x >= T::ZERO) {
                     return Err(ScenarioError::new(f, x, "finite and >= 0"));
                 }
             }
-            pos("target_sensing.filter_time_constant", s.filter_time_constant, "s")?;
         }
         Ok(())
     }

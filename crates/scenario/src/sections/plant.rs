@@ -114,6 +114,11 @@ const DISTURBANCE_STD: Key = num(
 const DISTURBANCE_SEED: Key =
     int("disturbance_seed", 1, 0, SEED_MAX, "seed of the random torques (disturbance = \"random\")");
 
+/// Why a servo's mass and inertia have no effect: its own loop holds the wheels' speeds
+/// whatever the load, so a heavier robot shows as a slower servo, not through its mass.
+pub(crate) const SERVO_LOAD: &str =
+    "with plant.model = \"servo\" (its wheels follow their speeds whatever the load: vary its time constant)";
+
 /// The keys of `[plant]`.
 pub const KEYS: &[Key] = &[
     MODEL,
@@ -156,10 +161,8 @@ pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<P
     let kind = PlantKind::from_name(t.choice(&MODEL)?).unwrap_or_default();
     let velocity_loop = read_velocity_loop(t, kind, dt)?;
     if kind == PlantKind::Servo {
-        // The servo's own loop holds the wheels' speeds whatever the load: a heavier robot shows
-        // as a slower servo (servo_time_constant), not through its mass.
         for k in [&MASS_SCALE, &INERTIA_SCALE] {
-            t.forbid(k, "with model = \"servo\" (its wheels follow their speeds whatever the load; vary servo_time_constant)")?;
+            t.forbid(k, SERVO_LOAD)?;
         }
     }
     let (ms, is, rs) = (t.num(&MASS_SCALE)?, t.num(&INERTIA_SCALE)?, t.num(&WHEEL_RADIUS_SCALE)?);
