@@ -81,7 +81,11 @@ fn json_stays_json_when_the_qp_solver_prints() {
     let dir = tempfile::tempdir().unwrap();
     let text = paper()
         .replace("kind = \"sliding_mode\"\ng1 = 13.1741\ng2 = 32.7398\n", "kind = \"mpc\"\nq_x = 1e300\n");
-    let text = &text[..text.find("[tune]").unwrap()];
+    // With a wheel-speed limit the MPC has bounds, so OSQP solves it (and prints); without, the
+    // QP is solved directly.
+    let text =
+        text[..text.find("[tune]").unwrap()].replace("[robot]\n", "[robot]\nwheel_speed_limit = 200.0\n");
+    let text = &text;
     let p = dir.path().join("mpc.toml");
     std::fs::write(&p, text).unwrap();
     let o = waylay(&["simulate", p.to_str().unwrap(), "--json"]);

@@ -63,7 +63,8 @@ impl<T: Real> CommandLimits<T> {
 /// at 20-100 Hz), whatever the control loop's rate: between solves it holds its command. Each
 /// solve minimises `sum_k=1..N e_k' Q e_k + sum_k=0..N-1 u_k' R u_k` subject to the bounds on
 /// `v_c`, `w_c` and on their change per period (from the previous command), and applies `u_0`.
-/// The solver starts from the previous plan shifted by one period (warm start). When it fails
+/// The solver starts from the previous plan and its constraints' multipliers, shifted by one
+/// period (warm start). When it fails
 /// (or without the `mpc` feature) the command is the feed-forward `(v_d cos theta_e, w_d)`
 /// clipped to the bounds, and [`ControlOutput::fallback`] is set.
 ///
@@ -87,6 +88,11 @@ pub struct ModelPredictive<T> {
     /// Bounds on the command.
     pub limits: CommandLimits<T>,
     plan: [T; 2 * MAX_HORIZON],
+    /// The multipliers of the last solve's constraints (speeds, then their changes).
+    duals: [T; 4 * MAX_HORIZON],
+    /// Without bounds the law is the linear feedback `u_0 = K e`: `K` (2 x 3), with the bits of
+    /// the horizon, period, `v_d`, `w_d`, `Q` and `R` it was computed for.
+    feedback: Option<([u64; 9], [[f64; 3]; 2])>,
     planned: usize,
     last: Option<Velocity<T>>,
     since: T,
@@ -109,6 +115,8 @@ impl<T: Real> Default for ModelPredictive<T> {
             r: R.map(T::lit),
             limits: CommandLimits::default(),
             plan: [T::ZERO; 2 * MAX_HORIZON],
+            duals: [T::ZERO; 4 * MAX_HORIZON],
+            feedback: None,
             planned: 0,
             last: None,
             since: T::ZERO,
@@ -262,6 +270,7 @@ impl<T: Real> KinematicController<T> for ModelPredictive<T> {
     }
     fn reset(&mut self) {
         self.planned = 0;
+        self.feedback = None;
         self.last = None;
         self.since = T::ZERO;
     }

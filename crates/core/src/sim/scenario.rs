@@ -366,9 +366,14 @@ impl<T: Real> Scenario<T> {
         }
         // A servo's K is 1 / its time constant, which the step must resolve: the same bound.
         if self.plant_kind != PlantKind::Kinematic {
-            for (f, k) in [("velocity_loop.k_v", self.velocity_loop.k_v), ("velocity_loop.k_w", self.velocity_loop.k_w)] {
+            for (f, k) in
+                [("velocity_loop.k_v", self.velocity_loop.k_v), ("velocity_loop.k_w", self.velocity_loop.k_w)]
+            {
                 if k * self.dt > T::ONE {
-                    let accepted = format!("K dt <= 1 (dt = {} s): the plant's velocity loop runs at every step", self.dt);
+                    let accepted = format!(
+                        "K dt <= 1 (dt = {} s): the plant's velocity loop runs at every step",
+                        self.dt
+                    );
                     return Err(ScenarioError::new(f, k, accepted));
                 }
             }
@@ -381,7 +386,10 @@ impl<T: Real> Scenario<T> {
             return Err(ScenarioError::new("encoder_counts", 0, "at least 1 count per revolution"));
         }
         if let Some(s) = &self.target_sensing {
-            for (f, x) in [("target_sensing.position_std", s.position_std), ("target_sensing.heading_std", s.heading_std)] {
+            for (f, x) in [
+                ("target_sensing.position_std", s.position_std),
+                ("target_sensing.heading_std", s.heading_std),
+            ] {
                 if !(x.is_finite() && x >= T::ZERO) {
                     return Err(ScenarioError::new(f, x, "finite and >= 0"));
                 }
