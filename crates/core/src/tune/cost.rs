@@ -96,7 +96,7 @@ mod tests {
 
     #[test]
     fn the_penalty_grows_in_proportion_to_the_violation() {
-        let mut m = Metrics::<f64>::default();
+        let mut m = Metrics::<f64> { has_torques: true, ..Default::default() };
         let c = Cost {
             terms: std::vec![(Metric::PeakTorque, 0.0)],
             constraints: std::vec![Constraint { metric: Metric::PeakTorque, max: 2.0 }],

@@ -65,8 +65,12 @@ impl Metric {
         self.measured(m).unwrap_or(horizon)
     }
 
-    /// The metric's value as measured: `None` for a convergence that did not happen (yet).
+    /// The metric's value as measured: `None` for a convergence that did not happen (yet), and
+    /// for a torque metric of a plant without torques.
     pub fn measured(&self, m: &Metrics<f64>) -> Option<f64> {
+        if self.needs_torques() && !m.has_torques {
+            return None;
+        }
         match self {
             Self::ItseTracking => Some(m.tracking.itse),
             Self::ItseControl => Some(m.control.itse),
@@ -193,8 +197,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_torque_metric_of_a_plant_without_torques_is_not_measured() {
+        let m = Metrics::<f64> { torque_energy: 0.0, has_torques: false, ..Default::default() };
+        assert_eq!(Metric::TorqueEnergy.measured(&m), None);
+        assert_eq!(Metric::PeakSpeed.measured(&m), Some(0.0));
+        assert_eq!(Metric::TorqueEnergy.measured(&Metrics { has_torques: true, ..m }), Some(0.0));
+    }
+
+    #[test]
     fn a_convergence_that_did_not_happen_is_none_measured_and_the_horizon_as_a_cost() {
-        let mut m = Metrics::<f64>::default();
+        let mut m = Metrics::<f64> { has_torques: true, ..Default::default() };
         m.tracking.itse = 0.25;
         assert_eq!(Metric::ConvergenceTracking.measured(&m), None);
         assert_eq!(Metric::ConvergenceTracking.value(&m, 10.0), 10.0);
