@@ -53,7 +53,7 @@ fn readme_commands() -> Vec<String> {
 }
 
 #[test]
-#[ignore = "slow tier: every README command, `compare --tune` and the full reproduction among them (about 17 min)"]
+#[ignore = "slow tier: every README command, `compare --tune` among them (432 s here)"]
 fn every_readme_command_runs() {
     let commands = readme_commands();
     assert!(commands.len() >= 10, "the README shows its commands in sh blocks: {commands:?}");
