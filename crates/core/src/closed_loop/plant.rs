@@ -92,8 +92,12 @@ pub fn hold_state<T: Real>(
     robot: &RobotParams<T>,
     h: T,
 ) -> (Velocity<T>, LimitFlags) {
-    let (held, flags) = limit_velocity(next, limits, robot);
     let m = &limits.motion;
+    // A robot without limits (the paper's) takes the step as it is, at no cost per step.
+    if limits.wheel_speed.is_none() && [m.v, m.w, m.accel, m.alpha].iter().all(Option::is_none) {
+        return (next, LimitFlags::default());
+    }
+    let (held, flags) = limit_velocity(next, limits, robot);
     let (dv, dw) = (held.v - prev.v, held.w - prev.w);
     let share = |d: T, rate: Option<T>| match rate {
         Some(r) if d.abs() > r * h => r * h / d.abs(),

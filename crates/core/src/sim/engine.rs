@@ -188,15 +188,17 @@ impl<T: Real> Simulation<T> {
                 ),
             };
         }
-        let before = self.wheels();
+        // The wheels' angles only matter to encoders: without them the step reads nothing more.
+        let before = self.encoders.is_some().then(|| self.wheels());
         let going = self.run.step_measured(measured, self.disturbance, observer)?;
-        let after = self.wheels();
-        if let Some(e) = &mut self.encoders {
+        if let Some(before) = before {
+            let after = self.wheels();
             let mean = |a: T, b: T| (a + b) * T::HALF;
-            e.advance(
-                WheelSpeeds { right: mean(before.right, after.right), left: mean(before.left, after.left) },
-                self.scenario.dt,
-            );
+            let turned =
+                WheelSpeeds { right: mean(before.right, after.right), left: mean(before.left, after.left) };
+            if let Some(e) = &mut self.encoders {
+                e.advance(turned, self.scenario.dt);
+            }
         }
         Ok(going)
     }
