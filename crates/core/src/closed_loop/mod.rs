@@ -259,11 +259,8 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let (next, reached) = match cfg.plant_kind {
             PlantKind::Dynamic => {
                 let next = self.state.rk4_step(&cfg.plant, self.applied, cfg.dt);
-                // Its wheels are held by the driver's command and torques, not clipped: a motor's
-                // torque-speed curve, which would hold them physically, is not modelled.
-                let motion = Limits { wheel_speed: None, ..cfg.limits };
                 let (velocity, reached) =
-                    hold_state(self.state.velocity, next.velocity, &motion, &cfg.plant, cfg.dt);
+                    hold_state(self.state.velocity, next.velocity, &cfg.limits, &cfg.plant, cfg.dt);
                 (DynamicState { velocity, ..next }, reached)
             }
             PlantKind::Kinematic => {

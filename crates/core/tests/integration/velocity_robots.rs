@@ -48,8 +48,7 @@ fn the_servo_lags_at_every_step_between_ticks_of_a_slow_command() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
     /// Whatever the plant, the control rate, the latency and the limits, the robot's true state
-    /// never passes them: its wheels (a servo's and the kinematic plant's), its speeds, and its
-    /// accelerations from one step to the next.
+    /// never passes them: its wheels, its speeds, and its accelerations from one step to the next.
     #[test]
     fn the_true_state_keeps_every_limit(
         plant in prop::sample::select(vec![PlantKind::Dynamic, PlantKind::Kinematic, PlantKind::Servo]),
@@ -68,10 +67,7 @@ proptest! {
         for pair in seen.windows(2) {
             let (a, b) = (&pair[0], &pair[1]);
             let wheels = b.velocity.to_wheels(l, r);
-            if plant != PlantKind::Dynamic {
-                // The dynamic plant's wheels are held through its command and torques only.
-                prop_assert!(wheels.right.abs() <= wheel * slack && wheels.left.abs() <= wheel * slack);
-            }
+            prop_assert!(wheels.right.abs() <= wheel * slack && wheels.left.abs() <= wheel * slack);
             prop_assert!(b.velocity.v.abs() <= v * slack && b.velocity.w.abs() <= w * slack);
             let dt = b.time - a.time;
             prop_assert!((b.velocity.v - a.velocity.v).abs() <= accel * dt * slack + 1e-12);
