@@ -107,6 +107,36 @@ impl<T: Real> LoopConfig<T> {
             thresholds: Thresholds::default(),
         }
     }
+
+    /// The control chain this configuration runs, reset: its heading, its controller told the
+    /// robot's limits, and the dynamic controller (eq. 8) on the model with them.
+    pub fn tracker(&self) -> Tracker<T> {
+        let limits = &self.limits;
+        let dynamic = DynamicController {
+            model: self.model,
+            gains: self.velocity_loop,
+            torque_limit: limits.torque,
+            wheel_speed_limit: limits.wheel_speed,
+            motion: limits.motion,
+        };
+        let controller =
+            self.controller.with_robot_limits(&self.model, limits.torque, limits.wheel_speed, limits.motion);
+        let mut tracker = Tracker::new(self.strategy, controller, dynamic);
+        tracker.rate_source = self.rate_source;
+        tracker.reset();
+        tracker
+    }
+
+    /// The `cmd_vel` (m/s, rad/s) a robot that takes velocity commands is sent for the
+    /// controller's `command`: within its wheel-speed limit (scaled as the dynamic controller
+    /// does) and then its linear, angular and wheel speed limits ([`plant::limit_velocity`] on
+    /// the model). Idempotent: a sent command sent again is unchanged. The robot's acceleration
+    /// limits are its own driver's, as the plants model them, and are not applied here.
+    pub fn cmd_vel(&self, command: Velocity<T>, dynamic: &DynamicController<T>) -> (Velocity<T>, LimitFlags) {
+        let (scaled, was_scaled) = dynamic.limit_command(command);
+        let (sent, flags) = plant::limit_velocity(scaled, &self.limits, &self.model);
+        (sent, flags.with(LimitFlags::WHEEL_SPEED, was_scaled))
+    }
 }
 
 /// The longest command latency (control ticks).
@@ -165,22 +195,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     /// Sets up the run at `t = 0` (the configuration is taken as valid; `sim::Scenario::check`
     /// validates one).
     pub fn new(config: LoopConfig<T>, reference: R) -> Self {
-        let dynamic = DynamicController {
-            model: config.model,
-            gains: config.velocity_loop,
-            torque_limit: config.limits.torque,
-            wheel_speed_limit: config.limits.wheel_speed,
-            motion: config.limits.motion,
-        };
-        let controller = config.controller.with_robot_limits(
-            &config.model,
-            config.limits.torque,
-            config.limits.wheel_speed,
-            config.limits.motion,
-        );
-        let mut tracker = Tracker::new(config.strategy, controller, dynamic);
-        tracker.rate_source = config.rate_source;
-        tracker.reset();
+        let tracker = config.tracker();
         Self {
             state: config.initial,
             metrics: MetricsAccumulator::new(config.thresholds, config.dt, config.plant_kind.has_torques()),
@@ -333,6 +348,14 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         }
     }
 
+    /// A tick whose command came from outside: the dynamic controller's torques for it, and no
+    /// heading or error of this loop's own.
+    fn outside_tick(&self, command: Velocity<T>, velocity: Velocity<T>) -> Tick<T> {
+        let mut tick = Tick { torque: self.tracker.dynamic.torques(command, velocity), ..Tick::default() };
+        tick.control.command = command;
+        tick
+    }
+
     /// Takes one sample: observes the state at `t_k` and, unless it is the horizon, integrates to
     /// `t_k+1`. `measured` is the pose the controller sees at a control tick (`None`: the true
     /// one); `disturbance` is added to the torques the plant receives over the tick. Returns
@@ -355,6 +378,20 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         disturbance: Torques<T>,
         observer: &mut impl Observer<T>,
     ) -> Result<bool, SimError> {
+        self.step_driven(measured, None, disturbance, observer)
+    }
+
+    /// [`ClosedLoop::step_measured`] with the command from outside the loop at a control tick
+    /// (`Some`: a `cmd_vel` that another controller sent, m/s and rad/s) instead of this loop's
+    /// tracker: the robot's driver, latency and plant take it as they take their own, and the
+    /// errors are measured with this loop's heading. `None` runs the tracker.
+    pub fn step_driven(
+        &mut self,
+        measured: Option<Measurement<T>>,
+        outside: Option<Velocity<T>>,
+        disturbance: Torques<T>,
+        observer: &mut impl Observer<T>,
+    ) -> Result<bool, SimError> {
         if self.finished {
             return Err(SimError::Finished);
         }
@@ -372,8 +409,13 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             let seen = measured.map_or(self.state.pose, |m| m.pose);
             let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
             let target_seen = measured.and_then(|m| m.target).unwrap_or(target);
-            let ahead = Lookahead { path: &self.reference, now: t, period };
-            let tick = self.tracker.tick_ahead(&seen, velocity, &target_seen, Some(ahead), period);
+            let tick = match outside {
+                None => {
+                    let ahead = Lookahead { path: &self.reference, now: t, period };
+                    self.tracker.tick_ahead(&seen, velocity, &target_seen, Some(ahead), period)
+                }
+                Some(command) => self.outside_tick(command, velocity),
+            };
             let cmd = tick.torque.command;
             if !cmd.is_finite() {
                 return Err(fail("command"));
@@ -408,7 +450,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         }
         // The errors on the true pose. When the controller saw the true pose at this tick, its
         // control error is the one to record.
-        let control_error = if tick_now && measured.is_none() {
+        let control_error = if tick_now && measured.is_none() && outside.is_none() {
             self.held.error
         } else {
             let h = self.tracker.strategy.desired_without_rate(&HeadingInput {

@@ -3,7 +3,7 @@
 
 use super::sensors::{Encoders, TargetEstimate};
 use super::{Disturbance, Estimator, Reference, Scenario, ScenarioError, Trace};
-use crate::closed_loop::{ClosedLoop, LoopConfig, Measurement, Metrics, Observer, SimError, StepRecord};
+use crate::closed_loop::{ClosedLoop, Measurement, Metrics, Observer, SimError, StepRecord};
 use crate::estimation::{DynamicEkf, EkfNoise};
 use crate::trajectory::{Standoff, Trajectory};
 use crate::{DynamicController, DynamicState, Pose, Real, TargetState, Torques, WheelSpeeds};
@@ -34,6 +34,7 @@ pub struct Simulation<T: Real> {
     encoders: Option<Encoders<T>>,
     target_rng: ChaCha8Rng,
     target_estimate: TargetEstimate<T>,
+    seen: Measurement<T>,
 }
 
 /// The estimator's state in a run: the filter, its encoder noise and the ticks taken.
@@ -49,23 +50,7 @@ impl<T: Real> Simulation<T> {
     /// Checks the scenario and sets up the run at `t = 0`.
     pub fn new(scenario: Scenario<T>) -> Result<Self, ScenarioError> {
         scenario.check()?;
-        let config = LoopConfig {
-            model: scenario.model,
-            plant: scenario.plant,
-            plant_kind: scenario.plant_kind,
-            velocity_loop: scenario.velocity_loop,
-            limits: scenario.limits,
-            initial: DynamicState { pose: scenario.initial_pose, velocity: scenario.initial_velocity },
-            strategy: scenario.strategy,
-            controller: scenario.controller,
-            rate_source: scenario.rate_source,
-            dt: scenario.dt,
-            steps: scenario.steps(),
-            control_every: scenario.control_every,
-            latency_ticks: scenario.latency_ticks,
-            command_bound: scenario.command_bound,
-            thresholds: scenario.thresholds,
-        };
+        let config = scenario.loop_config();
         let noise_seed = scenario.noise.map_or(0, |n| n.seed);
         let dist_seed = match scenario.disturbance {
             Disturbance::Random { seed, .. } => seed,
@@ -85,6 +70,11 @@ impl<T: Real> Simulation<T> {
             encoders: scenario.encoder_counts.map(Encoders::new),
             target_rng: ChaCha8Rng::seed_from_u64(noise_seed ^ 0x7A26_E7F1_C0DE_0002),
             target_estimate: TargetEstimate::default(),
+            seen: Measurement {
+                pose: scenario.initial_pose,
+                velocity: Some(scenario.initial_velocity),
+                target: None,
+            },
             scenario,
             noise_rng: ChaCha8Rng::seed_from_u64(noise_seed),
             disturbance_rng: ChaCha8Rng::seed_from_u64(dist_seed),
@@ -104,6 +94,10 @@ impl<T: Real> Simulation<T> {
     pub fn last_record(&self) -> Option<&StepRecord<T>> {
         self.run.last_record()
     }
+    /// The time of the next sample (s).
+    pub fn time_now(&self) -> T {
+        self.run.time_now()
+    }
     /// Whether the run reached its horizon.
     pub fn is_finished(&self) -> bool {
         self.run.is_finished()
@@ -111,6 +105,12 @@ impl<T: Real> Simulation<T> {
     /// The metrics so far.
     pub fn metrics(&self) -> Metrics<T> {
         self.run.metrics()
+    }
+    /// What the robot's sensors gave at the latest control tick: the pose and velocity its
+    /// controller saw (the truth where the scenario has no sensor for it) and the target as
+    /// sensed, where the scenario senses it.
+    pub fn seen(&self) -> Measurement<T> {
+        self.seen
     }
     /// The dynamic controller in use.
     pub fn dynamic_controller(&self) -> &DynamicController<T> {
@@ -176,9 +176,26 @@ impl<T: Real> Simulation<T> {
     /// Takes one sample (see [`ClosedLoop::step`]), drawing the noise and the disturbance of a
     /// control tick first, and reading the encoders and the target there.
     pub fn step(&mut self, observer: &mut impl Observer<T>) -> Result<bool, SimError> {
+        self.step_commanded(None, observer)
+    }
+
+    /// [`Simulation::step`] with the command of a control tick from outside (a `cmd_vel`, m/s
+    /// and rad/s; see [`ClosedLoop::step_driven`]): the robot's sensors, noise, latency and plant
+    /// are the scenario's, its controller is someone else's. [`Simulation::seen`] is then what
+    /// that controller should be told.
+    pub fn step_commanded(
+        &mut self,
+        command: Option<crate::Velocity<T>>,
+        observer: &mut impl Observer<T>,
+    ) -> Result<bool, SimError> {
         let mut measured = None;
         if self.run.next_is_control_tick() {
             measured = self.measure();
+            let truth = *self.run.state();
+            self.seen = measured.map_or(
+                Measurement { pose: truth.pose, velocity: Some(truth.velocity), target: None },
+                |m| Measurement { velocity: m.velocity.or(Some(truth.velocity)), ..m },
+            );
             self.disturbance = match self.scenario.disturbance {
                 Disturbance::None => Torques::default(),
                 Disturbance::Constant { right, left } => Torques::new(right, left),
@@ -190,7 +207,7 @@ impl<T: Real> Simulation<T> {
         }
         // The wheels' angles only matter to encoders: without them the step reads nothing more.
         let before = self.encoders.is_some().then(|| self.wheels());
-        let going = self.run.step_measured(measured, self.disturbance, observer)?;
+        let going = self.run.step_driven(measured, command, self.disturbance, observer)?;
         if let Some(before) = before {
             let after = self.wheels();
             let mean = |a: T, b: T| (a + b) * T::HALF;

@@ -30,7 +30,7 @@ pub use error::ScenarioError;
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
 pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
-pub use sensors::TargetSensing;
+pub use sensors::{TargetEstimate, TargetSensing};
 pub use spline::SplinePath;
 pub use summary::{trace_row, Gains, LimitShares, RunSummary, TRACE_COLUMNS};
 pub use trace::Trace;

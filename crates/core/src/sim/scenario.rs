@@ -159,6 +159,27 @@ impl<T: Real> Scenario<T> {
         }
     }
 
+    /// The closed loop this scenario runs ([`crate::closed_loop::ClosedLoop`]), from its start.
+    pub fn loop_config(&self) -> crate::closed_loop::LoopConfig<T> {
+        crate::closed_loop::LoopConfig {
+            model: self.model,
+            plant: self.plant,
+            plant_kind: self.plant_kind,
+            velocity_loop: self.velocity_loop,
+            limits: self.limits,
+            initial: crate::DynamicState { pose: self.initial_pose, velocity: self.initial_velocity },
+            strategy: self.strategy,
+            controller: self.controller,
+            rate_source: self.rate_source,
+            dt: self.dt,
+            steps: self.steps(),
+            control_every: self.control_every,
+            latency_ticks: self.latency_ticks,
+            command_bound: self.command_bound,
+            thresholds: self.thresholds,
+        }
+    }
+
     /// The number of integration steps, `round(horizon / dt)`.
     pub fn steps(&self) -> usize {
         let n = (self.horizon / self.dt).to_f64().round();

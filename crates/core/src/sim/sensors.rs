@@ -52,7 +52,7 @@ impl<T: Real> Encoders<T> {
 
 /// The follower's estimate of the target's velocity from successive fixes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(super) struct TargetEstimate<T> {
+pub struct TargetEstimate<T> {
     last: Option<Pose<T>>,
     velocity: [T; 2],
     rate: T,
@@ -61,7 +61,7 @@ pub(super) struct TargetEstimate<T> {
 impl<T: Real> TargetEstimate<T> {
     /// The target as seen from the fix `fix` one control period `period` (s) after the last,
     /// through a low-pass of time constant `tau` (s); before the second fix its speed is 0.
-    pub(super) fn update(&mut self, fix: Pose<T>, period: T, tau: T) -> TargetState<T> {
+    pub fn update(&mut self, fix: Pose<T>, period: T, tau: T) -> TargetState<T> {
         if let Some(last) = self.last {
             let gain = period / (tau + period);
             let raw = [(fix.x - last.x) / period, (fix.y - last.y) / period];

@@ -14,7 +14,7 @@ pub use analytic::AnalyticTrajectory;
 pub use circle::Circle;
 pub use curves::{FigureEight, Lemniscate, Sinusoid};
 pub use line::{Line, Stationary};
-pub use standoff::Standoff;
+pub use standoff::{beside, Standoff};
 
 use crate::{Pose, Real, TargetState};
 

@@ -29,16 +29,23 @@ pub struct Standoff<R, T> {
 impl<T: Real, R: Trajectory<T>> Trajectory<T> for Standoff<R, T> {
     #[inline]
     fn sample(&self, t: T) -> TargetState<T> {
-        let s = self.path.sample(t - self.delay);
-        if self.lateral == T::ZERO {
-            return s;
-        }
-        let (sin, cos) = s.pose.theta.sin_cos();
-        let l = self.lateral;
-        TargetState {
-            pose: Pose::new(s.pose.x - l * sin, s.pose.y + l * cos, s.pose.theta),
-            v: s.v - s.w * l,
-            ..s
-        }
+        beside(self.path.sample(t - self.delay), self.lateral)
+    }
+}
+
+/// The point `lateral` (m) to the left of the target `s` (negative: right), rigidly attached to
+/// it: `(x - l sin theta, y + l cos theta)` on the same heading, at `v - w l` with the same `w`.
+/// A follower that senses the target live holds this point of what it senses.
+#[inline]
+pub fn beside<T: Real>(s: TargetState<T>, lateral: T) -> TargetState<T> {
+    if lateral == T::ZERO {
+        return s;
+    }
+    let (sin, cos) = s.pose.theta.sin_cos();
+    let l = lateral;
+    TargetState {
+        pose: Pose::new(s.pose.x - l * sin, s.pose.y + l * cos, s.pose.theta),
+        v: s.v - s.w * l,
+        ..s
     }
 }

@@ -75,3 +75,39 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+    /// A loop whose commands come from outside (a controller across a wire) is the loop that
+    /// runs its own tracker, when the outside sends what that tracker would: every sample, every
+    /// plant, any latency, bit for bit.
+    #[test]
+    fn a_loop_driven_from_outside_with_its_own_commands_is_the_same_loop(
+        plant in prop::sample::select(vec![PlantKind::Dynamic, PlantKind::Kinematic, PlantKind::Servo]),
+        every in 1u32..20,
+        latency in 0u32..3,
+    ) {
+        let config = LoopConfig { plant_kind: plant, control_every: every, latency_ticks: latency, steps: 600, ..LoopConfig::paper() };
+        let own = records(config);
+        let mut tracker = config.tracker();
+        let mut run = ClosedLoop::new(config, Circle::paper());
+        let mut driven = Vec::new();
+        let period = config.dt * f64::from(every);
+        loop {
+            let command = run.next_is_control_tick().then(|| {
+                let ahead = waylay_core::Lookahead { path: run.reference(), now: run.time_now(), period };
+                let seen = run.state();
+                let target = waylay_core::trajectory::Trajectory::sample(run.reference(), run.time_now());
+                tracker.tick_ahead(&seen.pose, seen.velocity, &target, Some(ahead), period).control.command
+            });
+            let going = run.step_driven(None, command, Default::default(), &mut |r: &StepRecord<f64>| driven.push(*r)).unwrap();
+            if !going {
+                break;
+            }
+        }
+        prop_assert_eq!(own.len(), driven.len());
+        for (a, b) in own.iter().zip(&driven) {
+            prop_assert_eq!((a.pose, a.velocity, a.command, a.torques), (b.pose, b.velocity, b.command, b.torques));
+        }
+    }
+}
