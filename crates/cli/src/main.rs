@@ -42,6 +42,10 @@ enum Command {
         /// Write trace.csv, summary.json and the figures (SVG) here.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Record the run here as an MCAP file of ROS 2 messages (/odom, /cmd_vel, /target/odom,
+        /// /tf, /reference, /interception) for Foxglove or ros2 bag.
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
         /// Print the summary as JSON (stable keys) instead of a table.
         #[arg(long)]
         json: bool,
@@ -226,7 +230,9 @@ fn run(cli: Cli) -> CliResult<()> {
     waylay_cli::settings::set(cli.sets);
     let format = if cli.png { Format::Png } else { Format::Svg };
     match cli.command {
-        Command::Simulate { file, out, json } => commands::simulate::run(&file, out.as_deref(), json, format),
+        Command::Simulate { file, out, mcap, json } => {
+            commands::simulate::run(&file, out.as_deref(), mcap.as_deref(), json, format)
+        }
         Command::Tune { file, out, seed, checkpoint, resume, quiet, json } => commands::tune::run(
             &file,
             &commands::tune::TuneArgs { out, seed, checkpoint, resume, quiet, json, format },

@@ -8,14 +8,31 @@ use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+use waylay_core::closed_loop::{Observer, StepRecord};
 use waylay_core::sim::{RunResult, Scenario, Simulation, Trace};
 use waylay_core::tune::{polish, GainObjective, IterationInfo, PolishResult, StopReason, Swarm, SwarmResult};
 use waylay_scenario::ScenarioFile;
 
 /// Runs `scenario` with a trace kept every `decimation` steps.
 pub fn run_traced(scenario: &Scenario<f64>, decimation: usize) -> CliResult<(RunResult<f64>, Trace<f64>)> {
+    run_watched(scenario, decimation, &mut ())
+}
+
+/// [`run_traced`], showing every sample to `also` too (a recording).
+pub fn run_watched(
+    scenario: &Scenario<f64>,
+    decimation: usize,
+    also: &mut impl Observer<f64>,
+) -> CliResult<(RunResult<f64>, Trace<f64>)> {
     let sim = Simulation::new(scenario.clone()).map_err(|e| CliError::Input(e.to_string()))?;
-    sim.run_traced(decimation).map_err(|e| CliError::Run(format!("the run failed: {e}")))
+    let mut trace = Trace::new(decimation);
+    let mut both = |r: &StepRecord<f64>| {
+        trace.observe(r);
+        also.observe(r);
+    };
+    let result = sim.run(&mut both).map_err(|e| CliError::Run(format!("the run failed: {e}")))?;
+    trace.finish();
+    Ok((result, trace))
 }
 
 /// The checkpoint format this version writes and reads (3: a SHA-256 fingerprint and a seal).

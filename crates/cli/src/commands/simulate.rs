@@ -3,9 +3,9 @@
 use crate::error::CliResult;
 use crate::export::csv::{write_trace, TraceTable};
 use crate::export::figures::{run_figures, Format, Run};
-use crate::export::{json, table};
+use crate::export::{json, mcap, table};
 use crate::output::OutDir;
-use crate::runner::run_traced;
+use crate::runner::{run_traced, run_watched};
 use crate::say;
 use crate::settings::load;
 use std::path::{Path, PathBuf};
@@ -31,15 +31,31 @@ fn write_run(
     Ok(written)
 }
 
-/// The command.
-pub fn run(path: &Path, out: Option<&Path>, json_out: bool, format: Format) -> CliResult<()> {
+/// The command; `mcap_out` records the run there as ROS 2 messages.
+pub fn run(
+    path: &Path,
+    out: Option<&Path>,
+    mcap_out: Option<&Path>,
+    json_out: bool,
+    format: Format,
+) -> CliResult<()> {
     let file = load(path)?;
     crate::work::check("this run", 1.0, "run", waylay_core::sim::run_work(&file.scenario))?;
     if let Some(out) = out {
         OutDir::refuse_inside(out, path, "the scenario")?;
     }
+    if let Some(m) = mcap_out {
+        mcap::check(m, path)?;
+    }
     let dir = out.map(OutDir::prepare).transpose()?;
-    let (result, trace) = run_traced(&file.scenario, file.trace_decimation)?;
+    let mut recording = mcap_out.map(|_| mcap::recorder(&file.scenario)).transpose()?;
+    let (result, trace) = match &mut recording {
+        Some(r) => run_watched(&file.scenario, file.trace_decimation, r)?,
+        None => run_traced(&file.scenario, file.trace_decimation)?,
+    };
+    if let (Some(m), Some(r)) = (mcap_out, recording) {
+        mcap::write(m, r)?;
+    }
     let summary = RunSummary::new(&file.title(), &file.scenario, &result.metrics);
     if json_out {
         say!("{}", json::to_text(&summary)?);
@@ -50,6 +66,9 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, format: Format) -> C
             say!("\nthe robot's own state:\n");
             crate::output::say(&table::robot_table(std::slice::from_ref(&summary)))?;
         }
+    }
+    if let (Some(m), false) = (mcap_out, json_out) {
+        say!("\nwrote {}", m.display());
     }
     let Some(dir) = dir else { return Ok(()) };
     let written = write_run(&dir, format, &file, &summary, &trace)?;

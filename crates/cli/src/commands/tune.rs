@@ -172,7 +172,9 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
         }
     }
     if let Some(p) = &args.checkpoint {
-        check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, is_checkpoint)?;
+        check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, |head| {
+            std::str::from_utf8(head).is_ok_and(is_checkpoint)
+        })?;
     }
     let dir = args.out.as_deref().map(OutDir::prepare).transpose()?;
     let cancel = crate::interrupt::cancel_flag();

@@ -4,6 +4,7 @@
 pub mod csv;
 pub mod figures;
 pub mod json;
+pub mod mcap;
 pub mod table;
 
 pub use figures::Format;

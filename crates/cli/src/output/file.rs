@@ -44,13 +44,13 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// Checks before any work that `path` may be replaced by what the command writes there (`what`
 /// names the flag, as `--checkpoint`): absent, or a regular file that is not `keep` (the
-/// scenario), of at most `max` bytes, that `ours` recognises as waylay's. Exit code 2 otherwise.
+/// scenario) whose first `max` bytes `ours` recognises as waylay's. Exit code 2 otherwise.
 pub fn check_replaceable(
     path: &Path,
     what: &str,
     keep: &Path,
     max: u64,
-    ours: impl Fn(&str) -> bool,
+    ours: impl Fn(&[u8]) -> bool,
 ) -> CliResult<()> {
     let bad = |why: &str| CliError::Input(format!("{what} {}: {why}", path.display()));
     if path.as_os_str().is_empty() {
@@ -63,11 +63,19 @@ pub fn check_replaceable(
     if same_file(path, keep) {
         return Err(bad("is the scenario itself; name another file"));
     }
-    let text = super::read_bounded(path, max, "file").ok();
-    if !text.as_deref().is_some_and(ours) {
+    let head = read_head(path, max).ok();
+    if !head.as_deref().is_some_and(ours) {
         return Err(bad("exists and was not written by waylay for this; waylay replaces only its own files: move it or name another"));
     }
     probe_writable(path).map_err(|why| bad(&why))
+}
+
+/// The first `max` bytes of the regular file `path`.
+fn read_head(path: &Path, max: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let mut head = Vec::new();
+    std::fs::File::open(path)?.take(max).read_to_end(&mut head)?;
+    Ok(head)
 }
 
 /// Whether a file can be created beside `path` (its folder exists or can be made, and is writable).
@@ -119,7 +127,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let scenario = dir.path().join("s.toml");
         std::fs::write(&scenario, "[robot]\n").unwrap();
-        let ours = |t: &str| t.starts_with("{\"format\"");
+        let ours = |t: &[u8]| t.starts_with(b"{\"format\"");
         let err = |p: &Path| {
             check_replaceable(p, "--checkpoint", &scenario, 1 << 20, ours).unwrap_err().to_string()
         };
