@@ -1,0 +1,72 @@
+//! The node's `--record FILE`: an MCAP file of what it heard and sent, written under a
+//! temporary name beside the file and renamed over it at the end, and only ever over an MCAP
+//! file that waylay wrote (anything else at that name is refused before the node starts).
+
+use std::path::Path;
+use tempfile::NamedTempFile;
+use waylay_ros_msgs::McapWriter;
+
+/// A recording in progress.
+pub type Recording = McapWriter<NamedTempFile>;
+
+/// Whether the start of a file is an MCAP recording waylay wrote (its header names waylay).
+pub fn is_waylay_mcap(head: &[u8]) -> bool {
+    head.starts_with(b"\x89MCAP0\r\n") && head.windows(7).any(|w| w == b"waylay ")
+}
+
+/// Why `path` may not receive a recording, if it may not.
+pub fn refusal(path: &Path) -> Option<String> {
+    let shown = path.display();
+    let Ok(meta) = std::fs::symlink_metadata(path) else { return None };
+    if meta.file_type().is_symlink() {
+        return Some(format!("--record {shown}: is a symbolic link; name the file itself"));
+    }
+    if !meta.is_file() {
+        return Some(format!(
+            "--record {shown}: is not a regular file; waylay replaces only its own recordings"
+        ));
+    }
+    let mut head = Vec::new();
+    let read = std::fs::File::open(path)
+        .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, 256), &mut head));
+    if read.is_err() || !is_waylay_mcap(&head) {
+        return Some(format!(
+            "--record {shown}: exists and is not a recording waylay wrote: move it or name another"
+        ));
+    }
+    None
+}
+
+/// A temporary file beside `path` for its recording, `path` checked first.
+pub fn temporary(path: &Path) -> Result<NamedTempFile, String> {
+    if let Some(why) = refusal(path) {
+        return Err(why);
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    tempfile::Builder::new()
+        .prefix(".waylay-partial-")
+        .tempfile_in(&dir)
+        .map_err(|e| format!("--record {}: cannot write in {}: {e}", path.display(), dir.display()))
+}
+
+/// Starts a recording for `path`.
+pub fn start(path: &Path) -> Result<Recording, String> {
+    McapWriter::new(temporary(path)?)
+}
+
+/// Puts the finished recording `tmp` at `path`, checked again: nothing that appeared there
+/// meanwhile is replaced unless it is waylay's.
+pub fn persist(tmp: NamedTempFile, path: &Path) -> Result<(), String> {
+    if let Some(why) = refusal(path) {
+        return Err(why);
+    }
+    tmp.persist(path).map(drop).map_err(|e| format!("--record {}: {}", path.display(), e.error))
+}
+
+/// Finishes the recording and puts it at `path`.
+pub fn finish(r: Recording, path: &Path) -> Result<(), String> {
+    persist(r.finish()?, path)
+}
