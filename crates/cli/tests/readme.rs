@@ -18,7 +18,7 @@ const ELSEWHERE: &[(&str, &str)] = &[
     ("cd examples/firmware && cargo run --release", "tests/firmware.rs builds and runs the firmware on QEMU"),
     (
         "tune scenarios/real-robot.toml",
-        "crates/cli/tests/real_robot.rs runs it (80 s) and checks docs/real-robot",
+        "crates/cli/tests/real_robot.rs runs it (415 s) and checks docs/real-robot",
     ),
     ("sweep runs/real-robot/tuned.toml", "crates/cli/tests/real_robot.rs runs it on the tune it made"),
     (
@@ -31,6 +31,16 @@ const ELSEWHERE: &[(&str, &str)] = &[
         "crates/cli/tests/velocity_robots.rs runs both tunes and checks docs/turtlebot3-burger",
     ),
     ("sweep runs/tb3", "crates/cli/tests/velocity_robots.rs runs both campaigns on the committed gains"),
+    ("python3 -m venv target/interop-venv", ".ci/run makes the interop venv with it before the slow tier"),
+    ("cargo build --release -p waylay-ros", "crates/ros/tests/ build the node and run it on a DDS wire"),
+    (
+        "waylay-ros drive docs/turtlebot3-burger/tuned-30hz.toml --base-frame",
+        "a robot is not here: crates/ros/tests/wire.rs and interop/test_cyclone.py run drive on a DDS wire",
+    ),
+    (
+        "crates/ros/tests/netns.sh sh -c",
+        "crates/ros/tests/wire.rs runs this line of the README as it is (62 s, slow tier)",
+    ),
 ];
 
 /// The commands of the README's `sh` blocks, comments removed, in order.
@@ -59,6 +69,7 @@ fn every_readme_command_runs() {
     assert!(commands.len() >= 10, "the README shows its commands in sh blocks: {commands:?}");
     let scratch = tempfile::tempdir().unwrap();
     std::os::unix::fs::symlink(root().join("scenarios"), scratch.path().join("scenarios")).unwrap();
+    std::os::unix::fs::symlink(root().join("docs"), scratch.path().join("docs")).unwrap();
     let mut ran = 0;
     for command in &commands {
         if ELSEWHERE.iter().any(|(prefix, _)| command.contains(prefix)) {

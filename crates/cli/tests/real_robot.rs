@@ -1,7 +1,7 @@
 //! `scenarios/real-robot.toml` (gains you can flash): the README's two commands, run as a user
 //! would. The tune keeps the torque limit and converges, its 400-case campaign converges in at
 //! least 99 % with no failed run, and both are exactly what `docs/real-robot/` holds (the tune is
-//! deterministic, whatever the number of threads). The tune takes about 110 s on two cores.
+//! deterministic, whatever the number of threads). The tune takes about 415 s on two cores.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -22,7 +22,7 @@ fn committed(name: &str) -> String {
 }
 
 #[test]
-#[ignore = "slow tier: the real-robot tune and campaign (about 230 s)"]
+#[ignore = "slow tier: the real-robot tune and campaign (about 420 s)"]
 fn the_real_robot_gains_keep_the_limits_converge_and_pass_the_campaign() {
     let dir = tempfile::tempdir().unwrap();
     let (tuned_dir, campaign) = (dir.path().join("real-robot"), dir.path().join("campaign"));
