@@ -160,3 +160,22 @@ fn over_dds_the_robot_converges_on_the_path_simulate_gives_with_one_more_tick_of
     eprintln!("worst distance from simulate's path: {worst:.3e} m; wire: {}", sim["wire"]);
     assert!(worst < 0.02, "{worst} m");
 }
+
+#[test]
+#[ignore = "slow tier: the README's loopback demo, 62 s of the tuned Burger in real time over DDS"]
+fn the_readmes_loopback_demo_converges() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let line =
+        readme.lines().find(|l| l.starts_with("crates/ros/tests/netns.sh sh -c")).expect("the README's demo");
+    let script = line
+        .strip_prefix("crates/ros/tests/netns.sh sh -c '")
+        .and_then(|l| l.strip_suffix('\''))
+        .unwrap()
+        .replace("target/release/waylay-ros", "$B");
+    let o = in_netns(&script);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    // The simulated robot's summary (its stdout) says it converged; the node said it drove.
+    let sim: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(sim["summary"]["convergence_tracking_s"].as_f64().is_some_and(|t| t < 60.0), "{sim}");
+    assert!(text(&o.stderr).contains("odometry and target heard: driving"), "{}", text(&o.stderr));
+}
