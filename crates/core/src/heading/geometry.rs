@@ -5,6 +5,7 @@ use crate::{Pose, Real, Velocity};
 /// The reference (target) robot: pose `(x_d, y_d, theta_r)`, speed `v_d` (m/s), turn rate `w_d`
 /// (rad/s) and, for the rate of the interception heading, its acceleration `v_d'` (m/s^2).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct TargetState<T> {
     /// Pose (m, m, rad).
     pub pose: Pose<T>,

@@ -8,6 +8,7 @@ use crate::{CommandLimits, Real};
 
 /// Gains of the first-order velocity loop (1/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct VelocityLoop<T> {
     /// Linear-speed loop gain `K_v` (1/s).
     pub k_v: T,

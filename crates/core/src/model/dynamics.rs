@@ -11,6 +11,7 @@ use crate::Real;
 
 /// Torques on the right and left wheels (N m).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Torques<T> {
     /// Right wheel torque `T_R` (N m).
     pub right: T,
@@ -86,6 +87,7 @@ impl<T: Real> RobotParams<T> {
 
 /// State of the dynamic plant: pose (m, m, rad) and body velocity (m/s, rad/s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct DynamicState<T> {
     /// Pose in the world frame.
     pub pose: Pose<T>,

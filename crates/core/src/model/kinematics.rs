@@ -5,6 +5,7 @@ use crate::Real;
 /// A planar pose in the world frame: position `(x, y)` in m and heading `theta` in rad,
 /// counter-clockwise from the X axis.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Pose<T> {
     /// x position (m).
     pub x: T,
@@ -56,6 +57,7 @@ impl<T: Real> Pose<T> {
 /// Body velocity of a differential-drive robot: linear speed `v` (m/s) along the heading and
 /// angular speed `w` (rad/s), the vector `u` of eq. 1.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Velocity<T> {
     /// Linear speed (m/s).
     pub v: T,
@@ -99,6 +101,7 @@ impl<T: Real> Velocity<T> {
 
 /// Angular speeds of the right and left wheels (rad/s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct WheelSpeeds<T> {
     /// Right wheel (rad/s).
     pub right: T,

@@ -7,6 +7,7 @@ use crate::Real;
 /// [`RobotParams::paper`] gives Table 1: `L = 0.15 m, R = 0.03 m, m = 4.5 kg, I = 3 kg m^2`, with
 /// `d = 0` and `I_w = 0` as the paper states.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct RobotParams<T> {
     /// Half of the track width `L` (m).
     pub half_track: T,

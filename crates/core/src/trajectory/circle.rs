@@ -16,6 +16,7 @@ use crate::{wrap_angle, Pose, Real, TargetState};
 /// assert!((s.pose.theta - core::f64::consts::FRAC_PI_2).abs() < 1e-15);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Circle<T> {
     /// Centre x (m).
     pub center_x: T,

@@ -1,0 +1,61 @@
+/* The paper's circle through waylay's C ABI: the interception heading, the sliding-mode
+ * controller and the dynamic controller of waylay_tracker_step, driving the dynamic plant of
+ * waylay_dynamic_step at 1 kHz for 10 s, in float, as the Rust closed loop runs it. Prints the
+ * final state as exact bits, for crates/ffi/tests/c_abi.rs to compare with the Rust run. */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "waylay.h"
+
+static uint32_t bits(float v) {
+    uint32_t b;
+    memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+int main(void) {
+    WaylayConfig config;
+    memset(&config, 0, sizeof config);
+    if (waylay_paper_robot(&config.model, &config.velocity_loop) != WAYLAY_STATUS_OK) return 1;
+    config.heading = WAYLAY_HEADING_INTERCEPT;
+    config.controller = WAYLAY_CONTROLLER_KIND_SLIDING_MODE;
+
+    WaylayTracker tracker;
+    if (waylay_tracker_init(&tracker, &config) != WAYLAY_STATUS_OK) return 2;
+    WaylayCircle circle;
+    WaylayState state;
+    memset(&state, 0, sizeof state);
+    waylay_paper_circle(&circle);
+    waylay_paper_start(&state.pose);
+
+    const float dt = 0.001f;
+    uint32_t saturated = 0;
+    for (int k = 0; k < 10000; k++) {
+        WaylayTarget target;
+        WaylayCommand command;
+        if (waylay_circle_sample(&circle, dt * (float)k, &target) != WAYLAY_STATUS_OK) return 3;
+        if (waylay_tracker_step(&tracker, &state.pose, &state.velocity, &target, dt, &command) != WAYLAY_STATUS_OK)
+            return 4;
+        saturated += (command.flags & WAYLAY_TORQUE_SATURATED) != 0;
+        if (waylay_dynamic_step(&state, &config.model, &command.torques, dt) != WAYLAY_STATUS_OK) return 5;
+    }
+    printf("x %08x\ny %08x\ntheta %08x\nv %08x\nw %08x\n", bits(state.pose.x), bits(state.pose.y),
+           bits(state.pose.theta), bits(state.velocity.v), bits(state.velocity.w));
+
+    /* Bad arguments are refused with their code, never a crash. */
+    WaylayCommand out;
+    WaylayTarget target;
+    waylay_circle_sample(&circle, 0.0f, &target);
+    printf("null %d\n", (int)waylay_tracker_step(NULL, &state.pose, &state.velocity, &target, dt, &out));
+    printf("period %d\n", (int)waylay_tracker_step(&tracker, &state.pose, &state.velocity, &target, 0.0f, &out));
+    WaylayPose nan_pose = state.pose;
+    nan_pose.x = 0.0f / 0.0f;
+    printf("nan %d\n", (int)waylay_tracker_step(&tracker, &nan_pose, &state.velocity, &target, dt, &out));
+    printf("name %d\n", (int)waylay_controller_set(&tracker, "no_such_gain", 1.0f));
+    printf("range %d\n", (int)waylay_controller_set(&tracker, "g1", -5.0f));
+    WaylayTracker fresh;
+    memset(&fresh, 0, sizeof fresh);
+    printf("uninitialised %d\n", (int)waylay_tracker_reset(&fresh));
+    return 0;
+}

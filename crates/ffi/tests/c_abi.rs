@@ -1,0 +1,63 @@
+//! The C ABI from C and C++, built with the system's compilers against the static library:
+//! the paper's circle through it is the Rust closed loop's run, bit for bit, and bad arguments
+//! come back as their codes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use waylay_core::closed_loop::{ClosedLoop, LoopConfig};
+use waylay_core::trajectory::Circle;
+
+/// The folder cargo put this test's libraries in (`target/<profile>`).
+fn libraries() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    exe.parent().and_then(Path::parent).unwrap().to_path_buf()
+}
+
+fn build_and_run(compiler: &str, std: &str, source: &str) -> String {
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let exe = dir.path().join("example");
+    let lib = libraries().join("libwaylay.a");
+    assert!(lib.exists(), "{}: the static library is built with the crate", lib.display());
+    let built = Command::new(compiler)
+        .args([std, "-Wall", "-Wextra", "-Werror", "-O2", "-I"])
+        .arg(crate_dir.join("include"))
+        .arg(crate_dir.join("examples").join(source))
+        .arg(&lib)
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(&exe)
+        .output()
+        .unwrap();
+    assert!(built.status.success(), "{compiler}: {}", String::from_utf8_lossy(&built.stderr));
+    let ran = Command::new(&exe).output().unwrap();
+    assert!(ran.status.success(), "{source} exited with {:?}", ran.status);
+    String::from_utf8(ran.stdout).unwrap()
+}
+
+/// The Rust closed loop's final state on the paper's circle in f32, as the examples print it.
+fn rust_run() -> String {
+    let mut run = ClosedLoop::new(LoopConfig::<f32>::paper(), Circle::paper());
+    while run.step(None, Default::default(), &mut ()).unwrap() {}
+    let s = run.state();
+    [("x", s.pose.x), ("y", s.pose.y), ("theta", s.pose.theta), ("v", s.velocity.v), ("w", s.velocity.w)]
+        .iter()
+        .map(|(name, v)| format!("{name} {:08x}\n", v.to_bits()))
+        .collect()
+}
+
+#[test]
+fn c_and_cpp_run_the_papers_circle_bit_for_bit_as_rust() {
+    let expected = rust_run();
+    let c = build_and_run("cc", "-std=c11", "paper_circle.c");
+    assert!(c.starts_with(&expected), "C:\n{c}\nRust:\n{expected}");
+    let cpp = build_and_run("c++", "-std=c++17", "paper_circle.cpp");
+    assert_eq!(cpp, expected);
+}
+
+#[test]
+fn bad_arguments_come_back_as_their_codes() {
+    let c = build_and_run("cc", "-std=c11", "paper_circle.c");
+    for line in ["null 1", "period 3", "nan 2", "name 4", "range 5", "uninitialised 6"] {
+        assert!(c.lines().any(|l| l == line), "{line}: {c}");
+    }
+}
