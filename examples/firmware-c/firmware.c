@@ -38,23 +38,47 @@ void SysTick_Handler(void) {
     if (robot.ticks >= SCENARIO_TICKS) done = 1;
 }
 
+#define PAINT 0xDEADBEEFu
+#define PAINTED_BYTES (16u * 1024u)
+
+/* Paints the free stack below this frame, so that stack_used() finds how deep the interrupts
+ * went (they run on the same main stack). */
+static uint32_t *paint_stack(void) {
+    uint32_t *sp = (uint32_t *)__builtin_frame_address(0);
+    uint32_t *bottom = sp - PAINTED_BYTES / 4;
+    for (volatile uint32_t *p = bottom; p < sp - 64; p++) *p = PAINT;
+    return bottom;
+}
+
+static uint32_t stack_used(const uint32_t *bottom) {
+    const uint32_t *sp = (const uint32_t *)__builtin_frame_address(0);
+    const volatile uint32_t *p = bottom;
+    while (p < sp - 64 && *p == PAINT) p++;
+    return (uint32_t)((const char *)sp - (const char *)p);
+}
+
 int main(void) {
     initialise_monitor_handles();
     if (burger_init(&robot)) {
         printf("the ABI refused the scenario\n");
         exit(1);
     }
+    uint32_t *painted = paint_stack();
     const float rate = 1.0f / (SCENARIO_DT * (float)SCENARIO_CONTROL_EVERY);
     SYST_RVR = (uint32_t)((float)CLOCK_HZ / rate + 0.5f) - 1u;
     SYST_CVR = 0;
     SYST_CSR = 7u; /* the processor clock, the interrupt, on */
     while (!done) __asm volatile("wfi");
     SYST_CSR = 0;
+    /* Before any printf, which has a deep stack of its own. */
+    const uint32_t stack = stack_used(painted);
     printf("summary\n");
     burger_summary(&robot, printf);
     printf("step_instructions_worst %lu\n", (unsigned long)(worst_counts * INSTRUCTIONS_PER_COUNT));
     printf("step_instructions_mean %lu\n",
            (unsigned long)((uint64_t)total_counts * INSTRUCTIONS_PER_COUNT / SCENARIO_TICKS));
+    printf("interrupt_stack_bytes %lu\n", (unsigned long)stack);
+    printf("tracker_bytes %lu\n", (unsigned long)sizeof(WaylayTracker));
     exit(0);
 }
 

@@ -32,6 +32,10 @@ const ELSEWHERE: &[(&str, &str)] = &[
     ),
     ("sweep runs/tb3", "crates/cli/tests/velocity_robots.rs runs both campaigns on the committed gains"),
     ("python3 -m venv target/interop-venv", ".ci/run makes the interop venv with it before the slow tier"),
+    (
+        "cargo build -p waylay-ffi --release --target thumbv7em-none-eabihf --no-default-features",
+        "crates/ffi/tests/firmware.rs builds the library so for the C firmware",
+    ),
     ("cargo build --release -p waylay-ros", "crates/ros/tests/ build the node and run it on a DDS wire"),
     (
         "waylay-ros drive docs/turtlebot3-burger/tuned-30hz.toml --base-frame",

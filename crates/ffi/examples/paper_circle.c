@@ -44,6 +44,7 @@ int main(void) {
            bits(state.pose.theta), bits(state.velocity.v), bits(state.velocity.w));
 
     /* Bad arguments are refused with their code, never a crash. */
+    const WaylayTorques command_torques = {0.0f, 0.0f};
     WaylayCommand out;
     WaylayTarget target;
     waylay_circle_sample(&circle, 0.0f, &target);
@@ -57,5 +58,20 @@ int main(void) {
     WaylayTracker fresh;
     memset(&fresh, 0, sizeof fresh);
     printf("uninitialised %d\n", (int)waylay_tracker_reset(&fresh));
+    WaylayConfig bad = config;
+    bad.controller = 99;
+    printf("unsupported %d\n", (int)waylay_tracker_init(&fresh, &bad));
+    bad = config;
+    bad.model.wheel_radius = 0.0f;
+    printf("robot %d\n", (int)waylay_tracker_init(&fresh, &bad));
+    printf("null_config %d\n", (int)waylay_tracker_init(&fresh, NULL));
+    printf("null_name %d\n", (int)waylay_controller_set(&tracker, NULL, 1.0f));
+    printf("plant_period %d\n", (int)waylay_dynamic_step(&state, &config.model, &command_torques, -1.0f));
+    printf("servo_null %d\n", (int)waylay_servo_step(&state, NULL, &config.model, 0.05f, NULL, 0.001f));
+    WaylayOdometry odometry;
+    memset(&odometry, 0, sizeof odometry);
+    WaylayVelocity speed;
+    printf("odometry_uninitialised %d\n", (int)waylay_odometry_update(&odometry, 1, 1, dt, &nan_pose, &speed));
+    printf("odometry_counts %d\n", (int)waylay_odometry_init(&odometry, &state.pose, 0.15f, 0.03f, 0));
     return 0;
 }

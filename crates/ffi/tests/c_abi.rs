@@ -14,13 +14,18 @@ fn libraries() -> PathBuf {
 }
 
 fn build_and_run(compiler: &str, std: &str, source: &str) -> String {
+    build_and_run_with(compiler, &[std], source)
+}
+
+fn build_and_run_with(compiler: &str, flags: &[&str], source: &str) -> String {
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
     let exe = dir.path().join("example");
     let lib = libraries().join("libwaylay.a");
     assert!(lib.exists(), "{}: the static library is built with the crate", lib.display());
     let built = Command::new(compiler)
-        .args([std, "-Wall", "-Wextra", "-Werror", "-O2", "-I"])
+        .args(flags)
+        .args(["-Wall", "-Wextra", "-Werror", "-O2", "-I"])
         .arg(crate_dir.join("include"))
         .arg(crate_dir.join("examples").join(source))
         .arg(&lib)
@@ -30,7 +35,13 @@ fn build_and_run(compiler: &str, std: &str, source: &str) -> String {
         .unwrap();
     assert!(built.status.success(), "{compiler}: {}", String::from_utf8_lossy(&built.stderr));
     let ran = Command::new(&exe).output().unwrap();
-    assert!(ran.status.success(), "{source} exited with {:?}", ran.status);
+    assert!(
+        ran.status.success(),
+        "{source} exited with {:?}: {}",
+        ran.status,
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    assert!(ran.stderr.is_empty(), "{source}: {}", String::from_utf8_lossy(&ran.stderr));
     String::from_utf8(ran.stdout).unwrap()
 }
 
@@ -57,7 +68,31 @@ fn c_and_cpp_run_the_papers_circle_bit_for_bit_as_rust() {
 #[test]
 fn bad_arguments_come_back_as_their_codes() {
     let c = build_and_run("cc", "-std=c11", "paper_circle.c");
-    for line in ["null 1", "period 3", "nan 2", "name 4", "range 5", "uninitialised 6"] {
+    for line in [
+        "null 1",
+        "period 3",
+        "nan 2",
+        "name 4",
+        "range 5",
+        "uninitialised 6",
+        "unsupported 7",
+        "robot 5",
+        "null_config 1",
+        "null_name 1",
+        "plant_period 3",
+        "servo_null 1",
+        "odometry_uninitialised 6",
+        "odometry_counts 5",
+    ] {
         assert!(c.lines().any(|l| l == line), "{line}: {c}");
     }
+}
+
+#[test]
+fn the_examples_are_clean_under_the_address_and_undefined_behaviour_sanitizers() {
+    let sanitize = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g"];
+    let c = build_and_run_with("cc", &[&["-std=c11"][..], &sanitize].concat(), "paper_circle.c");
+    assert!(c.starts_with(&rust_run()), "{c}");
+    let cpp = build_and_run_with("c++", &[&["-std=c++17"][..], &sanitize].concat(), "paper_circle.cpp");
+    assert_eq!(cpp, rust_run());
 }

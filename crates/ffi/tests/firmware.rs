@@ -133,6 +133,18 @@ fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
         .args(["-lm", "-lc", "-lrdimon", "-o"])
         .arg(&elf));
     eprintln!("{}", run(Command::new("arm-none-eabi-size").arg(&elf)));
+    // The library's share of the flash: its C functions and the Rust code behind them.
+    let symbols = run(Command::new("arm-none-eabi-nm").args(["--print-size", "--size-sort"]).arg(&elf));
+    let library: u64 = symbols
+        .lines()
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let rust_or_abi = f.len() == 4 && (f[3].starts_with("waylay_") || f[3].starts_with("_ZN"));
+            (rust_or_abi && matches!(f[2], "T" | "t" | "R" | "r"))
+                .then(|| u64::from_str_radix(f[1], 16).unwrap())
+        })
+        .sum();
+    eprintln!("the library's code and constants in the firmware: {library} bytes");
     let on_device = run(Command::new("timeout")
         .args(["120", "qemu-system-arm", "-machine", "mps2-an500", "-cpu", "cortex-m7", "-nographic"])
         .args(["-monitor", "none", "-serial", "none", "-icount", "shift=0"])
