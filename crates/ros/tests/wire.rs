@@ -140,8 +140,10 @@ fn over_dds_the_robot_converges_on_the_path_simulate_gives_with_one_more_tick_of
     // simulate on the same file, with the wire's tick of latency.
     let scenario = waylay_scenario::load_with(&file, &["plant.latency_ticks=2".into()]).unwrap().scenario;
     let mut expected = Vec::new();
+    // The recording holds each control tick and the horizon.
+    let horizon = scenario.steps();
     let mut watch = |r: &waylay_core::closed_loop::StepRecord<f64>| {
-        if r.control_tick {
+        if r.control_tick || r.step == horizon {
             expected.push((r.time, r.pose.x, r.pose.y));
         }
     };
