@@ -188,7 +188,9 @@ fn drive_to_horizon(
         }
         let (t, stamp) = (sim.time_now(), Time::from_secs(epoch + sim.time_now()));
         sim.step_commanded(Some(command), watch).map_err(failed)?;
-        wire.publish(&sim.seen(), &s.reference.sample(t), stamp);
+        if let Some(seen) = sim.seen() {
+            wire.publish(&seen, &s.reference.sample(t), stamp);
+        }
         for _ in 1..s.control_every.max(1) {
             if sim.is_finished() {
                 break;

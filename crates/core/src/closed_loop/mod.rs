@@ -385,6 +385,9 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     /// (`Some`: a `cmd_vel` that another controller sent, m/s and rad/s) instead of this loop's
     /// tracker: the robot's driver, latency and plant take it as they take their own, and the
     /// errors are measured with this loop's heading. `None` runs the tracker.
+    // Always inlined: a caller that passes `None` (the simulator, the browser) keeps no code for
+    // an outside command.
+    #[inline(always)]
     pub fn step_driven(
         &mut self,
         measured: Option<Measurement<T>>,

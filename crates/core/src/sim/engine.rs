@@ -34,7 +34,7 @@ pub struct Simulation<T: Real> {
     encoders: Option<Encoders<T>>,
     target_rng: ChaCha8Rng,
     target_estimate: TargetEstimate<T>,
-    seen: Measurement<T>,
+    seen: Option<Measurement<T>>,
 }
 
 /// The estimator's state in a run: the filter, its encoder noise and the ticks taken.
@@ -70,11 +70,7 @@ impl<T: Real> Simulation<T> {
             encoders: scenario.encoder_counts.map(Encoders::new),
             target_rng: ChaCha8Rng::seed_from_u64(noise_seed ^ 0x7A26_E7F1_C0DE_0002),
             target_estimate: TargetEstimate::default(),
-            seen: Measurement {
-                pose: scenario.initial_pose,
-                velocity: Some(scenario.initial_velocity),
-                target: None,
-            },
+            seen: None,
             scenario,
             noise_rng: ChaCha8Rng::seed_from_u64(noise_seed),
             disturbance_rng: ChaCha8Rng::seed_from_u64(dist_seed),
@@ -106,10 +102,11 @@ impl<T: Real> Simulation<T> {
     pub fn metrics(&self) -> Metrics<T> {
         self.run.metrics()
     }
-    /// What the robot's sensors gave at the latest control tick: the pose and velocity its
-    /// controller saw (the truth where the scenario has no sensor for it) and the target as
-    /// sensed, where the scenario senses it.
-    pub fn seen(&self) -> Measurement<T> {
+    /// What the robot's sensors gave at the latest control tick stepped with a command from
+    /// outside ([`Simulation::step_commanded`]): the pose and velocity its controller should
+    /// see (the truth where the scenario has no sensor for it) and the target as sensed, where
+    /// the scenario senses it; `None` before the first such tick.
+    pub fn seen(&self) -> Option<Measurement<T>> {
         self.seen
     }
     /// The dynamic controller in use.
@@ -183,6 +180,8 @@ impl<T: Real> Simulation<T> {
     /// and rad/s; see [`ClosedLoop::step_driven`]): the robot's sensors, noise, latency and plant
     /// are the scenario's, its controller is someone else's. [`Simulation::seen`] is then what
     /// that controller should be told.
+    // Always inlined, as `ClosedLoop::step_driven`.
+    #[inline(always)]
     pub fn step_commanded(
         &mut self,
         command: Option<crate::Velocity<T>>,
@@ -191,11 +190,14 @@ impl<T: Real> Simulation<T> {
         let mut measured = None;
         if self.run.next_is_control_tick() {
             measured = self.measure();
-            let truth = *self.run.state();
-            self.seen = measured.map_or(
-                Measurement { pose: truth.pose, velocity: Some(truth.velocity), target: None },
-                |m| Measurement { velocity: m.velocity.or(Some(truth.velocity)), ..m },
-            );
+            // Only a controller outside asks what the sensors gave.
+            if command.is_some() {
+                let truth = *self.run.state();
+                self.seen = Some(measured.map_or(
+                    Measurement { pose: truth.pose, velocity: Some(truth.velocity), target: None },
+                    |m| Measurement { velocity: m.velocity.or(Some(truth.velocity)), ..m },
+                ));
+            }
             self.disturbance = match self.scenario.disturbance {
                 Disturbance::None => Torques::default(),
                 Disturbance::Constant { right, left } => Torques::new(right, left),
