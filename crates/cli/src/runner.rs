@@ -15,7 +15,8 @@ use waylay_scenario::ScenarioFile;
 
 /// Runs `scenario` with a trace kept every `decimation` steps.
 pub fn run_traced(scenario: &Scenario<f64>, decimation: usize) -> CliResult<(RunResult<f64>, Trace<f64>)> {
-    run_watched(scenario, decimation, &mut ())
+    let sim = Simulation::new(scenario.clone()).map_err(|e| CliError::Input(e.to_string()))?;
+    sim.run_traced(decimation).map_err(|e| CliError::Run(format!("the run failed: {e}")))
 }
 
 /// [`run_traced`], showing every sample to `also` too (a recording).

@@ -47,7 +47,7 @@ fn a_recording_holds_the_runs_topics_and_is_replaced_only_when_it_is_waylays() {
 }
 
 #[test]
-#[ignore = "slow tier: the recording read by the mcap and rosbags Python packages (a venv; 25 s)"]
+#[ignore = "slow tier: the recording read by the mcap and rosbags Python packages (a venv; 6 s)"]
 fn independent_readers_decode_every_message_with_the_standard_definitions() {
     let python = std::env::var_os("WAYLAY_PYTHON")
         .map_or_else(|| root().join("target/interop-venv/bin/python"), PathBuf::from);

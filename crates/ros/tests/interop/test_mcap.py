@@ -18,7 +18,9 @@ SEPARATOR = "=" * 80 + "\n"
 
 def simulate(tmp_path):
     out = tmp_path / "run.mcap"
-    run = subprocess.run([os.environ["WAYLAY"], "simulate", SCENARIO, "--mcap", str(out), "--json"],
+    # 20 s of the run: 600 ticks and the horizon are as many as a reader needs.
+    run = subprocess.run([os.environ["WAYLAY"], "simulate", SCENARIO, "--set", "simulation.horizon=20",
+                          "--mcap", str(out), "--json"],
                          cwd=ROOT, capture_output=True, text=True, check=True)
     return out, json.loads(run.stdout)
 
@@ -48,9 +50,9 @@ def test_every_message_decodes_with_the_standard_definitions_and_tells_the_run(t
             msg = store.deserialize_cdr(message.data, schema.name)
             seen[channel.topic] = seen.get(channel.topic, 0) + 1
             last[channel.topic] = msg
-    # 60 s at 30 Hz: 1,800 ticks and the horizon; the path once; an interception predicted
+    # 20 s at 30 Hz: 600 ticks and the horizon; the path once; an interception predicted
     # while the robot closes in.
-    ticks = 1801
+    ticks = 601
     assert {t: seen[t] for t in ("/odom", "/cmd_vel", "/target/odom", "/tf")} == dict.fromkeys(
         ("/odom", "/cmd_vel", "/target/odom", "/tf"), ticks)
     assert seen["/reference"] == 1 and len(last["/reference"].poses) == 401
