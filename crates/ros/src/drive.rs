@@ -8,7 +8,7 @@
 use crate::follower::Follower;
 use crate::guard::{Counts, Guard};
 use crate::recording::Recording;
-use crate::wire::{self, Place, COMMANDS};
+use crate::wire::{self, Place, COMMANDS, SENSOR_DATA};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant, SystemTime};
 use waylay_core::closed_loop::{LoopConfig, PlantKind};
@@ -200,6 +200,52 @@ impl CmdVel {
     }
 }
 
+/// A message that tells where the target is.
+trait TargetFix: waylay_ros_msgs::RosMessage {
+    /// Whether the guard admits it.
+    fn admitted(&self, guard: &mut Guard) -> bool;
+    /// Its stamp, pose and, where it has one, velocity.
+    fn fix(&self) -> (Time, Pose<f64>, Option<Velocity<f64>>);
+}
+
+impl TargetFix for Odometry {
+    fn admitted(&self, guard: &mut Guard) -> bool {
+        guard.odometry(self).is_ok()
+    }
+    fn fix(&self) -> (Time, Pose<f64>, Option<Velocity<f64>>) {
+        (self.header.stamp, planar(&self.pose.pose), Some(velocity(&self.twist.twist)))
+    }
+}
+
+impl TargetFix for PoseStamped {
+    fn admitted(&self, guard: &mut Guard) -> bool {
+        guard.pose(self).is_ok()
+    }
+    fn fix(&self) -> (Time, Pose<f64>, Option<Velocity<f64>>) {
+        (self.header.stamp, planar(&self.pose), None)
+    }
+}
+
+/// The fixes waiting on `sub` that the guard admits, each recorded on `topic`.
+fn take_fixes<M: TargetFix>(
+    sub: &ros2_client::Subscription<M>,
+    guard: &mut Guard,
+    malformed: &mut u64,
+    mut rec: Option<&mut Recording>,
+    topic: &str,
+) -> Vec<(Time, Pose<f64>, Option<Velocity<f64>>)> {
+    let mut fixes = Vec::new();
+    for m in wire::drain(sub, malformed) {
+        if m.admitted(guard) {
+            if let Some(r) = rec.as_deref_mut() {
+                let _ = r.write(topic, m.fix().0, &m);
+            }
+            fixes.push(m.fix());
+        }
+    }
+    fixes
+}
+
 /// The target's subscription, of either kind.
 enum TargetSub {
     Odometry(ros2_client::Subscription<Odometry>),
@@ -218,10 +264,10 @@ pub fn run(s: &Scenario<f64>, o: &Options, stop: &AtomicBool) -> Result<Report, 
     }
     let mut node = wire::node(&o.place)?;
     let ns = o.place.namespace.clone();
-    let odom_sub = wire::subscribe::<Odometry>(&mut node, &o.odom, &ns)?;
+    let odom_sub = wire::subscribe::<Odometry>(&mut node, &o.odom, &ns, SENSOR_DATA)?;
     let target_sub = match o.target_kind {
-        TargetKind::Odometry => TargetSub::Odometry(wire::subscribe(&mut node, &o.target, &ns)?),
-        TargetKind::Pose => TargetSub::Pose(wire::subscribe(&mut node, &o.target, &ns)?),
+        TargetKind::Odometry => TargetSub::Odometry(wire::subscribe(&mut node, &o.target, &ns, SENSOR_DATA)?),
+        TargetKind::Pose => TargetSub::Pose(wire::subscribe(&mut node, &o.target, &ns, SENSOR_DATA)?),
     };
     let cmd = if o.stamped {
         CmdVel::Stamped(wire::publish(&mut node, &o.cmd_vel, &ns, COMMANDS)?, o.frames.base.clone())
@@ -308,29 +354,12 @@ impl Loop {
                 }
             }
         }
-        let target_stamped: Vec<(Time, Pose<f64>, Option<Velocity<f64>>)> = match target {
-            TargetSub::Odometry(sub) => wire::drain(sub, &mut self.malformed[1])
-                .into_iter()
-                .filter(|m| self.target_guard.odometry(m).is_ok())
-                .inspect(|m| {
-                    if let Some(r) = rec.as_deref_mut() {
-                        let _ = r.write(&o_topics.1, m.header.stamp, m);
-                    }
-                })
-                .map(|m| (m.header.stamp, planar(&m.pose.pose), Some(velocity(&m.twist.twist))))
-                .collect(),
-            TargetSub::Pose(sub) => wire::drain(sub, &mut self.malformed[1])
-                .into_iter()
-                .filter(|m| self.target_guard.pose(m).is_ok())
-                .inspect(|m| {
-                    if let Some(r) = rec.as_deref_mut() {
-                        let _ = r.write(&o_topics.1, m.header.stamp, m);
-                    }
-                })
-                .map(|m| (m.header.stamp, planar(&m.pose), None))
-                .collect(),
+        let (guard, malformed) = (&mut self.target_guard, &mut self.malformed[1]);
+        let fixes = match target {
+            TargetSub::Odometry(sub) => take_fixes(sub, guard, malformed, rec, &o_topics.1),
+            TargetSub::Pose(sub) => take_fixes(sub, guard, malformed, rec, &o_topics.1),
         };
-        for (stamp, pose, velocity) in target_stamped {
+        for (stamp, pose, velocity) in fixes {
             self.follower.sense(stamp.as_secs(), pose, velocity);
             self.target_at = Some(now);
         }

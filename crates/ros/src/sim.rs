@@ -100,9 +100,9 @@ impl Wire {
             TargetKind::Pose => TargetPub::Pose(wire::publish(&mut node, &t.target, ns, COMMANDS)?),
         };
         let cmd = if o.stamped {
-            CmdSub::Stamped(wire::subscribe_reliable(&mut node, &t.cmd_vel, ns)?)
+            CmdSub::Stamped(wire::subscribe(&mut node, &t.cmd_vel, ns, COMMANDS)?)
         } else {
-            CmdSub::Plain(wire::subscribe_reliable(&mut node, &t.cmd_vel, ns)?)
+            CmdSub::Plain(wire::subscribe(&mut node, &t.cmd_vel, ns, COMMANDS)?)
         };
         let odom = wire::publish::<Odometry>(&mut node, &t.odom, ns, COMMANDS)?;
         Ok(Self { odom, target, cmd, frames: o.frames.clone(), _node: node })

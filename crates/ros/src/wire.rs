@@ -66,20 +66,16 @@ fn topic<M: RosMessage>(
     node.create_topic(&topic_name(name, ns)?, type_name, qos).map_err(|e| format!("topic {name}: {e:?}"))
 }
 
-/// A subscription to `name` with sensor-data QoS.
-pub fn subscribe<M: RosMessage>(node: &mut Node, name: &str, ns: &str) -> Result<Subscription<M>, String> {
-    let t = topic::<M>(node, name, ns, &SENSOR_DATA)?;
-    node.create_subscription(&t, Some(SENSOR_DATA)).map_err(|e| format!("subscribing to {name}: {e:?}"))
-}
-
-/// A subscription to the commands on `name`, reliable as they are sent.
-pub fn subscribe_reliable<M: RosMessage>(
+/// A subscription to `name` with `qos` ([`SENSOR_DATA`] for what a robot measures,
+/// [`COMMANDS`] for what it is told).
+pub fn subscribe<M: RosMessage>(
     node: &mut Node,
     name: &str,
     ns: &str,
+    qos: QosProfile,
 ) -> Result<Subscription<M>, String> {
-    let t = topic::<M>(node, name, ns, &COMMANDS)?;
-    node.create_subscription(&t, Some(COMMANDS)).map_err(|e| format!("subscribing to {name}: {e:?}"))
+    let t = topic::<M>(node, name, ns, &qos)?;
+    node.create_subscription(&t, Some(qos)).map_err(|e| format!("subscribing to {name}: {e:?}"))
 }
 
 /// A publisher on `name` with `qos`.
