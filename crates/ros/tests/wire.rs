@@ -64,25 +64,23 @@ fn a_node_with_nothing_to_hear_sends_only_zero_commands() {
     assert_eq!(sent.count() as u64, ticks);
 }
 
+/// The node with `args`, in a namespace of its own all the same: a refusal that failed to come
+/// would otherwise join the host's network.
+fn node(args: &str) -> Output {
+    in_netns(&format!("$B {args}"))
+}
+
 #[test]
 fn a_scenario_the_node_cannot_run_is_refused_before_it_joins() {
     for (file, why) in [
         ("scenarios/paper-circle.toml", "this node keeps at most 100 Hz"),
         ("scenarios/real-robot.toml", "[estimator] filters encoder and torque readings"),
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_waylay-ros"))
-            .args(["drive", file])
-            .current_dir(root())
-            .output()
-            .unwrap();
+        let o = node(&format!("drive {file} --domain-id 13"));
         assert_eq!(o.status.code(), Some(2), "{file}");
         assert!(text(&o.stderr).contains(why), "{file}: {}", text(&o.stderr));
     }
-    let o = Command::new(env!("CARGO_BIN_EXE_waylay-ros"))
-        .args(["drive", "docs/turtlebot3-burger/tuned-30hz.toml", "--timeout=-1"])
-        .current_dir(root())
-        .output()
-        .unwrap();
+    let o = node("drive docs/turtlebot3-burger/tuned-30hz.toml --domain-id 13 --timeout=-1");
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("--timeout -1: expected a finite number of seconds > 0"));
 }
@@ -92,11 +90,10 @@ fn a_recording_never_replaces_a_file_that_is_not_one() {
     let dir = tempfile::tempdir().unwrap();
     let notes = dir.path().join("notes.mcap");
     std::fs::write(&notes, "my notes").unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_waylay-ros"))
-        .args(["sim", "docs/turtlebot3-burger/tuned-30hz.toml", "--record", notes.to_str().unwrap()])
-        .current_dir(root())
-        .output()
-        .unwrap();
+    let o = node(&format!(
+        "sim docs/turtlebot3-burger/tuned-30hz.toml --domain-id 14 --record {}",
+        notes.display()
+    ));
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("is not a recording waylay wrote"), "{}", text(&o.stderr));
     assert_eq!(std::fs::read_to_string(&notes).unwrap(), "my notes");
