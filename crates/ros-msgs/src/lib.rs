@@ -3,6 +3,18 @@
 //! `nav_msgs/Path`, `tf2_msgs/TFMessage`), their CDR bytes, conversions from waylay's states,
 //! and MCAP recordings that Foxglove and `ros2 bag` open. The CLI's `--mcap` and the
 //! `waylay-ros` node share it; the node alone carries a DDS stack.
+//!
+//! ```
+//! use waylay_ros_msgs::{cdr, convert, msgs::{Odometry, Time}, RosMessage};
+//! use waylay_core::{Pose, Velocity};
+//! // A robot at (1, 2) heading 0.5 rad, at 0.2 m/s and 0.1 rad/s, as ROS 2 odometry.
+//! let odom = convert::odometry(&Pose::new(1.0, 2.0, 0.5), Velocity::new(0.2, 0.1), Time::from_secs(3.0), "odom", "base_link");
+//! let bytes = cdr::to_bytes(&odom).unwrap();
+//! assert_eq!(&bytes[..4], &cdr::CDR_LE);
+//! let back: Odometry = cdr::from_bytes(&bytes).unwrap();
+//! assert!((convert::planar(&back.pose.pose).theta - 0.5).abs() < 1e-12);
+//! assert_eq!(Odometry::dds_type_name(), "nav_msgs::msg::dds_::Odometry_");
+//! ```
 
 #![forbid(unsafe_code)]
 

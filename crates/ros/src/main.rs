@@ -102,6 +102,21 @@ struct WireArgs {
 }
 
 impl WireArgs {
+    /// Every name checked before the node joins the graph: a bad one is the user's to fix.
+    fn check(&self) -> Result<(), String> {
+        ros2_client::NodeName::new(&self.namespace, &self.node_name).map_err(|e| {
+            format!("--node-name {:?} in --namespace {:?}: {e:?}", self.node_name, self.namespace)
+        })?;
+        for (flag, topic) in [
+            ("--odom-topic", &self.odom_topic),
+            ("--target-topic", &self.target_topic),
+            ("--cmd-vel-topic", &self.cmd_vel_topic),
+        ] {
+            wire::topic_name(topic, &self.namespace).map_err(|e| format!("{flag}: {e}"))?;
+        }
+        Ok(())
+    }
+
     fn place(&self) -> wire::Place {
         wire::Place {
             domain: self.domain_id,
@@ -144,6 +159,7 @@ fn run(cli: Cli) -> Result<(), (u8, String)> {
     let stop = stop_flag().map_err(|e| (1, e))?;
     match cli.command {
         Command::Drive { file, wire, timeout, duration, record, json } => {
+            wire.check().map_err(input)?;
             checked_positive("--timeout", timeout).map_err(input)?;
             if let Some(d) = duration {
                 checked_positive("--duration", d).map_err(input)?;
@@ -188,6 +204,7 @@ fn run(cli: Cli) -> Result<(), (u8, String)> {
             Ok(())
         }
         Command::Sim { file, wire, record } => {
+            wire.check().map_err(input)?;
             let f = waylay_scenario::load(&file).map_err(|e| input(e.to_string()))?;
             if let Some(why) = record.as_deref().and_then(recording::refusal) {
                 return Err(input(why));

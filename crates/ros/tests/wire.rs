@@ -80,9 +80,16 @@ fn a_scenario_the_node_cannot_run_is_refused_before_it_joins() {
         assert_eq!(o.status.code(), Some(2), "{file}");
         assert!(text(&o.stderr).contains(why), "{file}: {}", text(&o.stderr));
     }
-    let o = node("drive docs/turtlebot3-burger/tuned-30hz.toml --domain-id 13 --timeout=-1");
-    assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("--timeout -1: expected a finite number of seconds > 0"));
+    for (args, why) in [
+        ("--timeout=-1", "--timeout -1: expected a finite number of seconds > 0"),
+        ("--odom-topic /odom/", "--odom-topic: topic \"/odom/\": not a ROS 2 topic name"),
+        ("--cmd-vel-topic 'cmd vel'", "--cmd-vel-topic: topic \"cmd vel\": not a ROS 2 topic name"),
+        ("--node-name 9lives", "--node-name \"9lives\""),
+    ] {
+        let o = node(&format!("drive docs/turtlebot3-burger/tuned-30hz.toml --domain-id 13 {args}"));
+        assert_eq!(o.status.code(), Some(2), "{args}");
+        assert!(text(&o.stderr).contains(why), "{args}: {}", text(&o.stderr));
+    }
 }
 
 #[test]
