@@ -58,7 +58,32 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[simulation]\ntrace_decimation = -3\n", "simulation.trace_decimation", ":2:20"),
     ("[tune]\nseed = 99999999999999999999999\n", "tune.seed", ":2:8"),
     ("[sweep]\ncases = 0\n", "sweep.cases", ":2:9"),
+    // Each message names the key the file writes, at the value, with what is wrong.
+    ("[simulation]\ndt = 1e-300\n", "simulation.dt: 1e-300 is not accepted: expected at most 1e8 steps", ":2:6"),
+    ("[simulation]\nhorizon = 1e-300\n", "simulation.horizon: 1e-300 is not accepted: expected at least dt", ":2:11"),
+    (
+        "[reference]\nkind = \"profile\"\nknots = [[0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.5, 1.0, 0.0]]\n",
+        "reference.knots[2].t: 0.5 is not accepted",
+        ":3:45",
+    ),
+    (
+        "[reference]\nkind = \"spline\"\nwaypoints = [[0.0, 0.0], [1.0, 1.0], [1.0, 1.0]]\n",
+        "reference.waypoints[2]: [1, 1] is not accepted: expected a point distinct",
+        ":3:38",
+    ),
+    ("[robot]\nmass = 4.5 junk\n", "robot.mass: \"junk\" after the value 4.5: a value ends its line", ":2:12"),
+    ("[robot]\nmass =\n", "robot.mass: no value after `=`", ":2:7"),
+    ("[robot]\nmass = heavy\n", "robot.mass: \"heavy\" is not a value: quote text", ":2:8"),
     ("[tune.swarm]\nswarm_size = 4.0\n", "swarm_size: 4.0 (a decimal number) is not accepted: expected an integer", ":2:14"),
+    ("[robot]\nmass = 1.0\n\"mass\" = 2.0\n", "robot.mass: \"mass\" is set twice in this table", ":3:1"),
+    (
+        "[sweep]\nmode = \"grid\"\ngrid_points = 100\nstart_x = [0.0, 1.0]\nstart_y = [0.0, 1.0]\nstart_theta = [0.0, 1.0]\n\
+         mass_scale = [0.9, 1.1]\ninertia_scale = [0.9, 1.1]\nwheel_radius_scale = [0.9, 1.1]\n\
+         noise_position_std = [0.0, 0.01]\nnoise_heading_std = [0.0, 0.01]\nspeed_ratio = [0.5, 1.0]\n",
+        "a campaign of 6.000e16 runs (1.000e16 cases, 100 points over 8 dimensions, x 6 configurations)",
+        ":3:15",
+    ),
+    ("[tune]\nparams = [{ name = \"kappa\" }]\n", "as configured: g1, g2, phi, lambda1, lambda2, lambda3, singularity_margin (", ":2:20"),
     // The paper's tune.params after controller.kind changed: refused by every command, saying why.
     (
         "[controller]\nkind = \"backstepping\"\n[tune]\nparams = [{ name = \"g1\" }]\n",
@@ -858,4 +883,16 @@ fn a_job_whose_total_work_is_unbounded_is_refused_before_it_starts() {
     assert!(!dir.path().join("landscape").exists());
     // Raised, the bound lets the same job start.
     assert!(run(&["--max-work", "1e6", "simulate", p]).status.success());
+}
+
+#[test]
+fn a_key_as_long_as_the_file_is_named_by_its_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("long-key.toml");
+    std::fs::write(&p, format!("[robot]\n{} = 1.0\n", "k".repeat(1_000_000))).unwrap();
+    let o = run(&["validate", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.len() < 1_000, "{} bytes of message", err.len());
+    assert!(err.contains("robot.kkkk") && err.contains("...") && err.contains("unknown key"), "{err}");
 }

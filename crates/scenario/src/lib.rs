@@ -308,10 +308,58 @@ fn refuse_load_dimensions(
 }
 
 /// A parse error, at its span, under the key of the line it is on when there is one.
+#[cfg(not(feature = "hints"))]
 fn parse_error(src: Source<'_>, e: &toml_edit::TomlError) -> InputError {
     let at = e.span().map(|s| s.start);
     let path = at.map(|o| edit::path_of_line(src.text, o)).unwrap_or_default();
     src.error(at, &path, e.message().trim().replace('\n', " "))
+}
+
+/// A parse error, at its span, under the key of the line it is on when there is one, saying
+/// what is really wrong where toml_edit's words mislead.
+#[cfg(feature = "hints")]
+fn parse_error(src: Source<'_>, e: &toml_edit::TomlError) -> InputError {
+    let span = e.span().unwrap_or(0..0);
+    let at = e.span().map(|s| s.start);
+    let path = at.map(|o| edit::path_of_line(src.text, o)).unwrap_or_default();
+    let written = src.text.get(span.clone()).unwrap_or("");
+    let message = e.message().trim().replace('\n', " ");
+    if message == "duplicate key" {
+        let key = written.trim().trim_matches(['"', '\'']);
+        let path = if path.ends_with(key) {
+            path
+        } else if path.is_empty() {
+            key.into()
+        } else {
+            format!("{path}.{key}")
+        };
+        return src.error(at, &path, format!("{} is set twice in this table: keep one", error::quoted(key)));
+    }
+    if !message.starts_with("string values must be quoted") {
+        return src.error(at, &path, message);
+    }
+    // toml_edit reads an unquoted word as a string left unquoted; say what is really wrong.
+    let written = written.trim_end();
+    if written.is_empty() {
+        return src.error(
+            at,
+            &path,
+            "no value after `=`: expected a number, true or false, a quoted string or an array",
+        );
+    }
+    match written.split_once(char::is_whitespace) {
+        Some((first, rest)) if first.parse::<f64>().is_ok() || first == "true" || first == "false" => {
+            let rest = rest.trim_start();
+            let offset = span.start + written.len() - rest.len();
+            let shown = error::quoted(rest);
+            src.error(
+                Some(offset),
+                &path,
+                format!("{shown} after the value {first}: a value ends its line (start a comment with #)"),
+            )
+        }
+        _ => src.error(at, &path, format!("{} is not a value: quote text (\"...\")", error::quoted(written))),
+    }
 }
 
 #[cfg(test)]

@@ -130,6 +130,17 @@ impl<'a> Table<'a> {
             .or(self.at)
     }
 
+    /// Where the value at `name[index]` (and its `component`-th number, when given) starts: an
+    /// error about one entry of a list points at that entry, not at the list.
+    #[cfg(feature = "hints")]
+    pub(crate) fn entry_offset(&self, name: &str, index: usize, component: Option<usize>) -> Option<usize> {
+        let array =
+            self.table.and_then(|t| t.get(name)).and_then(|i| i.as_value()).and_then(|v| v.as_array())?;
+        let entry = array.get(index)?;
+        let inner = component.and_then(|j| entry.as_array().and_then(|a| a.get(j)));
+        inner.unwrap_or(entry).span().map(|s| s.start)
+    }
+
     /// An error about the key `name` (at its value when the file has it, else at the table).
     pub(crate) fn fail(&self, name: &str, message: impl Into<String>) -> InputError {
         self.src.error(self.offset_of(name), &self.key_path(name), message)
@@ -497,10 +508,11 @@ impl<'a> Table<'a> {
             let here = if self.path.is_empty() { "the file".to_string() } else { format!("[{}]", self.path) };
             let accepted = if names.is_empty() { "none".to_string() } else { names.join(", ") };
             let at = t.get_key_value(name).and_then(|(k, _)| k.span()).map(|s| s.start).or(self.at);
+            let short = shortened(name);
             return Err(self.src.error(
                 at,
-                &self.key_path(name),
-                format!("unknown key {} in {here}; accepted: {accepted}", quoted(name)),
+                &self.key_path(&short),
+                format!("unknown key {} in {here}; accepted: {accepted}", quoted(&short)),
             ));
         }
         Ok(())
@@ -513,4 +525,21 @@ fn unit(key: &Key) -> String {
     } else {
         format!(" ({})", key.unit)
     }
+}
+
+/// A key as long as the file is named by its first 80 characters, not echoed whole.
+#[cfg(feature = "hints")]
+fn shortened(name: &str) -> std::borrow::Cow<'_, str> {
+    let short: String = name.chars().take(80).collect();
+    if short.len() < name.len() {
+        format!("{short}...").into()
+    } else {
+        name.into()
+    }
+}
+
+/// Without hints a key is named as it is.
+#[cfg(not(feature = "hints"))]
+fn shortened(name: &str) -> std::borrow::Cow<'_, str> {
+    name.into()
 }

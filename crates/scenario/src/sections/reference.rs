@@ -212,5 +212,21 @@ fn core_error(t: &Table<'_>, e: &waylay_core::sim::ScenarioError) -> InputError 
     let key = field.split(['.', '[']).next().unwrap_or(field);
     let mut err = t.fail(key, format!("{} is not accepted: expected {}", e.value, e.accepted));
     err.path = t.key_path(field);
+    point_at_entry(t, key, field, &mut err);
     err
 }
+
+/// Moves `err` to the entry `field` names: `knots[2].t` is the first number of the third knot
+/// (`[t, v_d, w_d]`), `waypoints[2]` a point.
+#[cfg(feature = "hints")]
+fn point_at_entry(t: &Table<'_>, key: &str, field: &str, err: &mut InputError) {
+    let index = field.split_once('[').and_then(|(_, r)| r.split_once(']')).and_then(|(i, _)| i.parse().ok());
+    let component = field.ends_with("].t").then_some(0);
+    if let Some(at) = index.and_then(|i| t.entry_offset(key, i, component)) {
+        err.position = Some(crate::error::line_col(t.src.text, at));
+    }
+}
+
+/// Without hints the error stays at the list.
+#[cfg(not(feature = "hints"))]
+fn point_at_entry(_: &Table<'_>, _: &str, _: &str, _: &mut InputError) {}

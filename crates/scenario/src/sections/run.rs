@@ -64,36 +64,9 @@ pub(crate) struct Run {
 
 pub(crate) fn read_simulation(t: &Table<'_>) -> Result<Run, InputError> {
     let (dt, horizon) = (t.num(&DT)?, t.num(&HORIZON)?);
-    if dt > horizon {
-        return Err(t.fail(
-            DT.name,
-            format!("{} is not accepted: expected at most the horizon ({} s)", Num(dt), Num(horizon)),
-        ));
-    }
-    let steps = horizon / dt;
-    if steps > MAX_STEPS {
-        return Err(t.fail(
-            HORIZON.name,
-            format!(
-                "{} is not accepted: expected at most {MAX_STEPS:e} steps of dt = {} s (here {steps:.3e})",
-                Num(horizon),
-                Num(dt)
-            ),
-        ));
-    }
     let trace_decimation = t.size(&TRACE_DECIMATION)?;
-    let rows = steps / trace_decimation as f64;
-    if rows > MAX_TRACE_ROWS {
-        return Err(t.fail(
-            HORIZON.name,
-            format!(
-                "{} is not accepted: expected a horizon whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
-                 {rows:.3e} rows of dt = {} s every {trace_decimation} steps; raise simulation.trace_decimation \
-                 or shorten the horizon)",
-                Num(horizon),
-                Num(dt)
-            ),
-        ));
+    if let Some(e) = span_error(t, dt, horizon, trace_decimation) {
+        return Err(e);
     }
     let control_every = u32::try_from(t.int(&CONTROL_EVERY)?).map_err(|_| t.fail_here("control_every"))?;
     let command_bound = match (t.opt_num(&COMMAND_BOUND_V)?, t.opt_num(&COMMAND_BOUND_W)?) {
@@ -109,4 +82,63 @@ pub(crate) fn read_metrics(t: &Table<'_>) -> Result<Thresholds<f64>, InputError>
         Thresholds { position: t.num(&POSITION)?, heading: t.num(&HEADING)?, reach_radius: t.num(&REACH)? };
     t.finish(METRICS_KEYS)?;
     Ok(th)
+}
+
+/// dt and the horizon checked together: a step longer than the run, too many steps, a trace too
+/// long. The message names the one the file writes, at its value, not the one left at its
+/// default (dt for a step longer than the run, the horizon otherwise, when the file writes both).
+#[cfg(feature = "hints")]
+fn span_error(t: &Table<'_>, dt: f64, horizon: f64, trace_decimation: usize) -> Option<InputError> {
+    let (h, d) = (Num(horizon), Num(dt));
+    if dt > horizon {
+        return Some(if t.has(DT.name) || !t.has(HORIZON.name) {
+            t.fail(DT.name, format!("{d} is not accepted: expected at most the horizon ({h} s)"))
+        } else {
+            t.fail(HORIZON.name, format!("{h} is not accepted: expected at least dt ({d} s)"))
+        });
+    }
+    let written = if t.has(HORIZON.name) || !t.has(DT.name) { &HORIZON } else { &DT };
+    let shown = if written.name == DT.name { d } else { h };
+    let steps = horizon / dt;
+    if steps > MAX_STEPS {
+        let why =
+            format!("expected at most {MAX_STEPS:e} steps (here {steps:.3e} steps of {d} s over {h} s)");
+        return Some(t.fail(written.name, format!("{shown} is not accepted: {why}")));
+    }
+    let rows = steps / trace_decimation as f64;
+    (rows > MAX_TRACE_ROWS).then(|| {
+        t.fail(
+            written.name,
+            format!(
+                "{shown} is not accepted: expected a run whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
+                 {rows:.3e} rows of dt = {d} s every {trace_decimation} steps over {h} s; raise \
+                 simulation.trace_decimation or shorten the horizon)"
+            ),
+        )
+    })
+}
+
+/// dt and the horizon checked together, each limit at its own key.
+#[cfg(not(feature = "hints"))]
+fn span_error(t: &Table<'_>, dt: f64, horizon: f64, trace_decimation: usize) -> Option<InputError> {
+    let (h, d) = (Num(horizon), Num(dt));
+    if dt > horizon {
+        return Some(t.fail(DT.name, format!("{d} is not accepted: expected at most the horizon ({h} s)")));
+    }
+    let steps = horizon / dt;
+    if steps > MAX_STEPS {
+        let why = format!("expected at most {MAX_STEPS:e} steps of dt = {d} s (here {steps:.3e})");
+        return Some(t.fail(HORIZON.name, format!("{h} is not accepted: {why}")));
+    }
+    let rows = steps / trace_decimation as f64;
+    (rows > MAX_TRACE_ROWS).then(|| {
+        t.fail(
+            HORIZON.name,
+            format!(
+                "{h} is not accepted: expected a horizon whose trace fits in {MAX_TRACE_ROWS:e} rows (here \
+                 {rows:.3e} rows of dt = {d} s every {trace_decimation} steps; raise simulation.trace_decimation \
+                 or shorten the horizon)"
+            ),
+        )
+    })
 }

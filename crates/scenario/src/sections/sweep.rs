@@ -107,6 +107,35 @@ pub struct SweepSettings {
     pub configs: Vec<(HeadingStrategy<f64>, Controller<f64>)>,
 }
 
+/// Why a campaign is too large.
+#[cfg(not(feature = "hints"))]
+fn too_many(settings: &SweepSettings) -> String {
+    format!("a campaign of {} runs is not accepted: expected at most {MAX_RUNS}", settings.runs())
+}
+
+/// Why a campaign is too large, with its size in floating point (a grid's count of cases can be
+/// beyond any integer: 100 points over 10 dimensions are 1e20 cases).
+#[cfg(feature = "hints")]
+fn too_many(settings: &SweepSettings) -> String {
+    let spec = &settings.spec;
+    let refs = settings.references.len().max(1) as f64;
+    let (cases, how) = match spec.mode {
+        SweepMode::Grid => {
+            let varied = spec.ranges.iter().filter(|r| r.is_some()).count();
+            let cases = (spec.grid_points.max(1) as f64).powi(varied as i32) * refs;
+            let refs = if refs > 1.0 { format!(" x {refs} references") } else { String::new() };
+            (cases, format!(", {} points over {varied} dimensions{refs},", spec.grid_points))
+        }
+        SweepMode::MonteCarlo => (spec.cases as f64 * refs, String::new()),
+    };
+    let configs = settings.configs.len();
+    format!(
+        "a campaign of {:.3e} runs ({cases:.3e} cases{how} x {configs} configurations) is not accepted: expected \
+         at most {MAX_RUNS}",
+        cases * configs as f64
+    )
+}
+
 impl SweepSettings {
     /// Runs the campaign asks for.
     pub fn runs(&self) -> usize {
@@ -159,15 +188,7 @@ pub(crate) fn read(
     let settings = SweepSettings { spec, references, configs };
     if settings.runs() > MAX_RUNS {
         let key = if mode == SweepMode::Grid { GRID_POINTS.name } else { CASES.name };
-        return Err(t.fail(
-            key,
-            format!(
-                "a campaign of {} runs ({} cases x {} configurations) is not accepted: expected at most {MAX_RUNS}",
-                settings.runs(),
-                settings.spec.case_count(settings.references.len()),
-                settings.configs.len()
-            ),
-        ));
+        return Err(t.fail(key, too_many(&settings)));
     }
     t.finish(&keys())?;
     Ok(settings)
