@@ -166,6 +166,33 @@ test('the keyboard: the view takes focus, arrows move the start, [ ] turn it, Sp
   assert.equal(await page.evaluate(() => document.activeElement.id), 'load-button');
 });
 
+test('Space plays and pauses after a button was clicked, and never presses that button again', async () => {
+  await page.click('#paper');
+  await page.click('#compare');
+  await page.click('#play'); // pause: the focus stays on Play's button
+  await page.click('#compare'); // compare off, then on again: the focus is on Compare
+  await page.click('#compare');
+  const ghosts = await page.evaluate(() => window.__waylay.ghosts());
+  assert.equal(ghosts, 4);
+  const playing = await page.evaluate(() => window.__waylay.state.playing);
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), !playing);
+  assert.equal(await page.evaluate(() => window.__waylay.ghosts()), 4, 'Space switched comparing off');
+  // After Step, Space plays (a second Step would leave it paused).
+  await page.click('#step');
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), true);
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), false);
+  // Typing a space in a text field types it.
+  await page.focus('#toml');
+  await page.keyboard.press('End');
+  await page.keyboard.press('Space');
+  assert.equal(await page.evaluate(() => window.__waylay.state.playing), false);
+  await page.click('#compare');
+  await page.click('#paper');
+});
+
 test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores the paper', async () => {
   await page.click('#paper');
   await page.fill('[data-gain-num="g2"]', '50');

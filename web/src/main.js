@@ -142,12 +142,18 @@ function wire() {
   for (const id of ['world', 'errors', 'signals']) $(`png-${id}`).addEventListener('click', guarded(() => savePng(id)));
   $('export-csv').addEventListener('click', guarded(saveCsv));
   $('export-json').addEventListener('click', guarded(saveJson));
+  // Space plays and pauses wherever the user is not typing, a focused button included: the
+  // browser would otherwise press the last button clicked again (Compare off, one more Step).
+  const typing = (t) => t.closest?.('textarea, select, [contenteditable], '
+    + 'input:not([type=button]):not([type=checkbox]):not([type=radio]):not([type=range])');
+  const space = (e) => e.key === ' ' && !e.ctrlKey && !e.metaKey && !e.altKey && !typing(e.target);
   document.addEventListener('keydown', (e) => {
-    if (e.key !== ' ' || e.ctrlKey || e.metaKey || e.altKey) return;
-    if (e.target.closest?.('input, textarea, select, button, a, [contenteditable]')) return;
+    if (!space(e)) return;
     e.preventDefault();
-    togglePlay();
+    if (!e.repeat) togglePlay();
   });
+  // A button activates on Space's release: that is the default to cancel too.
+  document.addEventListener('keyup', (e) => { if (space(e)) e.preventDefault(); });
   // The page's own updates use replaceState, which fires no hashchange: this is a pasted link.
   window.addEventListener('hashchange', (e) => loadHash(new URL(e.newURL).hash));
   on('scenario', syncStage);
