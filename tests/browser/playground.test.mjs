@@ -193,6 +193,34 @@ test('Space plays and pauses after a button was clicked, and never presses that 
   await page.click('#paper');
 });
 
+test('a refused gain is marked where it was typed; the form and the run stay, and a good value clears it', async () => {
+  await page.click('#paper');
+  const box = '[data-gain-num="g1"]';
+  await page.fill(box, '-5');
+  await page.press(box, 'Enter');
+  const seen = await page.evaluate((sel) => ({
+    invalid: document.querySelector(sel).getAttribute('aria-invalid'),
+    value: document.querySelector(sel).value,
+    disabled: [...document.querySelectorAll('#control input, #control select, #play, #step')].filter((e) => e.disabled).length,
+    file: window.__waylay.state.file !== null,
+    error: document.getElementById('error-text').textContent,
+  }), box);
+  assert.equal(seen.invalid, 'true');
+  assert.equal(seen.value, '-5');
+  assert.equal(seen.disabled, 0, 'a control was greyed out');
+  assert.ok(seen.file, 'the scenario was dropped');
+  assert.match(seen.error, /g1/);
+  await page.fill(box, '12.5');
+  await page.press(box, 'Enter');
+  const after = await page.evaluate((sel) => ({
+    invalid: document.querySelector(sel).getAttribute('aria-invalid'),
+    g1: window.__waylay.state.file.controller.g1,
+    error: window.__waylay.state.error,
+  }), box);
+  assert.deepEqual(after, { invalid: 'false', g1: 12.5, error: null });
+  await page.click('#paper');
+});
+
 test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores the paper', async () => {
   await page.click('#paper');
   await page.fill('[data-gain-num="g2"]', '50');

@@ -63,8 +63,14 @@ function syncGains() {
   }
   for (const { name } of specs) {
     const v = state.file.controller[name];
+    const number = box.querySelector(`[data-gain-num="${name}"]`);
+    // A refused value stays where it was typed, marked, for the student to correct.
+    const refused = state.rejected === `controller.${name}`;
+    number.classList.toggle('rejected', refused);
+    number.setAttribute('aria-invalid', String(refused));
+    if (refused) continue;
     box.querySelector(`[data-gain="${name}"]`).value = v;
-    box.querySelector(`[data-gain-num="${name}"]`).value = String(v);
+    number.value = String(v);
   }
 }
 

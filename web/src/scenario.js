@@ -38,6 +38,7 @@ export function setScenario(text, { name = state.name, refit = false, light = fa
     state.run = new Playground(text, name);
     if (state.comparing) state.ghosts = makeGhosts();
     state.error = null;
+    state.rejected = null;
   } catch (e) {
     freeRuns();
     state.file = null;
@@ -62,9 +63,22 @@ export function edit(change, options = {}) {
   setScenario(next, options);
 }
 
-/** Sets one key (`controller.g1`) to a TOML value (`13.2`, `"intercept"`). */
+/** Sets one key (`controller.g1`) to a TOML value (`13.2`, `"intercept"`). A value the scenario
+ * refuses leaves the scenario and its run as they were: only that key is marked, with the
+ * message, so that the student corrects it where it was typed. */
 export function setKey(path, value, options) {
-  edit((t) => set_value(t, path, value), options);
+  let next;
+  try {
+    next = set_value(state.toml, path, value);
+    scenario_json(next, state.name);
+  } catch (e) {
+    state.rejected = path;
+    state.error = messageOf(e);
+    announce('scenario');
+    return;
+  }
+  state.rejected = null;
+  setScenario(next, options);
 }
 
 /** Back to t = 0 with the same scenario (the runs are rebuilt, the view kept). */

@@ -11,6 +11,7 @@ export const state = {
   name: 'paper-circle.toml', // the file name its messages and Save use
   file: null, // the scenario with its defaults filled in (JSON), null while the text is bad
   error: null, // the located message of the last failure, or null
+  rejected: null, // the key a form edit tried and the scenario refused (`controller.g1`), or null
   run: null, // the Playground of the scenario as written
   ghosts: [], // [{ strategy, pg }] while comparing: the same scenario with the other headings
   comparing: false,
