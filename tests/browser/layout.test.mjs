@@ -25,6 +25,18 @@ for (const [width, height] of [[1280, 900], [1366, 768], [1920, 1080]]) {
   });
 }
 
+test('1366x768: Play is in view when the page opens, and pressing it keeps the plane where it was', async () => {
+  const page = await open({ width: 1366, height: 768 });
+  const play = await page.evaluate(() => document.getElementById('play').getBoundingClientRect().bottom);
+  assert.ok(play <= 768, `Play's bottom at ${play} px`);
+  const before = await page.evaluate(() => [window.scrollY, document.getElementById('world').getBoundingClientRect().top]);
+  await page.click('#play');
+  const after = await page.evaluate(() => [window.scrollY, document.getElementById('world').getBoundingClientRect().top]);
+  assert.deepEqual(after, before);
+  assert.deepEqual(page.problems, []);
+  await page.close();
+});
+
 for (const [width, height] of [[390, 844], [768, 1024], [999, 800]]) {
   test(`${width}x${height}: one column, the canvas shrunk to fit, no horizontal overflow`, async () => {
     const page = await open({ width, height });
