@@ -221,6 +221,21 @@ test('a refused gain is marked where it was typed; the form and the run stay, an
   await page.click('#paper');
 });
 
+test('Fit view frames the path again after the target was dragged out of the view', async () => {
+  await page.click('#paper');
+  const fitted = await page.evaluate(() => ({ ...window.__waylay.state.view }));
+  // The target's path moved 30 m away, as a drag that the view did not follow.
+  await page.evaluate(() => window.__waylay.setToml(window.__waylay.state.toml.replace('[reference]', '[reference]\ncenter = [30.0, 0.0]'), 'moved.toml'));
+  await page.evaluate(() => { Object.assign(window.__waylay.state.view, { cx: 0, cy: 0, scale: 80 }); });
+  await page.click('#fit');
+  await page.waitForFunction(() => window.__waylay.state.view.fitted);
+  const view = await page.evaluate(() => ({ ...window.__waylay.state.view }));
+  // The circle of radius 4 at x = 30 (26 to 34) and the start at x = 6: centred at x = 20.
+  assert.ok(Math.abs(view.cx - 20) < 0.05, JSON.stringify(view));
+  assert.ok(view.scale < fitted.scale, `${view.scale} >= ${fitted.scale}`);
+  await page.click('#paper');
+});
+
 test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores the paper', async () => {
   await page.click('#paper');
   await page.fill('[data-gain-num="g2"]', '50');

@@ -116,6 +116,8 @@ function wire() {
     dirty = true;
   });
   $('reset').addEventListener('click', restart);
+  // After drags the path may have left the view: frame it and the start again.
+  $('fit').addEventListener('click', () => { state.view.fitted = false; announce('scenario'); });
   $('paper').addEventListener('click', paperDefaults);
   $('rate').addEventListener('input', (e) => setRate(Number(e.target.value)));
   $('compare').addEventListener('click', toggleCompare);
