@@ -236,6 +236,29 @@ test('Fit view frames the path again after the target was dragged out of the vie
   await page.click('#paper');
 });
 
+test('a blown-up run says it diverged, and a finished run that never converged says never', async () => {
+  await page.click('#paper');
+  const blown = (await page.evaluate(() => window.__waylay.state.toml)).replace(/^g1 = .*$/m, 'g1 = 1e300');
+  await page.evaluate((t) => window.__waylay.setToml(t, 'blown.toml'), blown);
+  await page.evaluate(() => window.__waylay.runToEnd());
+  await page.waitForFunction(() => !document.getElementById('diverged').hidden);
+  const cells = await page.$$eval('#metrics tbody tr', (rows) => rows.map((r) => r.cells[1].textContent));
+  assert.ok(cells.includes('diverged'), cells.join(' | '));
+  assert.ok(!cells.includes('not yet'), cells.join(' | '));
+  assert.match(await page.textContent('#diverged'), /diverged/);
+  // A line-of-sight run on the paper's circle ends without converging its tracking error.
+  await page.click('#paper');
+  await page.waitForFunction(() => document.getElementById('diverged').hidden);
+  await page.selectOption('#strategy', 'line_of_sight');
+  const summary = JSON.parse(await page.evaluate(() => window.__waylay.runToEnd()));
+  await page.waitForTimeout(100);
+  const after = await page.$$eval('#metrics tbody tr', (rows) => rows.map((r) => [r.cells[0].textContent, r.cells[1].textContent]));
+  assert.equal(summary.convergence_tracking_s, null, 'the premise: theta_TR never converges here');
+  assert.ok(after.some(([, v]) => v === 'never'), JSON.stringify(after));
+  assert.ok(!after.some(([, v]) => v === 'not yet'), JSON.stringify(after));
+  await page.click('#paper');
+});
+
 test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores the paper', async () => {
   await page.click('#paper');
   await page.fill('[data-gain-num="g2"]', '50');

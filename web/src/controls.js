@@ -116,9 +116,21 @@ function metricLabel(m) {
   return i > 0 ? m.doc.slice(0, i) : m.name.replace(/_/g, ' ');
 }
 
-function format(v) {
-  if (!Number.isFinite(v)) return 'not yet';
-  return Math.abs(v) >= 1e4 ? v.toExponential(3) : v.toPrecision(4);
+/** A metric's value as the table shows it: a number; or, where there is none, why. A time to
+ * converge that a finished run never reached reads "never"; an integral that overflowed
+ * (infinite, or NaN in a run whose other figures overflowed) reads "diverged"; a figure the
+ * plant does not have (a servo's torque) "n/a". */
+function format(v, measure, done, blown) {
+  if (Number.isFinite(v)) return Math.abs(v) >= 1e4 ? v.toExponential(3) : v.toPrecision(4);
+  if (measure.name.startsWith('convergence')) return done ? 'never' : 'not yet';
+  if (Math.abs(v) === Infinity || blown) return 'diverged';
+  return done ? 'n/a' : 'not yet';
+}
+
+/** Whether a run's figures overflowed: an integral went infinite (the command line refuses
+ * such a run: "the run failed: ... turned non-finite"). */
+function overflowed(values) {
+  return values.some((v) => Math.abs(v) === Infinity);
 }
 
 /** Writes the metric values into the table (every frame: no JSON, no rebuilt rows). */
@@ -126,14 +138,20 @@ export function updateMetrics() {
   const body = $('metrics').tBodies[0];
   if (!body || !state.run) return;
   const runs = [state.run, ...state.ghosts.map((g) => g.pg)];
+  let diverged = false;
   runs.forEach((pg, k) => {
     const values = pg.metric_values();
+    const blown = overflowed(values);
+    diverged ||= k === 0 && blown;
     values.forEach((v, i) => {
       const cell = body.rows[i]?.cells[k + 1];
-      const text = format(v);
+      const text = format(v, state.specs.measures[i], pg.finished(), blown);
       if (cell && cell.textContent !== text) cell.textContent = text;
     });
   });
+  const note = diverged ? 'This run diverged: its error and energy integrals overflowed, and the robot left the plane. '
+    + 'The command line refuses this scenario ("the run failed"); lower the gain or the value you raised.' : '';
+  if ($('diverged').textContent !== note) { $('diverged').textContent = note; $('diverged').hidden = !note; }
 }
 
 function buildExplanations() {
