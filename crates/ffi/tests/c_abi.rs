@@ -7,10 +7,23 @@ use std::process::Command;
 use waylay_core::closed_loop::{ClosedLoop, LoopConfig};
 use waylay_core::trajectory::Circle;
 
-/// The folder cargo put this test's libraries in (`target/<profile>`).
-fn libraries() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    exe.parent().and_then(Path::parent).unwrap().to_path_buf()
+/// The static library, built for the host once per run of these tests: a test build links the
+/// crate's rlib only, so the C side needs `cargo build` (the same profile's folder,
+/// `target/<profile>`).
+fn static_library() -> PathBuf {
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+            let built = Command::new(env!("CARGO"))
+                .args(["build", "-p", "waylay-ffi"])
+                .current_dir(&root)
+                .output()
+                .unwrap();
+            assert!(built.status.success(), "{}", String::from_utf8_lossy(&built.stderr));
+            root.join("target/debug/libwaylay_ffi.a")
+        })
+        .clone()
 }
 
 fn build_and_run(compiler: &str, std: &str, source: &str) -> String {
@@ -21,8 +34,8 @@ fn build_and_run_with(compiler: &str, flags: &[&str], source: &str) -> String {
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
     let exe = dir.path().join("example");
-    let lib = libraries().join("libwaylay.a");
-    assert!(lib.exists(), "{}: the static library is built with the crate", lib.display());
+    let lib = static_library();
+    assert!(lib.exists(), "{}: cargo build -p waylay-ffi makes it", lib.display());
     let built = Command::new(compiler)
         .args(flags)
         .args(["-Wall", "-Wextra", "-Werror", "-O2", "-I"])

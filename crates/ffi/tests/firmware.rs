@@ -92,8 +92,9 @@ fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
     let (src, include) = (root().join("examples/firmware-c"), root().join("crates/ffi/include"));
     let flags = ["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off"];
 
-    // The host: the same C loop against the host's static library (this test's own build).
-    let host_lib = std::env::current_exe().unwrap().parent().unwrap().parent().unwrap().join("libwaylay.a");
+    // The host: the same C loop against the host's static library.
+    run(Command::new(env!("CARGO")).args(["build", "-p", "waylay-ffi"]).current_dir(root()));
+    let host_lib = root().join("target/debug/libwaylay_ffi.a");
     let host = dir.path().join("host");
     run(Command::new("cc")
         .args(flags)
@@ -118,7 +119,7 @@ fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
             "--no-default-features",
         ])
         .current_dir(root()));
-    let lib = root().join("target/thumbv7em-none-eabihf/release/libwaylay.a");
+    let lib = root().join("target/thumbv7em-none-eabihf/release/libwaylay_ffi.a");
     let elf = dir.path().join("firmware.elf");
     run(Command::new("arm-none-eabi-gcc")
         .args(flags)
