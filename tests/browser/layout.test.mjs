@@ -25,10 +25,13 @@ for (const [width, height] of [[1280, 900], [1366, 768], [1920, 1080]]) {
   });
 }
 
-test('1366x768: Play is in view when the page opens, and pressing it keeps the plane where it was', async () => {
+test('1366x768: Play and the whole plane are in view when the page opens, and pressing Play keeps the plane where it was', async () => {
   const page = await open({ width: 1366, height: 768 });
   const play = await page.evaluate(() => document.getElementById('play').getBoundingClientRect().bottom);
   assert.ok(play <= 768, `Play's bottom at ${play} px`);
+  // The plane whole, its x axis's labels along its bottom edge included.
+  const plane = await page.evaluate(() => document.getElementById('world').getBoundingClientRect().bottom);
+  assert.ok(plane <= 768, `the plane's bottom at ${plane} px`);
   const before = await page.evaluate(() => [window.scrollY, document.getElementById('world').getBoundingClientRect().top]);
   await page.click('#play');
   const after = await page.evaluate(() => [window.scrollY, document.getElementById('world').getBoundingClientRect().top]);
