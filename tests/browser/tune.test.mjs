@@ -20,7 +20,12 @@ test('a finished tune applies the polished gains, and Revert restores the ones b
   await page.evaluate(() => {
     window.__statuses = [];
     const el = document.getElementById('tune-status');
-    new MutationObserver(() => window.__statuses.push(el.textContent)).observe(el, { childList: true, characterData: true, subtree: true });
+    const bar = document.getElementById('progress');
+    window.__bars = [];
+    new MutationObserver(() => {
+      window.__statuses.push(el.textContent);
+      window.__bars.push([el.textContent, bar.value, bar.max]);
+    }).observe(el, { childList: true, characterData: true, subtree: true });
   });
   assert.ok(!page.fetched.some((p) => p.includes('waylay_tuner')), 'no tuner before Tune');
   await page.click('#tune');
@@ -30,6 +35,13 @@ test('a finished tune applies the polished gains, and Revert restores the ones b
   assert.ok(page.fetched.includes('/pkg/waylay_tuner_bg.wasm'), `${page.fetched}`);
   const phases = new Set(await page.evaluate(() => window.__statuses.map((s) => s.split(' ')[0])));
   assert.deepEqual([...phases], ['starting:', 'particleswarm', 'polish', 'done']);
+  // While it polishes the bar is full and the status says the optimizer is over.
+  const polishing = (await page.evaluate(() => window.__bars)).filter(([t]) => t.startsWith('polish'));
+  assert.ok(polishing.length > 0);
+  for (const [t, value, max] of polishing) {
+    assert.equal(value, max, t);
+    assert.match(t, /^polish after the optimizer's \d+ iterations \(of at most \d+\), refining its best/);
+  }
   const status = await page.textContent('#tune-status');
   assert.match(status, /^done \(.*\): best J = [\d.e-]+, gains applied: g1 = /);
   const tuned = await toml();

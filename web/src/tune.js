@@ -45,9 +45,14 @@ function onMessage(m) {
     }
   }
   if (m.type === 'progress') {
-    $('progress').max = m.max; $('progress').value = m.iteration;
+    // The optimizer may stop before its last iteration (its stall test): the polish that follows
+    // is its own step, not iteration 118 of 400 frozen for seconds.
+    const polishing = m.phase === 'polish';
+    $('progress').max = m.max; $('progress').value = polishing ? m.max : m.iteration;
     state.tune.history.push(m.best);
-    status(`${m.phase} ${m.iteration}/${m.max}, best J = ${m.best.toPrecision(6)}: ${gainsText(m)}`);
+    const where = polishing ? `after the optimizer's ${m.iteration} iterations (of at most ${m.max}), refining its best`
+      : `${m.iteration}/${m.max}`;
+    status(`${m.phase} ${where}, best J = ${m.best.toPrecision(6)}: ${gainsText(m)}`);
     announce('tune');
     return;
   }
