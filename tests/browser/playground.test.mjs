@@ -259,6 +259,18 @@ test('a blown-up run says it diverged, and a finished run that never converged s
   await page.click('#paper');
 });
 
+test('a gain past its slider\'s range widens the slider, which then shows it', async () => {
+  await page.click('#paper');
+  const typical = await page.evaluate(() => Number(document.querySelector('[data-gain="g1"]').max));
+  await page.fill('[data-gain-num="g1"]', String(typical * 3));
+  await page.press('[data-gain-num="g1"]', 'Enter');
+  const slider = await page.evaluate(() => { const s = document.querySelector('[data-gain="g1"]'); return [Number(s.max), Number(s.value), s.getAttribute('aria-label')]; });
+  assert.deepEqual(slider.slice(0, 2), [typical * 3, typical * 3]);
+  assert.match(slider[2], new RegExp(`slider from [\\d.]+ to ${typical * 3}$`));
+  await page.click('#paper');
+  assert.equal(await page.evaluate(() => Number(document.querySelector('[data-gain="g1"]').max)), typical);
+});
+
 test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores the paper', async () => {
   await page.click('#paper');
   await page.fill('[data-gain-num="g2"]', '50');

@@ -69,7 +69,12 @@ function syncGains() {
     number.classList.toggle('rejected', refused);
     number.setAttribute('aria-invalid', String(refused));
     if (refused) continue;
-    box.querySelector(`[data-gain="${name}"]`).value = v;
+    // A tuned or typed gain past the slider's typical range widens it, so that the slider shows it.
+    const slider = box.querySelector(`[data-gain="${name}"]`);
+    const [lo, hi] = specs.find((sp) => sp.name === name).typical;
+    slider.min = Math.min(lo, v); slider.max = Math.max(hi, v);
+    slider.setAttribute('aria-label', `${slider.getAttribute('aria-label').split(', slider')[0]}, slider from ${slider.min} to ${slider.max}`);
+    slider.value = v;
     number.value = String(v);
   }
 }
