@@ -73,6 +73,9 @@ test('every input, select, button and the canvas has an accessible name', async 
   assert.deepEqual(unnamed, []);
   // Sliders say their value in words, with the unit.
   assert.match(await page.textContent('#rate-out'), /^1× real time$/);
+  // The rate slider's value in words, and the metrics table's caption, for assistive technology.
+  assert.equal(await page.getAttribute('#rate', 'aria-valuetext'), '1× real time');
+  assert.match(await page.textContent('#metrics caption'), /metrics/);
   assert.match(await page.textContent('#refspeed-out'), /^4 m\/s$/);
   assert.equal(await page.getAttribute('#world', 'tabindex'), '0');
   await page.close();

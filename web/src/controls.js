@@ -112,7 +112,8 @@ function buildMetrics() {
     for (let k = 0; k <= state.ghosts.length; k++) tr.append(el('td', { className: 'num' }));
     return tr;
   });
-  $('metrics').replaceChildren(el('thead', {}, [head]), el('tbody', {}, rows));
+  const caption = el('caption', { textContent: 'The run\'s metrics (hover or focus a row for its meaning)' });
+  $('metrics').replaceChildren(caption, el('thead', {}, [head]), el('tbody', {}, rows));
 }
 
 // A metric's short name: its sentence up to the colon ("ITSE (tracking)").

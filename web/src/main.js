@@ -60,6 +60,8 @@ function setRate(log10) {
   state.rate = 10 ** log10;
   const r = state.rate;
   $('rate-out').value = `${r < 1 ? r.toPrecision(2) : Math.round(r * 10) / 10}× real time`;
+  // A screen reader says the rate, not the slider's exponent.
+  $('rate').setAttribute('aria-valuetext', $('rate-out').value);
 }
 
 let last = null;

@@ -112,8 +112,9 @@ export function drawCost() {
   ctx.fillText('best cost J per iteration (log scale)', 6, 12);
   const ok = h.filter((v) => Number.isFinite(v) && v > 0 && v < 1e5);
   if (ok.length < 1) {
-    ctx.fillStyle = '#888';
-    ctx.fillText(state.tune.worker ? 'waiting for the first iteration' : 'press Tune to tune the gains of [tune] params', 6, c.height / 2);
+    // #595959 on white is 7:1, above WCAG's AA for small text.
+    ctx.fillStyle = '#595959';
+    ctx.fillText(state.tune.worker ? 'waiting for the first iteration' : 'press Tune to search for better gains (the ones the scenario lists to tune)', 6, c.height / 2);
     return;
   }
   const lo = Math.log10(Math.min(...ok)), hi = Math.log10(Math.max(...ok));
