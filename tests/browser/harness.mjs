@@ -52,9 +52,11 @@ export async function stop() {
  * every console error and uncaught exception, `page.fetched` the path of every request the page
  * and its workers made.
  */
-export async function open({ width = 1280, height = 900, hash = '' } = {}) {
+export async function open({ width = 1280, height = 900, hash = '', touch = false } = {}) {
   const page = await context.newPage();
   await page.setViewportSize({ width, height });
+  // A touch screen as Chromium emulates one: `pointer: coarse` matches, as on a phone.
+  if (touch) await (await context.newCDPSession(page)).send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 1 });
   page.problems = [];
   page.fetched = [];
   page.on('request', (r) => page.fetched.push(new URL(r.url()).pathname));

@@ -25,6 +25,15 @@ for (const [width, height] of [[1280, 900], [1366, 768], [1920, 1080]]) {
   });
 }
 
+test('390x844 on a touch screen: every button, box and slider is at least 44 px tall', async () => {
+  const page = await open({ width: 390, height: 844, touch: true });
+  const small = await page.evaluate(() => [...document.querySelectorAll('button, select, input[type=number], input[type=range]')]
+    .filter((e) => e.offsetParent !== null && e.getBoundingClientRect().height < 44)
+    .map((e) => `${e.id || e.dataset.gain || e.dataset.gainNum || e.tagName}: ${e.getBoundingClientRect().height} px`));
+  assert.deepEqual(small, []);
+  await page.close();
+});
+
 test('1366x768: Play and the whole plane are in view when the page opens, and pressing Play keeps the plane where it was', async () => {
   const page = await open({ width: 1366, height: 768 });
   const play = await page.evaluate(() => document.getElementById('play').getBoundingClientRect().bottom);
