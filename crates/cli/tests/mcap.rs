@@ -44,6 +44,17 @@ fn a_recording_holds_the_runs_topics_and_is_replaced_only_when_it_is_waylays() {
     let o = waylay(&["simulate", file, "--mcap", file]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("is the scenario itself"));
+    // Inside --out it would be lost when the folder is swapped in: refused before any work.
+    let out = dir.path().join("out");
+    let inside = out.join("run.mcap");
+    let o = waylay(&["simulate", file, "--out", out.to_str().unwrap(), "--mcap", inside.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("is inside --out"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!out.exists() && !inside.exists());
 }
 
 #[test]

@@ -43,6 +43,9 @@ pub fn run(
     crate::work::check("this run", 1.0, "run", waylay_core::sim::run_work(&file.scenario))?;
     if let Some(out) = out {
         OutDir::refuse_inside(out, path, "the scenario")?;
+        if let Some(m) = mcap_out {
+            OutDir::refuse_inside(out, m, "--mcap")?;
+        }
     }
     if let Some(m) = mcap_out {
         mcap::check(m, path)?;
