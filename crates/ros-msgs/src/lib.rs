@@ -24,7 +24,7 @@ pub mod msgs;
 pub mod record;
 pub mod schema;
 
-pub use record::{McapWriter, RunRecorder};
+pub use record::{is_waylay_recording, reference_path, McapWriter, RunRecorder};
 pub use schema::RosMessage;
 
 /// The topics of a run, ROS 2's usual names by default; each can be remapped.

@@ -10,6 +10,25 @@ use std::io::{Seek, Write};
 use waylay_core::closed_loop::{Observer, StepRecord};
 use waylay_core::Pose;
 
+/// The library name waylay writes into an MCAP file's header (with its version after it).
+const LIBRARY: &str = concat!("waylay ", env!("CARGO_PKG_VERSION"));
+
+/// Whether the first bytes of a file are an MCAP recording waylay wrote: MCAP's magic, then a
+/// header that names waylay as its library. Only such a file may be replaced by a new recording.
+pub fn is_waylay_recording(head: &[u8]) -> bool {
+    head.starts_with(b"\x89MCAP0\r\n") && head.windows(7).any(|w| w == b"waylay ")
+}
+
+/// How many poses a recording draws the reference's path with.
+const PATH_POSES: usize = 400;
+
+/// The reference's path over the scenario's horizon, as a recording draws it (401 poses).
+pub fn reference_path(s: &waylay_core::sim::Scenario<f64>) -> Vec<Pose<f64>> {
+    use waylay_core::trajectory::Trajectory;
+    let step = s.horizon / PATH_POSES as f64;
+    (0..=PATH_POSES).map(|k| s.reference.sample(k as f64 * step).pose).collect()
+}
+
 /// An MCAP file being written, one channel per topic, each created with its first message.
 pub struct McapWriter<W: Write + Seek> {
     writer: mcap::Writer<W>,
@@ -22,7 +41,7 @@ impl<W: Write + Seek> McapWriter<W> {
     pub fn new(w: W) -> Result<Self, String> {
         let writer = mcap::WriteOptions::new()
             .profile("ros2")
-            .library(concat!("waylay ", env!("CARGO_PKG_VERSION")))
+            .library(LIBRARY)
             .compression(None)
             .create(w)
             .map_err(|e| e.to_string())?;

@@ -2,17 +2,13 @@
 //! temporary name beside the file and renamed over it at the end, and only ever over an MCAP
 //! file that waylay wrote (anything else at that name is refused before the node starts).
 
+use std::io::Read;
 use std::path::Path;
 use tempfile::NamedTempFile;
 use waylay_ros_msgs::McapWriter;
 
 /// A recording in progress.
 pub type Recording = McapWriter<NamedTempFile>;
-
-/// Whether the start of a file is an MCAP recording waylay wrote (its header names waylay).
-pub fn is_waylay_mcap(head: &[u8]) -> bool {
-    head.starts_with(b"\x89MCAP0\r\n") && head.windows(7).any(|w| w == b"waylay ")
-}
 
 /// Why `path` may not receive a recording, if it may not.
 pub fn refusal(path: &Path) -> Option<String> {
@@ -27,9 +23,8 @@ pub fn refusal(path: &Path) -> Option<String> {
         ));
     }
     let mut head = Vec::new();
-    let read = std::fs::File::open(path)
-        .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, 256), &mut head));
-    if read.is_err() || !is_waylay_mcap(&head) {
+    let read = std::fs::File::open(path).and_then(|f| f.take(256).read_to_end(&mut head));
+    if read.is_err() || !waylay_ros_msgs::is_waylay_recording(&head) {
         return Some(format!(
             "--record {shown}: exists and is not a recording waylay wrote: move it or name another"
         ));

@@ -212,9 +212,6 @@ fn start_recording(
     path: &std::path::Path,
     o: &Options,
 ) -> Result<RunRecorder<tempfile::NamedTempFile>, String> {
-    const PATH_POSES: usize = 400;
     let tmp = crate::recording::temporary(path)?;
-    let step = s.horizon / PATH_POSES as f64;
-    let poses: Vec<_> = (0..=PATH_POSES).map(|k| s.reference.sample(k as f64 * step).pose).collect();
-    RunRecorder::new(tmp, o.topics.clone(), o.frames.clone(), &poses)
+    RunRecorder::new(tmp, o.topics.clone(), o.frames.clone(), &waylay_ros_msgs::reference_path(s))
 }

@@ -6,27 +6,17 @@ use crate::output::{check_replaceable, write_atomic};
 use std::io::Cursor;
 use std::path::Path;
 use waylay_core::sim::Scenario;
-use waylay_core::trajectory::Trajectory;
-use waylay_ros_msgs::{Frames, RunRecorder, Topics};
-
-/// How many poses the reference's path is drawn with.
-const PATH_POSES: usize = 400;
-
-/// MCAP's magic, then the header record: waylay's recordings name their library in it.
-fn is_waylay_mcap(head: &[u8]) -> bool {
-    head.starts_with(b"\x89MCAP0\r\n") && head.windows(7).any(|w| w == b"waylay ")
-}
+use waylay_ros_msgs::{is_waylay_recording, reference_path, Frames, RunRecorder, Topics};
 
 /// Checks before any work that the recording may be written to `path` (absent, or an MCAP file
 /// waylay wrote, never the scenario `scenario`).
 pub fn check(path: &Path, scenario: &Path) -> CliResult<()> {
-    check_replaceable(path, "--mcap", scenario, 256, is_waylay_mcap)
+    check_replaceable(path, "--mcap", scenario, 256, is_waylay_recording)
 }
 
 /// A recorder of `scenario`'s run in memory, with its reference's path over the horizon.
 pub fn recorder(scenario: &Scenario<f64>) -> CliResult<RunRecorder<Cursor<Vec<u8>>>> {
-    let step = scenario.horizon / PATH_POSES as f64;
-    let poses: Vec<_> = (0..=PATH_POSES).map(|k| scenario.reference.sample(k as f64 * step).pose).collect();
+    let poses = reference_path(scenario);
     RunRecorder::new(Cursor::new(Vec::new()), Topics::default(), Frames::default(), &poses)
         .map_err(|e| CliError::Run(format!("the recording could not start: {e}")))
 }
