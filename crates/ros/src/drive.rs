@@ -183,11 +183,11 @@ enum CmdVel {
 
 impl CmdVel {
     fn send(&self, u: Velocity<f64>) -> Result<TwistStamped, ()> {
-        let (stamp, frame) = match self {
-            Self::Stamped(_, frame) => (now(), frame.as_str()),
-            Self::Plain(_) => (now(), ""),
+        let frame = match self {
+            Self::Stamped(_, frame) => frame.as_str(),
+            Self::Plain(_) => "",
         };
-        let msg = TwistStamped { header: header(stamp, frame), twist: twist(u) };
+        let msg = TwistStamped { header: header(now(), frame), twist: twist(u) };
         let sent = match self {
             Self::Stamped(p, _) => p.publish(msg.clone()).is_ok(),
             Self::Plain(p) => p.publish(msg.twist).is_ok(),
@@ -341,7 +341,6 @@ impl Loop {
         target: &TargetSub,
         mut rec: Option<&mut Recording>,
     ) -> bool {
-        let o_topics = (self.topics.0.clone(), self.topics.1.clone());
         let mut fresh = false;
         let now = Instant::now();
         for m in wire::drain(odom, &mut self.malformed[0]) {
@@ -350,14 +349,14 @@ impl Loop {
                 self.robot = Some(Heard { pose, velocity, at: now });
                 fresh = true;
                 if let Some(r) = rec.as_deref_mut() {
-                    let _ = r.write(&o_topics.0, m.header.stamp, &m);
+                    let _ = r.write(&self.topics.0, m.header.stamp, &m);
                 }
             }
         }
         let (guard, malformed) = (&mut self.target_guard, &mut self.malformed[1]);
         let fixes = match target {
-            TargetSub::Odometry(sub) => take_fixes(sub, guard, malformed, rec, &o_topics.1),
-            TargetSub::Pose(sub) => take_fixes(sub, guard, malformed, rec, &o_topics.1),
+            TargetSub::Odometry(sub) => take_fixes(sub, guard, malformed, rec, &self.topics.1),
+            TargetSub::Pose(sub) => take_fixes(sub, guard, malformed, rec, &self.topics.1),
         };
         for (stamp, pose, velocity) in fixes {
             self.follower.sense(stamp.as_secs(), pose, velocity);
