@@ -12,6 +12,7 @@ use waylay_core::closed_loop::PlantKind;
 use waylay_core::sim::{Reference, Scenario};
 use waylay_core::trajectory::AnalyticTrajectory;
 use waylay_core::{ControllerKind, HeadingKind, KinematicController};
+use waylay_ffi::{WaylayControllerKind, WaylayHeading};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -27,18 +28,19 @@ fn scenario_header(s: &Scenario<f64>) -> String {
     let Reference::Analytic(AnalyticTrajectory::Circle(c)) = &s.reference else {
         panic!("a circle reference")
     };
+    // The ABI's own enums give the values the header writes.
     let heading = match s.strategy.kind() {
-        HeadingKind::Reference => 0,
-        HeadingKind::LineOfSight => 1,
-        HeadingKind::Intercept => 2,
+        HeadingKind::Reference => WaylayHeading::Reference,
+        HeadingKind::LineOfSight => WaylayHeading::LineOfSight,
+        HeadingKind::Intercept => WaylayHeading::Intercept,
         other => panic!("{other:?}: not offered by the C ABI"),
-    };
+    } as u32;
     let controller = match s.controller.kind() {
-        ControllerKind::SlidingMode => 0,
-        ControllerKind::Backstepping => 1,
-        ControllerKind::Kanayama => 2,
+        ControllerKind::SlidingMode => WaylayControllerKind::SlidingMode,
+        ControllerKind::Backstepping => WaylayControllerKind::Backstepping,
+        ControllerKind::Kanayama => WaylayControllerKind::Kanayama,
         other => panic!("{other:?}: not offered by the C ABI"),
-    };
+    } as u32;
     let (m, l) = (&s.model, &s.limits);
     let f = |v: f64| format!("{v:?}f");
     let mut h =
