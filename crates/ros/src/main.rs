@@ -69,8 +69,8 @@ enum Command {
 /// Where the node sits on the graph and what it calls things (ROS 2's conventions).
 #[derive(Args, Clone)]
 struct WireArgs {
-    /// The DDS domain id.
-    #[arg(long, env = "ROS_DOMAIN_ID", default_value_t = 0)]
+    /// The DDS domain id (ROS 2 accepts 0 to 232: above that the ports DDS derives from it overflow).
+    #[arg(long, env = "ROS_DOMAIN_ID", default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=232))]
     domain_id: u16,
     /// The node's name.
     #[arg(long, default_value = "waylay")]
@@ -147,10 +147,12 @@ fn stop_flag() -> Result<Arc<AtomicBool>, String> {
 }
 
 fn checked_positive(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
+    // As a Duration, so that a huge value is refused here rather than overflowing one later.
+    if v > 0.0 && std::time::Duration::try_from_secs_f64(v).is_ok() {
         Ok(())
     } else {
-        Err(format!("{name} {v}: expected a finite number of seconds > 0"))
+        let shown = if v.abs() >= 1e6 { format!("{v:e}") } else { v.to_string() };
+        Err(format!("{name} {shown}: expected a finite number of seconds > 0 (at most about 1.8e19)"))
     }
 }
 

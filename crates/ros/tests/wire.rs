@@ -82,11 +82,21 @@ fn a_scenario_the_node_cannot_run_is_refused_before_it_joins() {
     }
     for (args, why) in [
         ("--timeout=-1", "--timeout -1: expected a finite number of seconds > 0"),
+        ("--duration 1e300", "--duration 1e300: expected a finite number of seconds > 0"),
+        ("--timeout inf", "--timeout inf: expected a finite number of seconds > 0"),
         ("--odom-topic /odom/", "--odom-topic: topic \"/odom/\": not a ROS 2 topic name"),
         ("--cmd-vel-topic 'cmd vel'", "--cmd-vel-topic: topic \"cmd vel\": not a ROS 2 topic name"),
         ("--node-name 9lives", "--node-name \"9lives\""),
     ] {
         let o = node(&format!("drive docs/turtlebot3-burger/tuned-30hz.toml --domain-id 13 {args}"));
+        assert_eq!(o.status.code(), Some(2), "{args}");
+        assert!(text(&o.stderr).contains(why), "{args}: {}", text(&o.stderr));
+    }
+    // A domain whose ports would overflow is refused by its flag, not a panic in DDS.
+    for (args, why) in
+        [("--domain-id 233", "233 is not in 0..=232"), ("--domain-id 65535", "65535 is not in 0..=232")]
+    {
+        let o = node(&format!("drive docs/turtlebot3-burger/tuned-30hz.toml {args}"));
         assert_eq!(o.status.code(), Some(2), "{args}");
         assert!(text(&o.stderr).contains(why), "{args}: {}", text(&o.stderr));
     }
