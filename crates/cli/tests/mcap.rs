@@ -58,6 +58,37 @@ fn a_recording_holds_the_runs_topics_and_is_replaced_only_when_it_is_waylays() {
 }
 
 #[test]
+fn a_recording_is_streamed_to_disk_and_a_signal_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("long.mcap");
+    // Ten minutes of the Burger: long enough to be stopped midway.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+        .args(["simulate", "scenarios/turtlebot3-burger.toml", "--set", "simulation.horizon=600"])
+        .args(["--mcap", rec.to_str().unwrap()])
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The recording grows on disk as the run goes, under a temporary name.
+    let partial = || {
+        std::fs::read_dir(dir.path()).unwrap().filter_map(Result::ok).map(|e| e.path()).collect::<Vec<_>>()
+    };
+    let start = std::time::Instant::now();
+    while !partial().iter().any(|p| p.metadata().is_ok_and(|m| m.len() > 100_000)) {
+        assert!(
+            start.elapsed().as_secs() < 60 && child.try_wait().unwrap().is_none(),
+            "no recording grew on disk"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(partial(), Vec::<PathBuf>::new());
+}
+
+#[test]
 #[ignore = "slow tier: the recording read by the mcap and rosbags Python packages (a venv; 6 s)"]
 fn independent_readers_decode_every_message_with_the_standard_definitions() {
     let python = std::env::var_os("WAYLAY_PYTHON")

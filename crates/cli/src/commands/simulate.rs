@@ -51,7 +51,7 @@ pub fn run(
         mcap::check(m, path)?;
     }
     let dir = out.map(OutDir::prepare).transpose()?;
-    let mut recording = mcap_out.map(|_| mcap::recorder(&file.scenario)).transpose()?;
+    let mut recording = mcap_out.map(|m| mcap::recorder(&file.scenario, m)).transpose()?;
     let (result, trace) = match &mut recording {
         Some(r) => run_watched(&file.scenario, file.trace_decimation, r)?,
         None => run_traced(&file.scenario, file.trace_decimation)?,

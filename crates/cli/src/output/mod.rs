@@ -70,15 +70,30 @@ pub(crate) fn parent_of(path: &Path) -> PathBuf {
 
 /// Writes `bytes` to a temporary file beside `path`, ready to be renamed onto it, with the mode
 /// `0666` less the umask.
-fn staged(path: &Path, bytes: &[u8]) -> CliResult<tempfile::NamedTempFile> {
+/// An empty temporary file beside `path` (its folder made if need be), mode `0666` less the
+/// umask, for content too large to hold in memory; [`persist`] puts it at `path`.
+pub fn temporary(path: &Path) -> CliResult<tempfile::NamedTempFile> {
     use std::os::unix::fs::PermissionsExt;
     let dir = parent_of(path);
     std::fs::create_dir_all(&dir).map_err(|e| CliError::io(&dir, e))?;
-    let mut tmp = tempfile::Builder::new()
+    tempfile::Builder::new()
         .prefix(TEMP_PREFIX)
         .permissions(std::fs::Permissions::from_mode(0o666))
         .tempfile_in(&dir)
-        .map_err(|e| CliError::io(&dir, e))?;
+        .map_err(|e| CliError::io(&dir, e))
+}
+
+/// Renames the written temporary file `tmp` to `path`, under [`write_atomic`]'s rule: what
+/// `path` names, if anything, must be a regular file.
+pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> CliResult<()> {
+    file::refuse_special(path).map_err(|why| CliError::Run(format!("{}: {why}", path.display())))?;
+    tmp.as_file().sync_all().map_err(|e| CliError::io(path, e))?;
+    tmp.persist(path).map_err(|e| CliError::io(path, e.error))?;
+    Ok(())
+}
+
+fn staged(path: &Path, bytes: &[u8]) -> CliResult<tempfile::NamedTempFile> {
+    let mut tmp = temporary(path)?;
     tmp.write_all(bytes).map_err(|e| CliError::io(path, e))?;
     tmp.as_file().sync_all().map_err(|e| CliError::io(path, e))?;
     Ok(tmp)
