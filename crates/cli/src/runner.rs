@@ -37,7 +37,7 @@ pub fn run_watched(
 }
 
 /// The checkpoint format this version writes and reads (3: a SHA-256 fingerprint and a seal).
-pub const CHECKPOINT_FORMAT: u32 = 3;
+pub const CHECKPOINT_FORMAT: u32 = 4;
 /// The largest checkpoint read (bytes).
 pub const MAX_CHECKPOINT_BYTES: u64 = 256 << 20;
 
@@ -51,10 +51,8 @@ pub struct Checkpoint {
     pub problem_fingerprint: String,
     /// The swarm's seed.
     pub seed: u64,
-    /// Simulations run so far.
-    pub runs: u64,
-    /// Failed simulations so far.
-    pub failures: u64,
+    /// What the runs so far came to.
+    pub counters: Counters,
     /// Wall-clock seconds so far.
     pub seconds: f64,
     /// The whole swarm.
@@ -100,6 +98,51 @@ pub fn fingerprint(file: &ScenarioFile, objective: &GainObjective) -> String {
         t.swarm
     );
     h.finish()
+}
+
+/// What a tuning's runs came to, carried across a checkpoint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Counters {
+    /// Simulations run (those stopped early among them).
+    pub runs: u64,
+    /// Simulations that failed (of those run to the end).
+    pub failures: u64,
+    /// Simulations stopped once their evaluation was proven no better than its bound.
+    pub stopped_runs: u64,
+    /// Simulated time run (ns).
+    pub simulated_ns: u64,
+    /// Simulated time the stopped runs skipped (ns).
+    pub skipped_ns: u64,
+}
+
+impl Counters {
+    /// These counts plus what `objective` counted.
+    pub fn plus(self, objective: &GainObjective) -> Self {
+        let (simulated, skipped) = objective.simulated_nanoseconds();
+        Self {
+            runs: self.runs.saturating_add(objective.runs()),
+            failures: self.failures.saturating_add(objective.failures()),
+            stopped_runs: self.stopped_runs.saturating_add(objective.stopped_runs()),
+            simulated_ns: self.simulated_ns.saturating_add(simulated),
+            skipped_ns: self.skipped_ns.saturating_add(skipped),
+        }
+    }
+
+    /// Whether the counts can be a tuning's (a hand edit may break them).
+    pub fn consistent(&self) -> bool {
+        self.failures.checked_add(self.stopped_runs).is_some_and(|n| n <= self.runs)
+    }
+
+    /// The share of the simulated time that stopping early skipped (0 to 1; 0 before any run).
+    pub fn skipped_share(&self) -> f64 {
+        let all = self.simulated_ns as f64 + self.skipped_ns as f64;
+        if all > 0.0 {
+            self.skipped_ns as f64 / all
+        } else {
+            0.0
+        }
+    }
 }
 
 /// A tuned parameter in the result.
@@ -156,6 +199,13 @@ pub struct TuneReport {
     pub runs: u64,
     /// Simulations that failed (diverged or left the command bound) and cost the penalty.
     pub failed_runs: u64,
+    /// Evaluations stopped once their partial cost proved them no better than the member's best
+    /// (the swarm's path and result are those of full evaluations).
+    pub evaluations_stopped_early: u64,
+    /// Simulations those evaluations stopped (or did not start).
+    pub runs_stopped_early: u64,
+    /// The share of the simulated time that stopping early skipped (0 to 1).
+    pub simulated_time_skipped: f64,
     /// Particles in the swarm, or members of the population.
     pub swarm_size: usize,
     /// Seed.
@@ -180,8 +230,8 @@ pub struct Tuned {
     pub scenario: Scenario<f64>,
     /// The swarm as it ended (for the checkpoint of an interrupted run).
     pub swarm: Swarm,
-    /// Simulations and failures counted in the saved swarm (before an interrupted iteration).
-    pub counters: (u64, u64),
+    /// What the runs of the saved swarm came to (before an interrupted iteration).
+    pub counters: Counters,
 }
 
 /// Progress on stderr, hidden when it is not a terminal or when quiet.
@@ -291,6 +341,9 @@ fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjec
         stop_reason: StopReason::Cancelled,
         runs: 0,
         failed_runs: 0,
+        evaluations_stopped_early: 0,
+        runs_stopped_early: 0,
+        simulated_time_skipped: 0.0,
         swarm_size: 0,
         seed: 0,
         seconds: 0.0,
@@ -306,12 +359,12 @@ fn start_swarm(
     objective: &GainObjective,
     start: Start,
     cancel: &AtomicBool,
-) -> CliResult<(Swarm, u64, (u64, u64, f64))> {
+) -> CliResult<(Swarm, u64, (Counters, f64))> {
     match start {
         Start::Resume(c) => {
             let mut s = c.swarm;
             s.resume();
-            Ok((s, c.seed, (c.runs, c.failures, c.seconds)))
+            Ok((s, c.seed, (c.counters, c.seconds)))
         }
         Start::Seed(seed) => {
             let s = Swarm::new(file.tune.swarm.clone(), objective.bounds(), seed, objective)
@@ -322,7 +375,7 @@ fn start_swarm(
                         .into(),
                 ));
             }
-            Ok((s, seed, (0, 0, 0.0)))
+            Ok((s, seed, (Counters::default(), 0.0)))
         }
     }
 }
@@ -338,17 +391,17 @@ pub fn tune_scenario(
     start: Start,
     cancel: &AtomicBool,
     bar: &ProgressBar,
-    save: &mut dyn FnMut(&Swarm, u64, u64, f64) -> CliResult<()>,
+    save: &mut dyn FnMut(&Swarm, Counters, f64) -> CliResult<()>,
 ) -> CliResult<Tuned> {
     let clock = Instant::now();
-    let (mut swarm, seed, (runs0, failures0, seconds0)) = start_swarm(file, objective, start, cancel)?;
+    let (mut swarm, seed, (counted, seconds0)) = start_swarm(file, objective, start, cancel)?;
     bar.set_length(file.tune.swarm.max_iterations_for(objective.params().len()) as u64);
     let mut show = |i: &IterationInfo<'_>| {
         bar.set_position(i.iteration as u64);
         bar.set_message(format!("best {:.6}", i.best_cost));
     };
     show(&swarm.info());
-    let mut counters = (runs0 + objective.runs(), failures0 + objective.failures());
+    let mut counters = counted.plus(objective);
     while swarm.stopped().is_none() {
         let before = swarm.clone();
         swarm.run_until(objective, &mut show, Some(cancel), 1);
@@ -359,13 +412,14 @@ pub fn tune_scenario(
             swarm.cancel();
             break;
         }
-        counters = (runs0 + objective.runs(), failures0 + objective.failures());
-        save(&swarm, counters.0, counters.1, seconds0 + clock.elapsed().as_secs_f64())?;
+        counters = counted.plus(objective);
+        save(&swarm, counters, seconds0 + clock.elapsed().as_secs_f64())?;
     }
     bar.finish_and_clear();
     let mut result = swarm.result();
     let polished = polish_stage(file, objective, &swarm, &mut result, cancel);
     let position = polished.as_ref().map_or(&result.best_position, |p| &p.position).clone();
+    let total = counted.plus(objective);
     let report = TuneReport {
         params: objective
             .params()
@@ -390,8 +444,11 @@ pub fn tune_scenario(
         iterations: result.iterations,
         evaluations: result.evaluations,
         stop_reason: result.stop_reason,
-        runs: runs0 + objective.runs(),
-        failed_runs: failures0 + objective.failures(),
+        runs: total.runs,
+        failed_runs: total.failures,
+        evaluations_stopped_early: result.stopped_early,
+        runs_stopped_early: total.stopped_runs,
+        simulated_time_skipped: total.skipped_share(),
         swarm_size: swarm.size(),
         seed,
         seconds: seconds0 + clock.elapsed().as_secs_f64(),
@@ -412,7 +469,5 @@ pub fn tune_once(
     bar: &ProgressBar,
 ) -> CliResult<Tuned> {
     let never = AtomicBool::new(false);
-    tune_scenario(file, scenario, objective, Start::Seed(file.tune.seed), &never, bar, &mut |_, _, _, _| {
-        Ok(())
-    })
+    tune_scenario(file, scenario, objective, Start::Seed(file.tune.seed), &never, bar, &mut |_, _, _| Ok(()))
 }

@@ -141,6 +141,12 @@ fn tune_writes_a_result_a_plot_and_a_scenario_ready_for_simulate() {
     assert_eq!(r["stop_reason"], "max_iterations");
     assert_eq!(r["best_history"].as_array().unwrap().len(), 5);
     assert_eq!(r["evaluations"], 8 * 5);
+    // The four iterations' evaluations ran under their member's best; the initial swarm's did not.
+    let stopped = r["evaluations_stopped_early"].as_u64().unwrap();
+    assert!(stopped > 0 && stopped <= 8 * 4, "{stopped}");
+    let skipped = r["simulated_time_skipped"].as_f64().unwrap();
+    assert!(skipped > 0.0 && skipped < 1.0, "{skipped}");
+    assert!(printed.contains(&format!("stopped early: {stopped} evaluations")), "{printed}");
     assert!(std::fs::read_to_string(out.join("convergence.svg")).unwrap().contains("<polyline"));
     // The tuned scenario simulates to the tuned cost.
     let s: Value =
@@ -213,6 +219,9 @@ fn interrupted_tune_saves_its_state_and_resumes_exactly() {
         "stop_reason",
         "runs",
         "failed_runs",
+        "evaluations_stopped_early",
+        "runs_stopped_early",
+        "simulated_time_skipped",
     ] {
         assert_eq!(whole[key], resumed[key], "{key}");
     }

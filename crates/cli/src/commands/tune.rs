@@ -5,7 +5,7 @@ use crate::error::{CliError, CliResult};
 use crate::export::{figures, json};
 use crate::output::{check_replaceable, read_bounded, write_atomic, write_new, OutDir};
 use crate::runner::{
-    fingerprint, progress_bar, tune_scenario, Checkpoint, Start, TuneReport, CHECKPOINT_FORMAT,
+    fingerprint, progress_bar, tune_scenario, Checkpoint, Counters, Start, TuneReport, CHECKPOINT_FORMAT,
     MAX_CHECKPOINT_BYTES,
 };
 use crate::say;
@@ -85,6 +85,14 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
         r.seconds,
         r.threads
     );
+    if r.evaluations_stopped_early > 0 {
+        say!(
+            "stopped early: {} evaluations ({} runs) proven no better than their member's best, {:.0} % of the simulated time skipped",
+            r.evaluations_stopped_early,
+            r.runs_stopped_early,
+            100.0 * r.simulated_time_skipped
+        );
+    }
     say!("stopped: {}", r.stop_reason.describe());
     Ok(())
 }
@@ -131,7 +139,7 @@ fn read_checkpoint(
         )));
     }
     c.swarm.verify(&file.tune.swarm, &objective.bounds()).map_err(|e| bad(e.to_string()))?;
-    if !(c.seconds.is_finite() && c.seconds >= 0.0) || c.failures > c.runs {
+    if !(c.seconds.is_finite() && c.seconds >= 0.0 && c.counters.consistent()) {
         return Err(bad("the checkpoint's counters are not consistent".into()));
     }
     if !c.seal_holds() {
@@ -180,8 +188,8 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
     let cancel = crate::interrupt::cancel_flag();
     objective.set_cancel(Arc::clone(&cancel));
     let saver = Saver { fingerprint: fingerprint(&file, &objective), seed: start.seed() };
-    let mut save = |swarm: &Swarm, runs: u64, failures: u64, seconds: f64| match &args.checkpoint {
-        Some(p) => saver.write(p, swarm, (runs, failures), seconds),
+    let mut save = |swarm: &Swarm, counters: Counters, seconds: f64| match &args.checkpoint {
+        Some(p) => saver.write(p, swarm, counters, seconds),
         None => Ok(()),
     };
     let bar = progress_bar(0, args.quiet, "tuning");
@@ -227,13 +235,12 @@ struct Saver {
 }
 
 impl Saver {
-    fn text(&self, swarm: &Swarm, (runs, failures): (u64, u64), seconds: f64) -> CliResult<String> {
+    fn text(&self, swarm: &Swarm, counters: Counters, seconds: f64) -> CliResult<String> {
         let c = Checkpoint {
             format: CHECKPOINT_FORMAT,
             problem_fingerprint: self.fingerprint.clone(),
             seed: self.seed,
-            runs,
-            failures,
+            counters,
             seconds,
             swarm: swarm.clone(),
             seal: String::new(),
@@ -241,11 +248,11 @@ impl Saver {
         c.to_sealed_json().map_err(CliError::run)
     }
 
-    fn write(&self, to: &Path, swarm: &Swarm, counters: (u64, u64), seconds: f64) -> CliResult<()> {
+    fn write(&self, to: &Path, swarm: &Swarm, counters: Counters, seconds: f64) -> CliResult<()> {
         write_atomic(to, self.text(swarm, counters, seconds)?.as_bytes())
     }
 
-    fn write_new(&self, to: &Path, swarm: &Swarm, counters: (u64, u64), seconds: f64) -> CliResult<PathBuf> {
+    fn write_new(&self, to: &Path, swarm: &Swarm, counters: Counters, seconds: f64) -> CliResult<PathBuf> {
         write_new(to, self.text(swarm, counters, seconds)?.as_bytes())
     }
 }

@@ -21,7 +21,11 @@ impl Constraint {
     /// How far a run with metrics `m` is beyond the bound, relative to the bound (0 within it):
     /// `max(0, value - max) / max(|max|, 1e-12)`.
     pub fn violation(&self, m: &Metrics<f64>, horizon: f64) -> f64 {
-        let v = self.metric.value(m, horizon);
+        self.violation_of(self.metric.value(m, horizon))
+    }
+
+    /// The violation of a metric's `value`, which grows with it.
+    fn violation_of(&self, v: f64) -> f64 {
         if v.is_nan() {
             return f64::INFINITY;
         }
@@ -71,6 +75,33 @@ impl Cost {
     /// The summed relative violation of the constraints (0 when every one holds).
     pub fn violation(&self, m: &Metrics<f64>, horizon: f64) -> f64 {
         self.constraints.iter().map(|c| c.violation(m, horizon)).sum()
+    }
+
+    /// Whether [`Cost::lower_bound`] holds: every weight is non-negative (and finite), so that
+    /// the cost only grows with each metric.
+    pub fn grows_with_its_metrics(&self) -> bool {
+        let ok = |w: f64| w.is_finite() && w >= 0.0;
+        self.terms.iter().all(|(_, w)| ok(*w)) && ok(self.constraint_weight)
+    }
+
+    /// A lower bound on the cost at the end of a run whose metrics at time `now` (s) are `m`:
+    /// [`Cost::value`] with each metric at its [`Metric::lower_bound`]. The same sums in the
+    /// same order as `value`, of terms each no larger than `value`'s, so no larger in floating
+    /// point either; it holds when [`Cost::grows_with_its_metrics`].
+    ///
+    /// ```
+    /// use waylay_core::sim::Metrics;
+    /// use waylay_core::tune::{Cost, Metric};
+    /// let cost = Cost { terms: vec![(Metric::ConvergenceTracking, 1.0), (Metric::ItseTracking, 0.5)], ..Cost::from(Metric::ItseTracking) };
+    /// let mut m = Metrics::<f64>::default();
+    /// m.tracking.itse = 2.0;
+    /// assert_eq!(cost.lower_bound(&m, 3.0, 10.0), 3.0 + 0.5 * 2.0);
+    /// ```
+    pub fn lower_bound(&self, m: &Metrics<f64>, now: f64, horizon: f64) -> f64 {
+        let base: f64 = self.terms.iter().map(|(metric, w)| w * metric.lower_bound(m, now, horizon)).sum();
+        let violation: f64 =
+            self.constraints.iter().map(|c| c.violation_of(c.metric.lower_bound(m, now, horizon))).sum();
+        base + self.constraint_weight * violation
     }
 
     /// In words: `itse_tracking`, or `itse_tracking + 1e-5 torque_energy`, with the constraints.

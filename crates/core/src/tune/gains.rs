@@ -114,6 +114,9 @@ pub struct GainObjective {
     pub cvar_fraction: f64,
     runs: AtomicU64,
     failures: AtomicU64,
+    stopped: StopCounts,
+    /// The order bounded evaluations run the cases in (`early_stop.rs`).
+    pub(super) case_order: std::sync::OnceLock<Vec<usize>>,
     cancel: Option<Arc<AtomicBool>>,
 }
 
@@ -166,6 +169,8 @@ impl GainObjective {
             cvar_fraction: 0.1,
             runs: AtomicU64::new(0),
             failures: AtomicU64::new(0),
+            stopped: StopCounts::default(),
+            case_order: std::sync::OnceLock::new(),
             cancel: None,
         })
     }
@@ -184,6 +189,8 @@ impl GainObjective {
             cvar_fraction: 0.1,
             runs: AtomicU64::new(0),
             failures: AtomicU64::new(0),
+            stopped: StopCounts::default(),
+            case_order: std::sync::OnceLock::new(),
             cancel: None,
         }
     }
@@ -234,30 +241,133 @@ impl GainObjective {
 
     /// The cost of one scenario, `None` for a failed (or cancelled) run.
     pub fn scenario_cost(&self, scenario: &Scenario<f64>, x: &[f64]) -> Option<f64> {
+        match self.run_case(scenario, x, |_| false) {
+            Case::Cost(c) => Some(c),
+            Case::Failed | Case::Stopped => None,
+        }
+    }
+
+    /// Runs one case with the parameters `x`; every [`WATCH_EVERY`] steps `stop` sees the
+    /// simulation and may end the run ([`Case::Stopped`]).
+    pub(super) fn run_case(
+        &self,
+        scenario: &Scenario<f64>,
+        x: &[f64],
+        mut stop: impl FnMut(&Simulation<f64>) -> bool,
+    ) -> Case {
         let s = self.apply(scenario, x);
         let horizon = s.horizon;
-        let mut sim = Simulation::new(s).ok()?;
+        let Ok(mut sim) = Simulation::new(s) else { return Case::Failed };
         let mut steps = 0_u32;
-        while sim.step(&mut ()).ok()? {
+        loop {
+            match sim.step(&mut ()) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(_) => return Case::Failed,
+            }
             steps = steps.wrapping_add(1);
-            if steps.is_multiple_of(4096) && self.cancelled() {
-                return None;
+            if steps.is_multiple_of(WATCH_EVERY) {
+                if steps.is_multiple_of(4096) && self.cancelled() {
+                    return Case::Failed;
+                }
+                if stop(&sim) {
+                    return Case::Stopped;
+                }
             }
         }
         let metrics = sim.metrics();
         let c = self.cost.value(&metrics, horizon);
-        (c.is_finite() && metrics.first_non_finite().is_none()).then_some(c)
+        if c.is_finite() && metrics.first_non_finite().is_none() {
+            Case::Cost(c)
+        } else {
+            Case::Failed
+        }
     }
 
-    /// Runs evaluated so far.
+    /// The cost of the cases' costs, combined by the aggregate (`costs` is reordered).
+    pub(super) fn aggregate_of(&self, costs: &mut [f64]) -> f64 {
+        match self.aggregate {
+            Aggregate::Mean => costs.iter().map(|c| c / costs.len() as f64).sum(),
+            Aggregate::Worst => costs.iter().copied().fold(f64::MIN, f64::max),
+            Aggregate::Cvar => cvar(costs, self.cvar_fraction),
+        }
+    }
+
+    /// The cost of a case's outcome, counting the run (and the failure).
+    pub(super) fn count(&self, case: Case) -> f64 {
+        self.runs.fetch_add(1, Ordering::Relaxed);
+        match case {
+            Case::Cost(c) => c,
+            Case::Failed => {
+                self.failures.fetch_add(1, Ordering::Relaxed);
+                self.penalty
+            }
+            // Its evaluation is `NotBelow`: this number is never used.
+            Case::Stopped => {
+                self.stopped.runs.fetch_add(1, Ordering::Relaxed);
+                self.penalty
+            }
+        }
+    }
+
+    /// Runs evaluated so far (those stopped early among them).
     pub fn runs(&self) -> u64 {
         self.runs.load(Ordering::Relaxed)
     }
 
-    /// Runs that failed so far.
+    /// Runs that failed so far (of those run to the end).
     pub fn failures(&self) -> u64 {
         self.failures.load(Ordering::Relaxed)
     }
+
+    /// Runs stopped early so far: their evaluation was proven no better than its bound
+    /// ([`Objective::cost_below`]).
+    pub fn stopped_runs(&self) -> u64 {
+        self.stopped.runs.load(Ordering::Relaxed)
+    }
+
+    /// Counts a run of `horizon` seconds simulated to `reached` (s).
+    pub(super) fn account(&self, horizon: f64, reached: f64) {
+        let ns = |s: f64| (s.max(0.0) * 1e9) as u64;
+        let reached = reached.min(horizon);
+        self.stopped.simulated_ns.fetch_add(ns(reached), Ordering::Relaxed);
+        self.stopped.skipped_ns.fetch_add(ns(horizon - reached), Ordering::Relaxed);
+    }
+
+    /// Simulated seconds so far, and the seconds that stopped runs skipped (s).
+    pub fn simulated_seconds(&self) -> (f64, f64) {
+        let (simulated, skipped) = self.simulated_nanoseconds();
+        (simulated as f64 * 1e-9, skipped as f64 * 1e-9)
+    }
+
+    /// [`GainObjective::simulated_seconds`] in whole nanoseconds, which add up exactly.
+    pub fn simulated_nanoseconds(&self) -> (u64, u64) {
+        let ns = |a: &AtomicU64| a.load(Ordering::Relaxed);
+        (ns(&self.stopped.simulated_ns), ns(&self.stopped.skipped_ns))
+    }
+}
+
+/// How often (integration steps) a run is looked at: whether its evaluation is proven above its
+/// bound, whether it was cancelled (every 4096).
+pub(super) const WATCH_EVERY: u32 = 256;
+
+/// What a case's run came to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Case {
+    /// Its cost.
+    Cost(f64),
+    /// It failed (diverged, left the command bound, or was cancelled).
+    Failed,
+    /// It was stopped: the evaluation it belongs to was proven no lower than its bound.
+    Stopped,
+}
+
+/// The counts of early stopping.
+#[derive(Debug, Default)]
+pub(super) struct StopCounts {
+    pub(super) runs: AtomicU64,
+    pub(super) simulated_ns: AtomicU64,
+    pub(super) skipped_ns: AtomicU64,
 }
 
 /// Bounds were checked in `GainObjective::new`; this cannot be reached, but must not panic.
@@ -287,30 +397,30 @@ pub fn cvar(costs: &mut [f64], fraction: f64) -> f64 {
 /// point at a time, so its cases are all the work there is), so the cost does not depend on the
 /// thread count.
 #[cfg(not(target_arch = "wasm32"))]
-fn map_cases(cases: &[Scenario<f64>], f: impl Fn(&Scenario<f64>) -> f64 + Sync + Send) -> Vec<f64> {
+pub(super) fn map_cases<R: Send>(
+    cases: &[Scenario<f64>],
+    f: impl Fn(usize, &Scenario<f64>) -> R + Sync + Send,
+) -> Vec<R> {
     use rayon::prelude::*;
-    cases.par_iter().map(f).collect()
+    cases.par_iter().enumerate().map(|(i, s)| f(i, s)).collect()
 }
 
 /// The browser's module has one thread, and rayon's ordered collect would add 28 KB to it.
 #[cfg(target_arch = "wasm32")]
-fn map_cases(cases: &[Scenario<f64>], f: impl Fn(&Scenario<f64>) -> f64) -> Vec<f64> {
-    cases.iter().map(f).collect()
+fn map_cases(cases: &[Scenario<f64>], f: impl Fn(usize, &Scenario<f64>) -> f64) -> Vec<f64> {
+    cases.iter().enumerate().map(|(i, s)| f(i, s)).collect()
 }
 
 impl Objective for GainObjective {
     fn cost(&self, x: &[f64]) -> f64 {
-        let mut costs = map_cases(&self.scenarios, |s| {
-            self.runs.fetch_add(1, Ordering::Relaxed);
-            self.scenario_cost(s, x).unwrap_or_else(|| {
-                self.failures.fetch_add(1, Ordering::Relaxed);
-                self.penalty
-            })
+        let mut costs = map_cases(&self.scenarios, |_, s| {
+            self.account(s.horizon, s.horizon);
+            self.count(self.run_case(s, x, |_| false))
         });
-        match self.aggregate {
-            Aggregate::Mean => costs.iter().map(|c| c / costs.len() as f64).sum(),
-            Aggregate::Worst => costs.iter().copied().fold(f64::MIN, f64::max),
-            Aggregate::Cvar => cvar(&mut costs, self.cvar_fraction),
-        }
+        self.aggregate_of(&mut costs)
+    }
+
+    fn cost_below(&self, x: &[f64], bound: f64) -> super::Bounded {
+        self.cost_within(x, bound)
     }
 }

@@ -65,6 +65,32 @@ impl Metric {
         self.measured(m).unwrap_or(horizon)
     }
 
+    /// A lower bound on the metric's value at the end of a run whose metrics at time `now` (s)
+    /// are `m` (the horizon `horizon`, s): every metric but the convergence times only grows
+    /// as a run goes on (integrals of non-negative terms, total variations, peaks; each step
+    /// adds a non-negative number or takes a maximum, which rounding cannot make smaller), so
+    /// its value so far; a convergence time is at least the time the error last left its
+    /// thresholds, or `now` while it is outside them, and at most the horizon.
+    ///
+    /// ```
+    /// use waylay_core::sim::Metrics;
+    /// use waylay_core::tune::Metric;
+    /// let mut m = Metrics::<f64>::default();
+    /// m.tracking.itse = 0.5;
+    /// assert_eq!(Metric::ItseTracking.lower_bound(&m, 2.0, 10.0), 0.5);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&m, 2.0, 10.0), 2.0);
+    /// m.tracking.convergence_time = Some(1.5);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&m, 2.0, 10.0), 1.5);
+    /// ```
+    pub fn lower_bound(&self, m: &Metrics<f64>, now: f64, horizon: f64) -> f64 {
+        match self {
+            Self::ConvergenceTracking | Self::ConvergenceControl => {
+                self.measured(m).unwrap_or(now).min(horizon)
+            }
+            _ => self.value(m, horizon),
+        }
+    }
+
     /// The metric's value as measured: `None` for a convergence that did not happen (yet), and
     /// for a torque metric of a plant without torques.
     pub fn measured(&self, m: &Metrics<f64>) -> Option<f64> {

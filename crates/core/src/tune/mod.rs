@@ -11,6 +11,7 @@
 //! ```
 
 mod cost;
+mod early_stop;
 mod gains;
 mod landscape;
 mod metric;
@@ -24,7 +25,7 @@ pub use cost::{Constraint, Cost};
 pub use gains::{cvar, default_params, Aggregate, GainObjective, TunedParam};
 pub use landscape::{landscape, Landscape};
 pub use metric::Metric;
-pub use objective::Objective;
+pub use objective::{Bounded, Objective};
 pub use options::{Bounds, Evolution, InertiaRule, Mutation, Optimizer, SwarmOptions, TuneError};
 pub use polish::{polish, PolishOptions, PolishResult};
 pub use report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};

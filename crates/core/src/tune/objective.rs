@@ -1,10 +1,29 @@
 //! The cost function the swarm minimizes.
 
+/// What an evaluation under a bound found: the cost, or the proof that it is no lower than the
+/// bound (the run stopped as soon as its partial cost showed it, and its cost was not computed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bounded {
+    /// The cost, evaluated to the end.
+    Cost(f64),
+    /// The cost is at least the bound.
+    NotBelow,
+}
+
 /// A cost function of a position (one value per tuned variable). Evaluated from several threads
 /// at once. A non-finite cost counts as the worst cost.
 pub trait Objective: Sync {
     /// The cost at `x` (lower is better).
     fn cost(&self, x: &[f64]) -> f64;
+
+    /// The cost at `x`, or [`Bounded::NotBelow`] once it is proven to be at least `bound` (s,
+    /// or whatever unit the cost has): a swarm only compares a new cost with a bound it already
+    /// holds, and needs no more than that comparison. An answer of `NotBelow` must be exact:
+    /// the cost [`Objective::cost`] gives at `x` is `>= bound`. The default evaluates the cost.
+    fn cost_below(&self, x: &[f64], bound: f64) -> Bounded {
+        let _ = bound;
+        Bounded::Cost(self.cost(x))
+    }
 }
 
 impl<F: Fn(&[f64]) -> f64 + Sync + ?Sized> Objective for F {

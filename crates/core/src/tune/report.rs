@@ -43,7 +43,8 @@ pub struct IterationInfo<'a> {
     pub best_cost: f64,
     /// Best position so far.
     pub best_position: &'a [f64],
-    /// Mean cost of the swarm's current positions (failed runs at the worst cost excluded).
+    /// Mean cost of the swarm's current positions (failed runs at the worst cost, and
+    /// evaluations stopped at their bound, excluded).
     pub mean_cost: f64,
     /// Inertia `W` for the next iteration.
     pub inertia: f64,
@@ -80,10 +81,15 @@ pub struct SwarmResult {
     pub iterations: usize,
     /// Objective evaluations.
     pub evaluations: u64,
+    /// Of these, the evaluations stopped once they were proven no better than their member's
+    /// best ([`crate::tune::Objective::cost_below`]).
+    #[serde(default)]
+    pub stopped_early: u64,
     /// Why it stopped.
     pub stop_reason: StopReason,
     /// Best cost after each iteration, starting with the initial swarm.
     pub best_history: Vec<f64>,
-    /// Mean cost of the swarm after each iteration.
+    /// Mean cost of the swarm's evaluations after each iteration (those stopped at their
+    /// bound, and failed runs, left out).
     pub mean_history: Vec<f64>,
 }

@@ -2,7 +2,7 @@
 //! evolution moves the same population in its own way (`evolution.rs`).
 
 use super::report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
-use super::{Bounds, InertiaRule, Objective, Optimizer, SwarmOptions, TuneError};
+use super::{Bounded, Bounds, InertiaRule, Objective, Optimizer, SwarmOptions, TuneError};
 use core::sync::atomic::{AtomicBool, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -62,6 +62,9 @@ pub struct Swarm {
     best_history: Vec<f64>,
     mean_history: Vec<f64>,
     evaluations: u64,
+    /// Evaluations stopped once they were proven no better than their member's best.
+    #[serde(default)]
+    stopped_early: u64,
     elapsed: f64,
     rng: ChaCha8Rng,
     stopped: Option<StopReason>,
@@ -91,8 +94,33 @@ fn evaluate(objective: &(impl Objective + ?Sized), xs: &[Vec<f64>]) -> Vec<f64> 
     }
 }
 
-fn mean_of(costs: &[f64]) -> f64 {
-    let ok: Vec<f64> = costs.iter().copied().filter(|c| *c < WORST).collect();
+/// Each position's cost under its member's best cost `bounds[i]`, the only number the
+/// selection compares it with: `None` where the objective proved it no lower than that bound,
+/// which changes nothing a full evaluation would have (a cost `>=` the member's best replaces
+/// neither it nor the swarm's best).
+fn evaluate_below(
+    objective: &(impl Objective + ?Sized),
+    xs: &[Vec<f64>],
+    bounds: &[f64],
+) -> Vec<Option<f64>> {
+    let one = |(x, &bound): (&Vec<f64>, &f64)| match objective.cost_below(x, bound) {
+        Bounded::Cost(c) => Some(sanitize(c)),
+        Bounded::NotBelow => None,
+    };
+    #[cfg(not(target_family = "wasm"))]
+    {
+        xs.par_iter().zip(bounds).map(one).collect()
+    }
+    #[cfg(target_family = "wasm")]
+    {
+        xs.iter().zip(bounds).map(one).collect()
+    }
+}
+
+/// The mean of the costs evaluated to the end (failed runs, at the worst cost, and evaluations
+/// stopped at their bound left out).
+fn mean_of(costs: &[Option<f64>]) -> f64 {
+    let ok: Vec<f64> = costs.iter().flatten().copied().filter(|c| *c < WORST).collect();
     if ok.is_empty() {
         WORST
     } else {
@@ -129,7 +157,7 @@ impl Swarm {
             f.iter().enumerate().fold((0, WORST), |acc, (i, &c)| if c < acc.1 { (i, c) } else { acc });
         let min_neighborhood = ((n as f64 * options.min_neighbors_fraction).floor() as usize).max(2);
         let best = x.get(bi).cloned().unwrap_or_else(|| lo.clone());
-        let mean = mean_of(&f);
+        let mean = mean_of(&f.iter().copied().map(Some).collect::<Vec<_>>());
         Ok(Self {
             inertia: options.inertia_range.1,
             options,
@@ -147,6 +175,7 @@ impl Swarm {
             best_history: std::vec![bc],
             mean_history: std::vec![mean],
             evaluations: n as u64,
+            stopped_early: 0,
             elapsed: started.seconds(),
             rng,
             stopped: None,
@@ -228,10 +257,12 @@ impl Swarm {
             Optimizer::ParticleSwarm => self.fly(),
             Optimizer::DifferentialEvolution(e) => self.evolve(&e),
         }
-        let f = evaluate(objective, &self.x);
+        let f = evaluate_below(objective, &self.x, &self.pf);
         self.evaluations += n as u64;
+        self.stopped_early += f.iter().filter(|c| c.is_none()).count() as u64;
         let mut improved = false;
-        for (((&c, x), p), pf) in f.iter().zip(&self.x).zip(self.p.iter_mut()).zip(self.pf.iter_mut()) {
+        for (((c, x), p), pf) in f.iter().zip(&self.x).zip(self.p.iter_mut()).zip(self.pf.iter_mut()) {
+            let Some(c) = *c else { continue };
             if c < *pf {
                 *pf = c;
                 p.clone_from(x);
@@ -401,6 +432,7 @@ impl Swarm {
             best_cost: self.best_cost,
             iterations: self.iteration,
             evaluations: self.evaluations,
+            stopped_early: self.stopped_early,
             stop_reason: self.stopped.unwrap_or(StopReason::Cancelled),
             best_history: self.best_history.clone(),
             mean_history: self.mean_history.clone(),

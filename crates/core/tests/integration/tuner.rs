@@ -211,3 +211,131 @@ fn time_limit_stops_the_run() {
     let r = Swarm::new(options, bounds, 1, &slow).unwrap().run(&slow, &mut ());
     assert_eq!((r.stop_reason, r.iterations), (StopReason::TimeLimit, 1));
 }
+
+/// Three cases of the paper's scenario from other starts, 2 s each, tuned on `cost`.
+fn robust(cost: waylay_core::tune::Cost, aggregate: Aggregate) -> GainObjective {
+    let starts = [(0.0, 0.0, 0.0), (-3.0, 2.0, 1.5), (4.0, -4.0, -2.5)];
+    let cases = starts
+        .iter()
+        .map(|&(x, y, theta)| {
+            let mut s = Scenario { horizon: 2.0, ..Scenario::paper() };
+            s.initial_pose = waylay_core::Pose { x, y, theta };
+            s.limits.torque = Some(40.0);
+            s
+        })
+        .collect();
+    let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
+    let mut o = GainObjective::new(cases, vec![p("g1"), p("g2")], cost, aggregate).unwrap();
+    o.cvar_fraction = 0.5;
+    o
+}
+
+/// Issue 29: an evaluation stopped once its partial cost reaches its member's best changes
+/// nothing of the swarm (its path, best point and best cost, its stop), for both optimizers,
+/// every aggregate, a cost that only grows and one with a convergence time and a constraint;
+/// and it does stop evaluations.
+#[test]
+fn evaluations_stopped_at_their_bound_leave_the_swarm_bit_identical() {
+    use waylay_core::tune::{Constraint, Cost, Evolution, Optimizer};
+    let composite = Cost {
+        terms: vec![
+            (Metric::ConvergenceTracking, 1.0),
+            (Metric::ItseTracking, 0.01),
+            (Metric::TorqueEnergy, 1e-4),
+        ],
+        constraints: vec![Constraint { metric: Metric::PeakTorque, max: 30.0 }],
+        constraint_weight: 2.0,
+    };
+    let optimizers = [Optimizer::ParticleSwarm, Optimizer::DifferentialEvolution(Evolution::default())];
+    let mut stopped = 0;
+    for (k, (cost, aggregate)) in [Cost::from(Metric::ItseTracking), composite]
+        .into_iter()
+        .flat_map(|c| Aggregate::ALL.map(|a| (c.clone(), a)))
+        .enumerate()
+    {
+        let objective = robust(cost, aggregate);
+        let full = |x: &[f64]| objective.cost(x);
+        for (seed, optimizer) in optimizers.iter().enumerate() {
+            let seed = (k * 2 + seed) as u64;
+            let options = SwarmOptions {
+                swarm_size: Some(8),
+                max_iterations: Some(6),
+                optimizer: *optimizer,
+                ..SwarmOptions::default()
+            };
+            let bounds = objective.bounds();
+            let bounded = Swarm::new(options.clone(), bounds.clone(), seed, &objective)
+                .unwrap()
+                .run(&objective, &mut ());
+            let whole = Swarm::new(options, bounds, seed, &full).unwrap().run(&full, &mut ());
+            let what = format!(
+                "{} of {}, {}, seed {seed}",
+                aggregate.name(),
+                objective.run_cost().describe(),
+                optimizer.name()
+            );
+            assert_eq!(bounded.best_position, whole.best_position, "{what}");
+            assert_eq!(bounded.best_cost.to_bits(), whole.best_cost.to_bits(), "{what}");
+            assert_eq!(bounded.best_history, whole.best_history, "{what}");
+            assert_eq!(
+                (bounded.iterations, bounded.evaluations, bounded.stop_reason),
+                (whole.iterations, whole.evaluations, whole.stop_reason),
+                "{what}"
+            );
+            assert_eq!(whole.stopped_early, 0, "{what}");
+            stopped += bounded.stopped_early;
+        }
+    }
+    assert!(stopped > 50, "only {stopped} evaluations stopped early");
+}
+
+/// The counts of early stopping: every case is a run, stopped or not; the skipped time is what
+/// the stopped runs did not simulate.
+#[test]
+fn a_stopped_evaluation_is_counted_with_the_time_it_skipped() {
+    use waylay_core::tune::Bounded;
+    let objective = robust(Metric::ItseTracking.into(), Aggregate::Mean);
+    let x = [13.1741, 32.7398];
+    let cost = objective.cost(&x);
+    assert_eq!(
+        objective.cost_below(&x, cost * 1.000001),
+        Bounded::Cost(cost),
+        "below the bound: the cost itself"
+    );
+    assert_eq!(objective.cost_below(&x, f64::INFINITY), Bounded::Cost(cost));
+    let (simulated, skipped) = objective.simulated_seconds();
+    assert_eq!((objective.runs(), objective.stopped_runs(), skipped), (9, 0, 0.0));
+    assert!((simulated - 18.0).abs() < 1e-6, "{simulated}");
+    assert_eq!(objective.cost_below(&x, cost * 0.5), Bounded::NotBelow);
+    let (simulated, skipped) = objective.simulated_seconds();
+    assert_eq!(objective.runs(), 12);
+    assert!(objective.stopped_runs() >= 1 && skipped > 0.0, "{skipped}");
+    assert!((simulated + skipped - 24.0).abs() < 1e-6, "{simulated} + {skipped}");
+}
+
+/// The polish's reflected, expanded and contracted points are evaluated under the one cost each
+/// is compared with: the polish ends where full evaluations take it, bit for bit.
+#[test]
+fn the_polish_under_bounds_ends_where_full_evaluations_take_it() {
+    use waylay_core::tune::{polish, Constraint, Cost, PolishOptions};
+    let composite = Cost {
+        terms: vec![(Metric::ConvergenceTracking, 1.0), (Metric::ItseTracking, 0.01)],
+        constraints: vec![Constraint { metric: Metric::PeakTorque, max: 30.0 }],
+        constraint_weight: 2.0,
+    };
+    let mut stopped = 0;
+    for (cost, aggregate) in [Cost::from(Metric::ItseTracking), composite]
+        .into_iter()
+        .flat_map(|c| Aggregate::ALL.map(|a| (c.clone(), a)))
+    {
+        let objective = robust(cost, aggregate);
+        let full = |x: &[f64]| objective.cost(x);
+        let start = [20.0, 60.0];
+        let opts = PolishOptions { max_evaluations: 60, ..PolishOptions::default() };
+        let bounded = polish(&objective, &objective.bounds(), &start, objective.cost(&start), opts);
+        let whole = polish(&full, &objective.bounds(), &start, objective.cost(&start), opts);
+        assert_eq!(bounded, whole, "{}", aggregate.name());
+        stopped += objective.stopped_runs();
+    }
+    assert!(stopped > 0, "no run stopped early");
+}

@@ -48,6 +48,7 @@ impl Swarm {
             || self.mean_history.len() != self.iteration + 1
             || self.evaluations != (n as u64).saturating_mul(self.iteration as u64 + 1)
             || self.stall_counter > self.iteration
+            || self.stopped_early > self.evaluations
         {
             return bad("the iteration, the histories and the evaluations disagree");
         }
