@@ -29,4 +29,4 @@ pub use objective::{Bounded, Objective};
 pub use options::{Bounds, Evolution, InertiaRule, Mutation, Optimizer, SwarmOptions, TuneError};
 pub use polish::{polish, PolishOptions, PolishResult};
 pub use report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
-pub use swarm::Swarm;
+pub use swarm::{Initial, Swarm};

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 /// Wall-clock time for `max_time`; the browser's wasm has no clock (`Instant::now` panics there),
 /// so there the elapsed time stays 0 and `max_time` never fires.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 struct Clock(#[cfg(not(target_family = "wasm"))] std::time::Instant);
 
 impl Clock {
@@ -37,6 +37,7 @@ impl Clock {
         }
     }
 }
+use std::format;
 use std::vec::Vec;
 
 mod evolution;
@@ -68,6 +69,23 @@ pub struct Swarm {
     elapsed: f64,
     rng: ChaCha8Rng,
     stopped: Option<StopReason>,
+    /// Whether the population moved ([`Swarm::ask`]) and waits for its costs.
+    #[serde(default)]
+    asked: bool,
+    #[serde(skip)]
+    asked_at: Option<Clock>,
+}
+
+/// The initial swarm before its costs are known: [`Swarm::initial`]'s positions, to evaluate
+/// anywhere, then [`Initial::tell`].
+#[derive(Clone, Debug)]
+pub struct Initial {
+    options: SwarmOptions,
+    bounds: Bounds,
+    x: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    rng: ChaCha8Rng,
+    started: Clock,
 }
 
 /// A non-finite cost counts as the worst cost (finite, so that checkpoints stay valid JSON).
@@ -128,44 +146,34 @@ fn mean_of(costs: &[Option<f64>]) -> f64 {
     }
 }
 
-impl Swarm {
-    /// Creates and evaluates the initial swarm: positions uniform in the bounds, velocities
-    /// uniform in `[-span, span]` (iteration 0).
-    pub fn new(
-        options: SwarmOptions,
-        bounds: Bounds,
-        seed: u64,
-        objective: &(impl Objective + ?Sized),
-    ) -> Result<Self, TuneError> {
-        options.check()?;
-        let started = Clock::start();
-        let nvars = bounds.len();
-        let n = options.swarm_size_for(nvars);
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let (lo, hi) = (bounds.lower().to_vec(), bounds.upper().to_vec());
-        let mut x = Vec::with_capacity(n);
-        let mut v = Vec::with_capacity(n);
-        for _ in 0..n {
-            let xi: Vec<f64> = lo.iter().zip(&hi).map(|(l, h)| l + (h - l) * rng.random::<f64>()).collect();
-            let vi: Vec<f64> =
-                lo.iter().zip(&hi).map(|(l, h)| (h - l) * (2.0 * rng.random::<f64>() - 1.0)).collect();
-            x.push(xi);
-            v.push(vi);
+impl Initial {
+    /// The positions to evaluate, one per member.
+    pub fn positions(&self) -> &[Vec<f64>] {
+        &self.x
+    }
+
+    /// The swarm at iteration 0, given each position's cost (in the order of
+    /// [`Initial::positions`]; a non-finite cost counts as the worst).
+    pub fn tell(self, costs: &[f64]) -> Result<Swarm, TuneError> {
+        let n = self.x.len();
+        if costs.len() != n {
+            return Err(TuneError::new(format!("{} costs told for a swarm of {n}", costs.len())));
         }
-        let f = evaluate(objective, &x);
+        let f: Vec<f64> = costs.iter().copied().map(sanitize).collect();
         let (bi, bc) =
             f.iter().enumerate().fold((0, WORST), |acc, (i, &c)| if c < acc.1 { (i, c) } else { acc });
+        let options = self.options;
         let min_neighborhood = ((n as f64 * options.min_neighbors_fraction).floor() as usize).max(2);
-        let best = x.get(bi).cloned().unwrap_or_else(|| lo.clone());
+        let best = self.x.get(bi).cloned().unwrap_or_else(|| self.bounds.lower().to_vec());
         let mean = mean_of(&f.iter().copied().map(Some).collect::<Vec<_>>());
-        Ok(Self {
+        Ok(Swarm {
             inertia: options.inertia_range.1,
             options,
-            bounds,
-            p: x.clone(),
+            bounds: self.bounds,
+            p: self.x.clone(),
             pf: f,
-            x,
-            v,
+            x: self.x,
+            v: self.v,
             best,
             best_cost: bc,
             iteration: 0,
@@ -176,10 +184,47 @@ impl Swarm {
             mean_history: std::vec![mean],
             evaluations: n as u64,
             stopped_early: 0,
-            elapsed: started.seconds(),
-            rng,
+            elapsed: self.started.seconds(),
+            rng: self.rng,
             stopped: None,
+            asked: false,
+            asked_at: None,
         })
+    }
+}
+
+impl Swarm {
+    /// Creates and evaluates the initial swarm: positions uniform in the bounds, velocities
+    /// uniform in `[-span, span]` (iteration 0).
+    pub fn new(
+        options: SwarmOptions,
+        bounds: Bounds,
+        seed: u64,
+        objective: &(impl Objective + ?Sized),
+    ) -> Result<Self, TuneError> {
+        let initial = Self::initial(options, bounds, seed)?;
+        let f = evaluate(objective, initial.positions());
+        initial.tell(&f)
+    }
+
+    /// The initial swarm of `seed`, its costs to be told ([`Swarm::new`] in two halves, for an
+    /// executor outside).
+    pub fn initial(options: SwarmOptions, bounds: Bounds, seed: u64) -> Result<Initial, TuneError> {
+        options.check()?;
+        let started = Clock::start();
+        let n = options.swarm_size_for(bounds.len());
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (lo, hi) = (bounds.lower(), bounds.upper());
+        let mut x = Vec::with_capacity(n);
+        let mut v = Vec::with_capacity(n);
+        for _ in 0..n {
+            let xi: Vec<f64> = lo.iter().zip(hi).map(|(l, h)| l + (h - l) * rng.random::<f64>()).collect();
+            let vi: Vec<f64> =
+                lo.iter().zip(hi).map(|(l, h)| (h - l) * (2.0 * rng.random::<f64>() - 1.0)).collect();
+            x.push(xi);
+            v.push(vi);
+        }
+        Ok(Initial { options, bounds, x, v, rng, started })
     }
 
     /// The number of particles.
@@ -251,13 +296,57 @@ impl Swarm {
         if self.stopped.is_some() {
             return self.stopped;
         }
-        let started = Clock::start();
-        let n = self.x.len();
-        match self.options.optimizer {
-            Optimizer::ParticleSwarm => self.fly(),
-            Optimizer::DifferentialEvolution(e) => self.evolve(&e),
-        }
+        self.ask();
         let f = evaluate_below(objective, &self.x, &self.pf);
+        self.told(&f)
+    }
+
+    /// The next generation's positions, to evaluate anywhere ([`Swarm::step`]'s first half):
+    /// the population moves once, drawing its random numbers, and asking again before
+    /// [`Swarm::tell`] returns the same positions. Empty once the swarm has stopped.
+    pub fn ask(&mut self) -> &[Vec<f64>] {
+        if self.stopped.is_some() {
+            return &[];
+        }
+        if !self.asked {
+            self.asked_at = Some(Clock::start());
+            match self.options.optimizer {
+                Optimizer::ParticleSwarm => self.fly(),
+                Optimizer::DifferentialEvolution(e) => self.evolve(&e),
+            }
+            self.asked = true;
+        }
+        &self.x
+    }
+
+    /// The cost each asked position is compared with, its member's best: an evaluation may stop
+    /// once it is proven no lower ([`Objective::cost_below`]).
+    pub fn asked_bounds(&self) -> &[f64] {
+        &self.pf
+    }
+
+    /// [`Swarm::step`]'s second half: each asked position's cost, in the order of
+    /// [`Swarm::ask`] (`None` for one proven no lower than its [`Swarm::asked_bounds`]; a
+    /// non-finite cost counts as the worst). Returns why the swarm stopped, if it now has.
+    pub fn tell(&mut self, costs: &[Option<f64>]) -> Result<Option<StopReason>, TuneError> {
+        if !self.asked {
+            return Err(TuneError::new("costs told before the swarm asked for them (ask first)"));
+        }
+        if costs.len() != self.x.len() {
+            return Err(TuneError::new(format!(
+                "{} costs told for a swarm of {}",
+                costs.len(),
+                self.x.len()
+            )));
+        }
+        let f: Vec<Option<f64>> = costs.iter().map(|c| c.map(sanitize)).collect();
+        Ok(self.told(&f))
+    }
+
+    /// Keeps each member's better point, adapts, and checks the stop.
+    fn told(&mut self, f: &[Option<f64>]) -> Option<StopReason> {
+        let n = self.x.len();
+        self.asked = false;
         self.evaluations += n as u64;
         self.stopped_early += f.iter().filter(|c| c.is_none()).count() as u64;
         let mut improved = false;
@@ -280,8 +369,8 @@ impl Swarm {
         }
         self.iteration += 1;
         self.best_history.push(self.best_cost);
-        self.mean_history.push(mean_of(&f));
-        self.elapsed += started.seconds();
+        self.mean_history.push(mean_of(f));
+        self.elapsed += self.asked_at.take().map_or(0.0, |c| c.seconds());
         self.stopped = self.stop_check();
         self.stopped
     }

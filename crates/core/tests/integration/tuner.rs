@@ -313,29 +313,67 @@ fn a_stopped_evaluation_is_counted_with_the_time_it_skipped() {
     assert!((simulated + skipped - 24.0).abs() < 1e-6, "{simulated} + {skipped}");
 }
 
-/// The polish's reflected, expanded and contracted points are evaluated under the one cost each
-/// is compared with: the polish ends where full evaluations take it, bit for bit.
+/// Issue 27's ask/tell: a swarm whose generations are evaluated outside, in any order, follows
+/// `Swarm::run` bit for bit, whether the costs are full or stopped at the asked bounds.
 #[test]
-fn the_polish_under_bounds_ends_where_full_evaluations_take_it() {
-    use waylay_core::tune::{polish, Constraint, Cost, PolishOptions};
-    let composite = Cost {
-        terms: vec![(Metric::ConvergenceTracking, 1.0), (Metric::ItseTracking, 0.01)],
-        constraints: vec![Constraint { metric: Metric::PeakTorque, max: 30.0 }],
-        constraint_weight: 2.0,
-    };
-    let mut stopped = 0;
-    for (cost, aggregate) in [Cost::from(Metric::ItseTracking), composite]
-        .into_iter()
-        .flat_map(|c| Aggregate::ALL.map(|a| (c.clone(), a)))
-    {
-        let objective = robust(cost, aggregate);
-        let full = |x: &[f64]| objective.cost(x);
-        let start = [20.0, 60.0];
-        let opts = PolishOptions { max_evaluations: 60, ..PolishOptions::default() };
-        let bounded = polish(&objective, &objective.bounds(), &start, objective.cost(&start), opts);
-        let whole = polish(&full, &objective.bounds(), &start, objective.cost(&start), opts);
-        assert_eq!(bounded, whole, "{}", aggregate.name());
-        stopped += objective.stopped_runs();
+fn a_swarm_driven_by_ask_and_tell_follows_run_bit_for_bit() {
+    use waylay_core::tune::{Bounded, Evolution, Optimizer};
+    let objective = robust(Metric::ItseTracking.into(), Aggregate::Cvar);
+    for optimizer in [Optimizer::ParticleSwarm, Optimizer::DifferentialEvolution(Evolution::default())] {
+        let options = SwarmOptions {
+            swarm_size: Some(6),
+            max_iterations: Some(5),
+            optimizer,
+            ..SwarmOptions::default()
+        };
+        let whole =
+            Swarm::new(options.clone(), objective.bounds(), 3, &objective).unwrap().run(&objective, &mut ());
+        for bounded in [false, true] {
+            let initial = Swarm::initial(options.clone(), objective.bounds(), 3).unwrap();
+            // Evaluated last to first, as an executor may finish them.
+            let mut costs: Vec<f64> = initial.positions().iter().rev().map(|x| objective.cost(x)).collect();
+            costs.reverse();
+            let mut swarm = initial.tell(&costs).unwrap();
+            while swarm.stopped().is_none() {
+                let xs = swarm.ask().to_vec();
+                assert_eq!(swarm.ask(), &xs[..], "asking twice moves the swarm once");
+                let told: Vec<Option<f64>> = xs
+                    .iter()
+                    .zip(swarm.asked_bounds())
+                    .map(|(x, &b)| match bounded {
+                        false => Some(objective.cost(x)),
+                        true => match objective.cost_below(x, b) {
+                            Bounded::Cost(c) => Some(c),
+                            Bounded::NotBelow => None,
+                        },
+                    })
+                    .collect();
+                swarm.tell(&told).unwrap();
+            }
+            let r = swarm.result();
+            assert_eq!(
+                (&r.best_position, r.best_cost.to_bits()),
+                (&whole.best_position, whole.best_cost.to_bits())
+            );
+            assert_eq!(
+                (&r.best_history, r.iterations, r.evaluations),
+                (&whole.best_history, whole.iterations, whole.evaluations)
+            );
+            assert!(swarm.ask().is_empty(), "a stopped swarm asks nothing");
+        }
     }
-    assert!(stopped > 0, "no run stopped early");
+}
+
+#[test]
+fn telling_out_of_turn_or_the_wrong_number_of_costs_is_refused() {
+    let bounds = Bounds::new(vec![(-5.0, 5.0); 2]).unwrap();
+    let initial = Swarm::initial(SwarmOptions::default(), bounds.clone(), 1).unwrap();
+    let err = initial.clone().tell(&[1.0]).unwrap_err().to_string();
+    assert!(err.contains("1 costs told for a swarm of 20"), "{err}");
+    let mut swarm = initial.tell(&[1.0; 20]).unwrap();
+    let err = swarm.tell(&[Some(1.0); 20]).unwrap_err().to_string();
+    assert!(err.contains("ask first"), "{err}");
+    swarm.ask();
+    assert!(swarm.tell(&[Some(1.0); 3]).is_err());
+    assert!(swarm.tell(&[Some(f64::NAN); 20]).is_ok(), "a NaN cost counts as the worst");
 }
