@@ -146,6 +146,27 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Run only part K of N (0 <= K < N) of the campaign's cases and write its runs.csv and
+        /// shard.json to --out, for `waylay merge` to join (a Slurm array, a Kubernetes indexed job).
+        #[arg(long, value_name = "K/N", value_parser = commands::sweep::parse_shard)]
+        shard: Option<waylay_core::sweep::Shard>,
+    },
+    /// Joins the parts that `sweep FILE --shard K/N --out PART` wrote (all N of them) into what
+    /// `sweep FILE` prints and writes, byte for byte.
+    ///
+    /// Example: waylay merge scenarios/sweep-paper-circle.toml runs/part-0 runs/part-1 --out runs/sweep
+    Merge {
+        /// The scenario file the parts were run from.
+        file: PathBuf,
+        /// The parts' folders.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Write runs.csv, summary.json, box plots and start maps here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// The cost over a grid of the two tuned parameters, with the swarm's path over it.
     ///
@@ -246,8 +267,11 @@ fn run(cli: Cli) -> CliResult<()> {
         Command::Example { all } => commands::inspect::example(all),
         // The report links SVG figures: --png does not apply.
         Command::Reproduce { out, quick, quiet } => reproduce::run(&out, quick, quiet),
-        Command::Sweep { file, out, json, quiet } => {
-            commands::sweep::run(&file, out.as_deref(), json, quiet, format)
+        Command::Sweep { file, out, json, quiet, shard } => {
+            commands::sweep::run(&file, out.as_deref(), json, quiet, format, shard)
+        }
+        Command::Merge { file, parts, out, json } => {
+            commands::sweep::merge(&file, &parts, out.as_deref(), json, format)
         }
         Command::Plot { trace, out } => commands::plot::run(&trace, out.as_deref(), format),
         Command::Landscape { file, grid, out, quiet } => {

@@ -1,10 +1,10 @@
 //! `waylay sweep FILE`: a robustness campaign from the scenario's `[sweep]` section (read and
 //! validated with the rest of the file by `waylay-scenario`).
 
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 use crate::export::figures::{box_figure, start_map_figure, Format};
 use crate::export::table::{applicable, markdown, num, robot_matters, significant};
-use crate::export::{csv, json};
+use crate::export::{json, runs};
 use crate::output::OutDir;
 use crate::runner::progress_bar;
 use crate::say;
@@ -13,8 +13,8 @@ use serde::Serialize;
 use std::path::Path;
 use waylay_core::sim::Scenario;
 use waylay_core::sweep::{
-    head_to_head, run_campaign_with_progress, summarize, Dimension, Distribution, GroupSummary, HeadToHead,
-    Loss, RunRow,
+    head_to_head, run_cases, summarize, Dimension, Distribution, GroupSummary, HeadToHead, Loss, RunRow,
+    Shard,
 };
 use waylay_scenario::{ScenarioFile, SweepSettings};
 
@@ -273,7 +273,7 @@ fn write_all(
     rows: &[RunRow],
     s: &SummaryJson,
 ) -> CliResult<Vec<String>> {
-    csv::write_runs(&dir.path("runs.csv"), rows)?;
+    runs::write_runs(&dir.path("runs.csv"), rows)?;
     json::write(&dir.path("summary.json"), s)?;
     let label = |r: &RunRow| format!("{} {}", r.controller.name(), r.strategy.name());
     let mut labels: Vec<String> = Vec::new();
@@ -333,19 +333,87 @@ fn write_all(
     Ok(written)
 }
 
-/// The command.
-pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format: Format) -> CliResult<()> {
+/// A part `K/N` of a campaign (`--shard`): 0 <= K < N.
+pub fn parse_shard(text: &str) -> Result<Shard, String> {
+    let parse = |t: &str| t.trim().parse::<usize>().ok();
+    text.split_once('/')
+        .and_then(|(k, n)| Shard::new(parse(k)?, parse(n)?))
+        .filter(|s| s.count() <= MAX_SHARDS)
+        .ok_or_else(|| {
+            format!("{text:?} is not accepted: expected K/N with 0 <= K < N <= {MAX_SHARDS}, as 0/4")
+        })
+}
+
+/// The most parts a campaign is split into.
+pub const MAX_SHARDS: usize = 100_000;
+
+/// The file a part's folder holds beside its runs.csv: which part of which campaign it is.
+const SHARD_FILE: &str = "shard.json";
+
+/// What `shard.json` says.
+#[derive(Serialize, serde::Deserialize, PartialEq, Debug)]
+#[serde(deny_unknown_fields)]
+struct ShardJson {
+    /// The campaign's fingerprint: its scenario, cases and pairs, as validated.
+    campaign: String,
+    /// `K/N`.
+    shard: String,
+    /// The first case and one past the last.
+    cases: [usize; 2],
+}
+
+/// The fingerprint of what a campaign computes (a comment or a reordered key does not change it).
+fn campaign_fingerprint(file: &ScenarioFile, sweep: &SweepSettings) -> String {
+    use std::fmt::Write;
+    let mut h = crate::digest::Hasher::default();
+    let _ = write!(h, "{:?}{:?}{:?}{:?}", file.scenario, sweep.spec, sweep.references, sweep.configs);
+    h.finish()
+}
+
+/// The file's `[sweep]`, or the error that it has none.
+fn sweep_of(file: &ScenarioFile) -> CliResult<SweepSettings> {
+    file.sweep.clone().ok_or_else(|| {
+        file.error("sweep", "the scenario has no [sweep] section; see scenarios/sweep-paper-circle.toml")
+            .into()
+    })
+}
+
+/// The command: the whole campaign, or with `shard` one part of it, written to `out` for
+/// `merge` (which then writes what the whole campaign would have).
+pub fn run(
+    path: &Path,
+    out: Option<&Path>,
+    json_out: bool,
+    quiet: bool,
+    format: Format,
+    shard: Option<Shard>,
+) -> CliResult<()> {
     let file = load(path)?;
-    let Some(sweep) = file.sweep.clone() else {
-        return Err(file
-            .error("sweep", "the scenario has no [sweep] section; see scenarios/sweep-paper-circle.toml")
-            .into());
-    };
+    let sweep = sweep_of(&file)?;
+    if shard.is_some() && out.is_none() {
+        return Err(CliError::Input(
+            "--shard needs --out: the part's runs.csv is what `waylay merge` joins".into(),
+        ));
+    }
     if let Some(out) = out {
         OutDir::refuse_inside(out, path, "the scenario")?;
     }
     let dir = out.map(OutDir::prepare).transpose()?;
-    let cases = sweep.spec.case_count(sweep.references.len());
+    let all = sweep.spec.cases(sweep.references.len());
+    let range = shard.map_or(0..all.len(), |s| s.range(all.len()));
+    let cases = all.get(range.clone()).unwrap_or_default();
+    check_work(&file, &sweep, cases.len())?;
+    let bar = progress_bar(cases.len() as u64, quiet, "sweep");
+    let rows = run_cases(cases, &file.scenario, &sweep.references, &sweep.configs, &|| bar.inc(1), None);
+    bar.finish_and_clear();
+    match (shard, dir) {
+        (Some(s), Some(dir)) => write_shard(dir, &file, &sweep, s, range, &rows, json_out),
+        (_, dir) => report(&file, &sweep, all.len(), &rows, dir, json_out, format),
+    }
+}
+
+/// Refuses a campaign beyond the work limit.
+fn check_work(file: &ScenarioFile, sweep: &SweepSettings, cases: usize) -> CliResult<()> {
     let per_case: f64 = sweep
         .configs
         .iter()
@@ -357,23 +425,66 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format:
             })
         })
         .sum();
-    crate::work::check("this campaign", cases as f64, "cases", per_case)?;
-    let bar = progress_bar(cases as u64, quiet, "sweep");
-    let rows =
-        run_campaign_with_progress(&sweep.spec, &file.scenario, &sweep.references, &sweep.configs, &|| {
-            bar.inc(1)
-        });
-    bar.finish_and_clear();
-    let (groups, losses) = summarize(&rows);
-    let pairs = head_to_head(&rows);
-    let summary = summary_of(&file, cases, &rows, &groups, &losses, &pairs);
+    crate::work::check("this campaign", cases as f64, "cases", per_case)
+}
+
+/// A part's folder: its runs.csv and shard.json.
+fn write_shard(
+    dir: OutDir,
+    file: &ScenarioFile,
+    sweep: &SweepSettings,
+    shard: Shard,
+    range: core::ops::Range<usize>,
+    rows: &[RunRow],
+    json_out: bool,
+) -> CliResult<()> {
+    runs::write_runs(&dir.path("runs.csv"), rows)?;
+    let manifest = ShardJson {
+        campaign: campaign_fingerprint(file, sweep),
+        shard: format!("{}/{}", shard.index(), shard.count()),
+        cases: [range.start, range.end],
+    };
+    json::write(&dir.path(SHARD_FILE), &manifest)?;
+    let target = dir.target().to_path_buf();
+    dir.commit()?;
+    if json_out {
+        say!("{}", json::to_text(&manifest)?);
+    } else {
+        say!(
+            "part {} of {}: cases {} to {} of {}, {} runs",
+            shard.index(),
+            shard.count(),
+            range.start,
+            range.end.saturating_sub(1),
+            sweep.spec.case_count(sweep.references.len()),
+            rows.len()
+        );
+        say!("wrote {}", target.join("runs.csv").display());
+        say!("wrote {}", target.join(SHARD_FILE).display());
+    }
+    Ok(())
+}
+
+/// What the whole campaign prints and writes, from its rows.
+fn report(
+    file: &ScenarioFile,
+    sweep: &SweepSettings,
+    cases: usize,
+    rows: &[RunRow],
+    dir: Option<OutDir>,
+    json_out: bool,
+    format: Format,
+) -> CliResult<()> {
+    let (groups, losses) = summarize(rows);
+    let pairs = head_to_head(rows);
+    let summary = summary_of(file, cases, rows, &groups, &losses, &pairs);
     if json_out {
         say!("{}", json::to_text(&summary)?);
     } else {
         print_table(&summary, &groups, &losses, &pairs, robot_matters(&file.scenario))?;
     }
     if let Some(dir) = dir {
-        let written = write_all(&dir, format, &file, &sweep, &rows, &summary)?;
+        let written = write_all(&dir, format, file, sweep, rows, &summary)?;
         let target = dir.target().to_path_buf();
         dir.commit()?;
         if !json_out {
@@ -383,4 +494,90 @@ pub fn run(path: &Path, out: Option<&Path>, json_out: bool, quiet: bool, format:
         }
     }
     Ok(())
+}
+
+/// The largest part file read (bytes): runs.csv of a part, or its shard.json.
+const MAX_PART_BYTES: u64 = 1 << 30;
+
+/// `waylay merge FILE PART...`: the parts that `sweep FILE --shard K/N --out PART` wrote, all N
+/// of one campaign, joined into what `sweep FILE` prints and writes.
+pub fn merge(
+    path: &Path,
+    parts: &[std::path::PathBuf],
+    out: Option<&Path>,
+    json_out: bool,
+    format: Format,
+) -> CliResult<()> {
+    let file = load(path)?;
+    let sweep = sweep_of(&file)?;
+    if let Some(out) = out {
+        OutDir::refuse_inside(out, path, "the scenario")?;
+        for p in parts {
+            OutDir::refuse_inside(out, p, "a part")?;
+        }
+    }
+    let fingerprint = campaign_fingerprint(&file, &sweep);
+    let mut read: Vec<(Shard, [usize; 2], &Path)> = Vec::new();
+    for p in parts {
+        let (shard, cases) = read_manifest(p, &fingerprint, &file)?;
+        read.push((shard, cases, p));
+    }
+    let count = read.first().map_or(0, |(s, _, _)| s.count());
+    read.sort_by_key(|(s, _, _)| s.index());
+    let indices: Vec<usize> = read.iter().map(|(s, _, _)| s.index()).collect();
+    if read.iter().any(|(s, _, _)| s.count() != count) || indices != (0..count).collect::<Vec<_>>() {
+        return Err(CliError::Input(format!(
+            "the parts are {}: merge needs each part 0/N to {}/N of one split exactly once",
+            read.iter()
+                .map(|(s, _, p)| format!("{}/{} ({})", s.index(), s.count(), p.display()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            count.saturating_sub(1)
+        )));
+    }
+    let all = sweep.spec.case_count(sweep.references.len());
+    let mut rows = Vec::new();
+    for (shard, cases, p) in &read {
+        let range = shard.range(all);
+        if *cases != [range.start, range.end] {
+            return Err(CliError::Input(format!(
+                "{}: its shard.json's cases are not part {}/{}'s",
+                p.display(),
+                shard.index(),
+                count
+            )));
+        }
+        let csv_path = p.join("runs.csv");
+        let text = crate::output::read_bounded(&csv_path, MAX_PART_BYTES, "part's runs")?;
+        let part = runs::read_runs(&csv_path.display().to_string(), &text, &file, &sweep)?;
+        let expected: Vec<usize> = range.flat_map(|c| std::iter::repeat_n(c, sweep.configs.len())).collect();
+        if part.iter().map(|r| r.case.index).collect::<Vec<_>>() != expected {
+            return Err(CliError::Input(format!(
+                "{}: not the runs of part {}/{} (each of its cases once per pair, in order)",
+                csv_path.display(),
+                shard.index(),
+                count
+            )));
+        }
+        rows.extend(part);
+    }
+    let dir = out.map(OutDir::prepare).transpose()?;
+    report(&file, &sweep, all, &rows, dir, json_out, format)
+}
+
+/// A part's shard.json: which part it is, checked to be of this campaign.
+fn read_manifest(part: &Path, fingerprint: &str, file: &ScenarioFile) -> CliResult<(Shard, [usize; 2])> {
+    let at = part.join(SHARD_FILE);
+    let bad = |m: String| CliError::Input(format!("{}: {m}", at.display()));
+    let text = crate::output::read_bounded(&at, MAX_PART_BYTES, "part's shard.json")?;
+    let m: ShardJson = serde_json::from_str(&text)
+        .map_err(|e| bad(format!("not the shard.json `waylay sweep --shard` writes: {e}")))?;
+    if m.campaign != fingerprint {
+        return Err(bad(format!(
+            "a part of another campaign than {}'s (its scenario, cases or pairs differ); merge the parts of one campaign with the file they were run from",
+            file.file
+        )));
+    }
+    let shard = parse_shard(&m.shard).map_err(|e| bad(format!("shard {e}")))?;
+    Ok((shard, m.cases))
 }

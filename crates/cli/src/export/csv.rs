@@ -7,14 +7,14 @@ use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::Path;
 use waylay_core::sim::{trace_row, Trace, TRACE_COLUMNS};
-use waylay_core::sweep::{Dimension, RunRow};
 
 /// The longest line of a trace read back (bytes): 27 numbers need far less.
 pub const MAX_LINE: usize = 64 << 10;
 /// The most rows of a trace read back (the most a run may record).
 pub const MAX_ROWS: usize = waylay_scenario::sections::run::MAX_TRACE_ROWS as usize;
 
-fn cell(v: Option<f64>) -> String {
+/// A number as a cell: Rust's shortest text that reads back to the same bits; empty for none.
+pub(crate) fn cell(v: Option<f64>) -> String {
     match v {
         Some(v) if !v.is_nan() => format!("{v}"),
         _ => String::new(),
@@ -36,54 +36,11 @@ pub fn write_trace(path: &Path, trace: &Trace<f64>) -> CliResult<()> {
     write_atomic(path, &trace_bytes(trace)?)
 }
 
-/// The columns of a run's peaks in `runs.csv`: its torque (empty without torques), then the
-/// robot's true state.
-pub const PEAK_COLUMNS: [&str; 6] = [
-    "peak_torque_nm",
-    "peak_wheel_speed_radps",
-    "peak_speed_mps",
-    "peak_turn_rate_radps",
-    "peak_accel_mps2",
-    "peak_angular_accel_radps2",
-];
-
-/// A campaign's runs as CSV: one row per run, a column per dimension.
-pub fn write_runs(path: &Path, rows: &[RunRow]) -> CliResult<()> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["case", "reference", "controller", "strategy"];
-    header.extend(Dimension::ALL.map(Dimension::key));
-    header.extend(["itse_tracking", "convergence_s", "energy_j"]);
-    header.extend(PEAK_COLUMNS);
-    header.push("failure");
-    w.write_record(&header).map_err(CliError::run)?;
-    for r in rows {
-        let mut rec = vec![
-            r.case.index.to_string(),
-            r.case.reference.to_string(),
-            r.controller.name().into(),
-            r.strategy.name().into(),
-        ];
-        rec.extend(r.case.values.iter().map(|v| cell(*v)));
-        rec.extend([cell(r.itse), cell(r.convergence), cell(r.energy), cell(r.peak_torque)]);
-        let p = r.peaks;
-        rec.extend([
-            cell(p.map(|p| p.wheel_speed)),
-            cell(p.map(|p| p.v)),
-            cell(p.map(|p| p.w)),
-            cell(p.map(|p| p.accel)),
-            cell(p.map(|p| p.alpha)),
-        ]);
-        rec.push(r.failure.clone().unwrap_or_default());
-        w.write_record(&rec).map_err(CliError::run)?;
-    }
-    write_atomic(path, &w.into_inner().map_err(CliError::run)?)
-}
-
 /// A reader that fails on a line longer than [`MAX_LINE`] bytes, so that a file without line
 /// breaks (`/dev/zero`) is refused before it fills memory.
-struct Lines<R> {
-    inner: R,
-    line: usize,
+pub(crate) struct Lines<R> {
+    pub(crate) inner: R,
+    pub(crate) line: usize,
 }
 
 impl<R: Read> Read for Lines<R> {

@@ -5,6 +5,7 @@ pub mod csv;
 pub mod figures;
 pub mod json;
 pub mod mcap;
+pub mod runs;
 pub mod table;
 
 pub use figures::Format;

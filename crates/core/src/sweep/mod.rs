@@ -19,6 +19,7 @@ pub use stats::{head_to_head, quantile, summarize, Distribution, GroupSummary, H
 
 use crate::sim::{RealPeaks, Reference, Scenario, Simulation};
 use crate::{Controller, ControllerKind, HeadingKind, HeadingStrategy, Pose};
+use core::sync::atomic::{AtomicBool, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -355,49 +356,106 @@ pub fn run_campaign_with_progress(
     configs: &[(HeadingStrategy<f64>, Controller<f64>)],
     progress: &(dyn Fn() + Sync),
 ) -> Vec<RunRow> {
-    let cases = spec.cases(references.len());
+    run_cases(&spec.cases(references.len()), base, references, configs, progress, None)
+}
+
+/// Runs `cases` (a campaign's, or a [`Shard`] of them) with every pair of `configs`, as
+/// [`run_campaign`] does; once `cancel` is set the cases not yet started are left out (the rows
+/// are then incomplete, for a caller that discards them).
+pub fn run_cases(
+    cases: &[Case],
+    base: &Scenario<f64>,
+    references: &[Reference<f64>],
+    configs: &[(HeadingStrategy<f64>, Controller<f64>)],
+    progress: &(dyn Fn() + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Vec<RunRow> {
     cases
         .par_iter()
         .flat_map_iter(|case| {
+            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Vec::new();
+            }
             let scenario = apply(base, references, case);
-            let rows: Vec<RunRow> = configs
-                .iter()
-                .map(|(strategy, controller)| {
-                    let s = Scenario { strategy: *strategy, controller: *controller, ..scenario.clone() };
-                    let start = s.initial_pose;
-                    let outcome = Simulation::new(s)
-                        .map_err(|e| e.to_string())
-                        .and_then(|sim| sim.run(&mut ()).map_err(|e| e.to_string()));
-                    match outcome {
-                        Ok(r) => RunRow {
-                            case: *case,
-                            controller: controller.kind(),
-                            strategy: strategy.kind(),
-                            start,
-                            itse: Some(r.metrics.tracking.itse),
-                            convergence: r.metrics.tracking.convergence_time,
-                            energy: r.metrics.has_torques.then_some(r.metrics.mechanical_energy),
-                            peak_torque: r.metrics.has_torques.then_some(r.metrics.peak_torque),
-                            peaks: Some(r.metrics.real),
-                            failure: None,
-                        },
-                        Err(e) => RunRow {
-                            case: *case,
-                            controller: controller.kind(),
-                            strategy: strategy.kind(),
-                            start,
-                            itse: None,
-                            convergence: None,
-                            energy: None,
-                            peak_torque: None,
-                            peaks: None,
-                            failure: Some(e),
-                        },
-                    }
-                })
-                .collect();
+            let rows: Vec<RunRow> = configs.iter().map(|config| run_row(&scenario, case, config)).collect();
             progress();
             rows
         })
         .collect()
+}
+
+/// One case with one (strategy, controller) pair.
+fn run_row(
+    scenario: &Scenario<f64>,
+    case: &Case,
+    (strategy, controller): &(HeadingStrategy<f64>, Controller<f64>),
+) -> RunRow {
+    let s = Scenario { strategy: *strategy, controller: *controller, ..scenario.clone() };
+    let start = s.initial_pose;
+    let outcome = Simulation::new(s)
+        .map_err(|e| e.to_string())
+        .and_then(|sim| sim.run(&mut ()).map_err(|e| e.to_string()));
+    let row = RunRow {
+        case: *case,
+        controller: controller.kind(),
+        strategy: strategy.kind(),
+        start,
+        itse: None,
+        convergence: None,
+        energy: None,
+        peak_torque: None,
+        peaks: None,
+        failure: None,
+    };
+    match outcome {
+        Ok(r) => RunRow {
+            itse: Some(r.metrics.tracking.itse),
+            convergence: r.metrics.tracking.convergence_time,
+            energy: r.metrics.has_torques.then_some(r.metrics.mechanical_energy),
+            peak_torque: r.metrics.has_torques.then_some(r.metrics.peak_torque),
+            peaks: Some(r.metrics.real),
+            ..row
+        },
+        Err(e) => RunRow { failure: Some(e), ..row },
+    }
+}
+
+/// Part `index` of `count` of a campaign, for machines that each run one (a batch scheduler's
+/// array job, a cluster's tasks): the cases `[index N / count, (index + 1) N / count)` of its
+/// `N`, contiguous, so that the parts' rows in order are the whole campaign's. Each case's
+/// random draws are its own (its index is its stream), so a part's rows are the whole's.
+///
+/// ```
+/// use waylay_core::sweep::Shard;
+/// let parts: Vec<_> = (0..3).map(|k| Shard::new(k, 3).unwrap().range(10)).collect();
+/// assert_eq!(parts, [0..3, 3..6, 6..10]);
+/// assert!(Shard::new(3, 3).is_none() && Shard::new(0, 0).is_none());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    index: usize,
+    count: usize,
+}
+
+impl Shard {
+    /// Part `index` (from 0) of `count`; `None` unless `index < count`.
+    pub fn new(index: usize, count: usize) -> Option<Self> {
+        (index < count).then_some(Self { index, count })
+    }
+
+    /// Which part it is (from 0).
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// How many parts there are.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Its case indices of a campaign of `cases`.
+    pub fn range(&self, cases: usize) -> core::ops::Range<usize> {
+        let at = |k: usize| ((k as u128 * cases as u128) / self.count as u128) as usize;
+        at(self.index)..at(self.index + 1)
+    }
 }
