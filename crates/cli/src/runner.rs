@@ -416,10 +416,38 @@ pub fn tune_scenario(
         save(&swarm, counters, seconds0 + clock.elapsed().as_secs_f64())?;
     }
     bar.finish_and_clear();
+    let started = Started { seed, counted, seconds: seconds0, clock };
+    Ok(conclude(file, scenario, objective, swarm, &started, cancel, counters))
+}
+
+/// Where a tuning's counts start: its seed, what a checkpoint counted, and the clock.
+pub struct Started {
+    /// The swarm's seed.
+    pub seed: u64,
+    /// What the runs before this process counted (a checkpoint's).
+    pub counted: Counters,
+    /// Wall-clock seconds before this process.
+    pub seconds: f64,
+    /// When this process started tuning.
+    pub clock: Instant,
+}
+
+/// The end of a tuning whose swarm stopped (or was cancelled): the polish of its best point
+/// (`[tune] polish`, unless cancelled), the report and the tuned scenario. `counters` are those
+/// of the swarm as saved, for the checkpoint of an interrupted run.
+pub fn conclude(
+    file: &ScenarioFile,
+    scenario: &Scenario<f64>,
+    objective: &GainObjective,
+    swarm: Swarm,
+    started: &Started,
+    cancel: &AtomicBool,
+    counters: Counters,
+) -> Tuned {
     let mut result = swarm.result();
     let polished = polish_stage(file, objective, &swarm, &mut result, cancel);
     let position = polished.as_ref().map_or(&result.best_position, |p| &p.position).clone();
-    let total = counted.plus(objective);
+    let total = started.counted.plus(objective);
     let report = TuneReport {
         params: objective
             .params()
@@ -450,14 +478,14 @@ pub fn tune_scenario(
         runs_stopped_early: total.stopped_runs,
         simulated_time_skipped: total.skipped_share(),
         swarm_size: swarm.size(),
-        seed,
-        seconds: seconds0 + clock.elapsed().as_secs_f64(),
+        seed: started.seed,
+        seconds: started.seconds + started.clock.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         best_history: result.best_history.clone(),
         mean_history: result.mean_history.clone(),
         ..describe(file, scenario, objective)
     };
-    Ok(Tuned { scenario: objective.apply(scenario, &position), result, report, swarm, counters })
+    Tuned { scenario: objective.apply(scenario, &position), result, report, swarm, counters }
 }
 
 /// Tunes `scenario` once, from the file's seed, with no checkpoint and no interruption: the

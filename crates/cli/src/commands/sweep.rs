@@ -371,7 +371,7 @@ fn campaign_fingerprint(file: &ScenarioFile, sweep: &SweepSettings) -> String {
 }
 
 /// The file's `[sweep]`, or the error that it has none.
-fn sweep_of(file: &ScenarioFile) -> CliResult<SweepSettings> {
+pub fn sweep_of(file: &ScenarioFile) -> CliResult<SweepSettings> {
     file.sweep.clone().ok_or_else(|| {
         file.error("sweep", "the scenario has no [sweep] section; see scenarios/sweep-paper-circle.toml")
             .into()
@@ -465,6 +465,13 @@ fn write_shard(
     Ok(())
 }
 
+/// The campaign's `summary.json` (as `sweep --json` prints it) from its rows.
+pub fn summary_json(file: &ScenarioFile, cases: usize, rows: &[RunRow]) -> CliResult<String> {
+    let (groups, losses) = summarize(rows);
+    let pairs = head_to_head(rows);
+    json::to_text(&summary_of(file, cases, rows, &groups, &losses, &pairs))
+}
+
 /// What the whole campaign prints and writes, from its rows.
 fn report(
     file: &ScenarioFile,
@@ -549,20 +556,32 @@ pub fn merge(
         }
         let csv_path = p.join("runs.csv");
         let text = crate::output::read_bounded(&csv_path, MAX_PART_BYTES, "part's runs")?;
-        let part = runs::read_runs(&csv_path.display().to_string(), &text, &file, &sweep)?;
-        let expected: Vec<usize> = range.flat_map(|c| std::iter::repeat_n(c, sweep.configs.len())).collect();
-        if part.iter().map(|r| r.case.index).collect::<Vec<_>>() != expected {
-            return Err(CliError::Input(format!(
-                "{}: not the runs of part {}/{} (each of its cases once per pair, in order)",
-                csv_path.display(),
-                shard.index(),
-                count
-            )));
-        }
-        rows.extend(part);
+        rows.extend(part_rows(&file, &sweep, *shard, &csv_path.display().to_string(), &text)?);
     }
     let dir = out.map(OutDir::prepare).transpose()?;
     report(&file, &sweep, all, &rows, dir, json_out, format)
+}
+
+/// The rows of part `shard` of the campaign from its runs.csv `text` (`name` in messages):
+/// each of the part's cases once per pair, in order, as `sweep --shard` wrote them.
+pub fn part_rows(
+    file: &ScenarioFile,
+    sweep: &SweepSettings,
+    shard: Shard,
+    name: &str,
+    text: &str,
+) -> CliResult<Vec<RunRow>> {
+    let part = runs::read_runs(name, text, file, sweep)?;
+    let range = shard.range(sweep.spec.case_count(sweep.references.len()));
+    let expected: Vec<usize> = range.flat_map(|c| std::iter::repeat_n(c, sweep.configs.len())).collect();
+    if part.iter().map(|r| r.case.index).collect::<Vec<_>>() != expected {
+        return Err(CliError::Input(format!(
+            "{name}: not the runs of part {}/{} (each of its cases once per pair, in order)",
+            shard.index(),
+            shard.count()
+        )));
+    }
+    Ok(part)
 }
 
 /// A part's shard.json: which part it is, checked to be of this campaign.

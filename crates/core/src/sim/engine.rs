@@ -275,6 +275,28 @@ impl<T: Real> Simulation<T> {
     /// Runs to the horizon, showing every sample to `observer`.
     pub fn run(mut self, observer: &mut impl Observer<T>) -> Result<RunResult<T>, SimError> {
         while self.step(observer)? {}
+        self.result()
+    }
+
+    /// As [`Simulation::run`], ending early with `Ok(None)` once `cancel` is set (read every
+    /// 4096 steps), for a caller that can be interrupted.
+    pub fn run_cancellable(
+        mut self,
+        observer: &mut impl Observer<T>,
+        cancel: &core::sync::atomic::AtomicBool,
+    ) -> Result<Option<RunResult<T>>, SimError> {
+        let mut steps = 0_u32;
+        while self.step(observer)? {
+            steps = steps.wrapping_add(1);
+            if steps.is_multiple_of(4096) && cancel.load(core::sync::atomic::Ordering::Relaxed) {
+                return Ok(None);
+            }
+        }
+        self.result().map(Some)
+    }
+
+    /// The run's result at its end: its metrics, unless one overflowed.
+    fn result(&self) -> Result<RunResult<T>, SimError> {
         let metrics = self.run.metrics();
         if let Some(quantity) = metrics.first_non_finite() {
             let config = self.run.config();

@@ -1,0 +1,65 @@
+//! Long computations off the caller's thread: the GIL is released, the caller's thread checks
+//! for Ctrl-C every 20 ms and on it sets the computation's cancel flag, waits for it to stop
+//! (the core reads the flag every few thousand steps) and raises `KeyboardInterrupt`. A panic
+//! of the computation becomes a `RunError`, never an abort of the interpreter.
+
+use crate::errors::RunError;
+use pyo3::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+/// How often the caller's thread looks for a signal.
+const POLL: Duration = Duration::from_millis(20);
+
+/// Whether this process is a fork of one where waylay may have started its worker threads
+/// (set by `os.register_at_fork` in the package): a fork keeps none of a process's threads, so
+/// rayon's global pool would wait for ever on workers the child does not have.
+static FORKED: AtomicBool = AtomicBool::new(false);
+
+/// Called in a child after `fork()` (`waylay/__init__.py` registers it).
+#[pyfunction]
+pub fn _after_fork_in_child() {
+    FORKED.store(true, Ordering::Relaxed);
+}
+
+/// `work` on the global pool, or in a forked child on a pool of its own.
+fn on_a_pool<T: Send>(work: impl FnOnce() -> T + Send) -> Result<T, String> {
+    if !FORKED.load(Ordering::Relaxed) {
+        return Ok(work());
+    }
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
+    Ok(pool.install(work))
+}
+
+/// Runs `work` on a thread of its own, returning its result, or raising `KeyboardInterrupt`
+/// once Ctrl-C arrives (after `cancel` is set and `work` has returned).
+pub fn interruptible<T: Send>(
+    py: Python<'_>,
+    cancel: &Arc<AtomicBool>,
+    work: impl FnOnce() -> T + Send,
+) -> PyResult<T> {
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(|| on_a_pool(work));
+        let mut interrupted = None;
+        while !worker.is_finished() {
+            py.detach(|| std::thread::sleep(POLL));
+            if interrupted.is_none() {
+                if let Err(e) = py.check_signals() {
+                    cancel.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                }
+            }
+        }
+        let outcome = worker.join();
+        match (interrupted, outcome) {
+            (Some(e), _) => Err(e),
+            (None, Ok(Ok(value))) => Ok(value),
+            (None, Ok(Err(why))) => Err(RunError::new_err(format!("cannot start the worker threads: {why}"))),
+            (None, Err(_)) => Err(RunError::new_err(
+                "internal error: the computation panicked (a bug of waylay: please report it)",
+            )),
+        }
+    })
+}
