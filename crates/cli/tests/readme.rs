@@ -33,6 +33,14 @@ const ELSEWHERE: &[(&str, &str)] = &[
     ("sweep runs/tb3", "crates/cli/tests/velocity_robots.rs runs both campaigns on the committed gains"),
     ("python3 -m venv target/interop-venv", ".ci/run makes the interop venv with it before the slow tier"),
     (
+        "pip install ./crates/python",
+        ".ci/run installs the package so into a fresh venv, then runs crates/python/tests with pytest",
+    ),
+    (
+        "python examples/python/paper.py",
+        "crates/python/tests/test_example.py runs it headless and checks its figures' labels",
+    ),
+    (
         "cargo build -p waylay-ffi --release --target thumbv7em-none-eabihf --no-default-features",
         "crates/ffi/tests/firmware.rs builds the library so for the C firmware",
     ),

@@ -6,6 +6,16 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use waylay_core::sim::{Scenario, Simulation};
 
+/// The run with its trace kept every 10 steps (1,001 samples) and its summary: what
+/// `waylay.Scenario.simulate()` does in Python (crates/python/bench/simulate.py times that side).
+fn traced_run() -> f64 {
+    let s = Scenario::<f64>::paper();
+    let (r, trace) = Simulation::new(s.clone()).unwrap().run_traced(10).unwrap();
+    let summary = waylay_core::sim::RunSummary::new("paper-circle", &s, &r.metrics);
+    let rows: f64 = trace.records.iter().map(|r| waylay_core::sim::trace_row(r)[1]).sum();
+    summary.itse_tracking + rows
+}
+
 fn library_run() -> f64 {
     let r = Simulation::new(Scenario::<f64>::paper()).unwrap().run(&mut ()).unwrap();
     r.metrics.tracking.itse
@@ -20,6 +30,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("paper_circle_10s");
     g.bench_function("library", |b| b.iter(|| black_box(library_run())));
     g.bench_function("hand_written_floor", |b| b.iter(|| black_box(hand_written_run())));
+    g.bench_function("traced_with_summary", |b| b.iter(|| black_box(traced_run())));
     g.finish();
 }
 

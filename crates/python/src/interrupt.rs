@@ -1,12 +1,12 @@
-//! Long computations off the caller's thread: the GIL is released, the caller's thread checks
-//! for Ctrl-C every 20 ms and on it sets the computation's cancel flag, waits for it to stop
+//! Long computations off the caller's thread: the GIL is released, the caller's thread waits
+//! for the result and checks for Ctrl-C every 20 ms meanwhile, and on it sets the computation's cancel flag, waits for it to stop
 //! (the core reads the flag every few thousand steps) and raises `KeyboardInterrupt`. A panic
 //! of the computation becomes a `RunError`, never an abort of the interpreter.
 
 use crate::errors::RunError;
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::time::Duration;
 
 /// How often the caller's thread looks for a signal.
@@ -40,11 +40,14 @@ pub fn interruptible<T: Send>(
     cancel: &Arc<AtomicBool>,
     work: impl FnOnce() -> T + Send,
 ) -> PyResult<T> {
+    let finished = Finished::default();
     std::thread::scope(|scope| {
-        let worker = scope.spawn(|| on_a_pool(work));
+        let worker = scope.spawn(|| {
+            let _done = Done(&finished);
+            on_a_pool(work)
+        });
         let mut interrupted = None;
-        while !worker.is_finished() {
-            py.detach(|| std::thread::sleep(POLL));
+        while !py.detach(|| finished.wait(POLL)) {
             if interrupted.is_none() {
                 if let Err(e) = py.check_signals() {
                     cancel.store(true, Ordering::Relaxed);
@@ -62,4 +65,31 @@ pub fn interruptible<T: Send>(
             )),
         }
     })
+}
+
+/// Whether the worker has returned (or unwound), for the caller's thread to wait on.
+#[derive(Default)]
+struct Finished {
+    done: Mutex<bool>,
+    changed: Condvar,
+}
+
+impl Finished {
+    /// Waits at most `timeout` for the worker; whether it has finished.
+    fn wait(&self, timeout: Duration) -> bool {
+        let done = self.done.lock().unwrap_or_else(PoisonError::into_inner);
+        let (done, _) =
+            self.changed.wait_timeout_while(done, timeout, |d| !*d).unwrap_or_else(PoisonError::into_inner);
+        *done
+    }
+}
+
+/// Marks the worker finished when it returns or panics.
+struct Done<'a>(&'a Finished);
+
+impl Drop for Done<'_> {
+    fn drop(&mut self) {
+        *self.0.done.lock().unwrap_or_else(PoisonError::into_inner) = true;
+        self.0.changed.notify_all();
+    }
 }

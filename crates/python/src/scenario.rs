@@ -48,6 +48,61 @@ impl Scenario {
     pub(crate) fn objective(&self, py: Python<'_>) -> PyResult<GainObjective> {
         self.file.objective(&self.file.scenario).map_err(|e| scenario_error(py, &e))
     }
+
+    /// The objective `cost` evaluates with, shared by every `Scenario` of the same text in this
+    /// process (an executor's worker receives a new `Scenario` with each task): it orders its
+    /// cases once ([`GainObjective`]'s bounded evaluations run the hardest first).
+    fn shared_objective(&self, py: Python<'_>) -> PyResult<Shared> {
+        let mut cache = OBJECTIVES.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, shared)) = cache.iter().find(|(text, _)| *text == self.file.source) {
+            return Ok(shared.clone());
+        }
+        let mut objective = self.objective(py)?;
+        let cancel = Arc::new(AtomicBool::new(false));
+        objective.set_cancel(Arc::clone(&cancel));
+        let shared = Shared { objective: Arc::new(objective), cancel };
+        if cache.len() == CACHED_OBJECTIVES {
+            cache.remove(0);
+        }
+        cache.push((self.file.source.clone(), shared.clone()));
+        Ok(shared)
+    }
+}
+
+/// An objective and its cancel flag.
+#[derive(Clone)]
+struct Shared {
+    objective: Arc<GainObjective>,
+    cancel: Arc<AtomicBool>,
+}
+
+/// The objectives of the scenario texts `cost` evaluated most recently.
+static OBJECTIVES: std::sync::Mutex<Vec<(String, Shared)>> = std::sync::Mutex::new(Vec::new());
+/// How many of them are kept.
+const CACHED_OBJECTIVES: usize = 8;
+
+/// `below` as one bound per candidate: none, one for all, or a sequence of `n` (each a number
+/// or None; NaN refused).
+fn bounds_of(below: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Vec<Option<f64>>> {
+    let bounds = match below {
+        None => vec![None; n],
+        Some(b) if b.is_none() => vec![None; n],
+        Some(b) => match b.extract::<f64>() {
+            Ok(v) => vec![Some(v); n],
+            Err(_) => b.extract::<Vec<Option<f64>>>().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "below: expected a number, or a sequence of {n} (or None)"
+                ))
+            })?,
+        },
+    };
+    if bounds.len() != n {
+        return Err(bad_value(format!("below: {} bounds for {n} candidates", bounds.len())));
+    }
+    if bounds.iter().flatten().any(|b| b.is_nan()) {
+        return Err(bad_value("below: NaN is not a bound: expected a number (or None)"));
+    }
+    Ok(bounds)
 }
 
 /// A Python value as the TOML text of a value, or why it is not one.
@@ -146,33 +201,35 @@ impl Scenario {
     }
 
     /// The tuning cost of the candidate `x` (a sequence of the `parameters`' values), as the
-    /// tuner computes it over every case of `[tune]`; an `(n, d)` array gives an array of `n`.
-    /// With `below`, `None` when the cost is proven at least `below` (its runs stop as soon as
-    /// their partial cost shows it), else the cost.
+    /// tuner computes it over every case of `[tune]`; an `(n, d)` array gives a list of `n`.
+    /// With `below` (one bound, or one per row), `None` where the cost is proven at least its
+    /// bound (the runs stop as soon as their partial cost shows it), else the cost; an
+    /// `Optimizer`'s `bounds()` are such bounds.
     #[pyo3(signature = (x, below = None))]
-    fn cost(&self, py: Python<'_>, x: &Bound<'_, PyAny>, below: Option<f64>) -> PyResult<Py<PyAny>> {
-        if below.is_some_and(f64::is_nan) {
-            return Err(bad_value("below: NaN is not a bound: expected a number (or None)"));
-        }
-        let objective = self.objective(py)?;
-        let rows = crate::optimizer::candidates(x, objective.params())?;
-        let cancel = Arc::new(AtomicBool::new(false));
-        let mut objective = objective;
-        objective.set_cancel(Arc::clone(&cancel));
+    fn cost(
+        &self,
+        py: Python<'_>,
+        x: &Bound<'_, PyAny>,
+        below: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
+        let Shared { objective, cancel } = self.shared_objective(py)?;
+        let (many, rows) = crate::optimizer::candidates(x, objective.params())?;
+        let bounds = bounds_of(below, rows.len())?;
+        cancel.store(false, std::sync::atomic::Ordering::Relaxed);
         let costs: Vec<Option<f64>> = interruptible(py, &cancel, || {
             use rayon::prelude::*;
-            rows.1
-                .par_iter()
-                .map(|x| match below {
+            rows.par_iter()
+                .zip(&bounds)
+                .map(|(x, b)| match b {
                     None => Some(objective.cost(x)),
-                    Some(b) => match objective.cost_below(x, b) {
+                    Some(b) => match objective.cost_below(x, *b) {
                         Bounded::Cost(c) => Some(c),
                         Bounded::NotBelow => None,
                     },
                 })
                 .collect()
         })?;
-        if rows.0 {
+        if many {
             Ok(costs.into_pyobject(py)?.into_any().unbind())
         } else {
             Ok(costs.first().copied().flatten().into_pyobject(py)?.into_any().unbind())

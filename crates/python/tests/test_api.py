@@ -182,3 +182,30 @@ def test_a_campaign_is_the_clis_runs_csv_byte_for_byte(small_sweep, cli, root, t
 def test_a_scenario_pickles_as_its_text(paper):
     back = pickle.loads(pickle.dumps(paper))
     assert back.to_toml() == paper.to_toml() and back.file == paper.file
+
+
+@pytest.mark.parametrize("call", ["tune()", "with_values({'simulation.horizon': 100000.0, 'simulation.trace_decimation': 1000}).simulate()"])
+def test_ctrl_c_raises_keyboard_interrupt_within_a_fraction_of_a_second(root, call):
+    import signal
+    import sys
+    import time
+
+    code = (
+        "import sys, time, waylay\n"
+        f"s = waylay.load({str(root / 'scenarios' / 'real-robot.toml')!r})\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        f"    s.{call}\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', time.monotonic(), flush=True)\n"
+        "    sys.exit(3)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert p.returncode == 3, out
+    took = float(out.split()[1]) - sent
+    assert took < 0.5, f"KeyboardInterrupt {took:.3f} s after the signal"

@@ -10,6 +10,7 @@
 
 use super::gains::{Case, GainObjective};
 use super::{Bounded, Objective};
+use crate::sim::Simulation;
 use crate::KinematicController;
 use std::vec::Vec;
 
@@ -48,44 +49,40 @@ impl GainObjective {
         })
     }
 
-    /// [`Objective::cost_below`]: the cost, or `NotBelow` once the cases' costs so far prove it
-    /// at least `bound`.
-    pub(super) fn cost_within(&self, x: &[f64], bound: f64) -> Bounded {
+    /// [`Objective::cost_below`] (`width` 1: the swarm's members keep the threads busy) and
+    /// [`Objective::cost_below_alone`] (`width` [`ALONE`]): the cost, or `NotBelow` once the
+    /// cases' costs so far prove it at least `bound`. The cases run in batches of `width`, in
+    /// parallel within a batch; a running case's decision reads the batches before its own and
+    /// its own partial cost, never a sibling's, so which evaluations stop is the same whatever
+    /// the threads.
+    pub(super) fn cost_within(&self, x: &[f64], bound: f64, width: usize) -> Bounded {
         if !(bound.is_finite() && self.can_bound()) {
             return Bounded::Cost(self.cost(x));
         }
         let cases = self.scenarios();
         let mut lower = std::vec![0.0; cases.len()];
-        let mut scratch = Vec::with_capacity(cases.len());
-        let mut proven = |lower: &[f64]| {
-            scratch.clear();
-            scratch.extend_from_slice(lower);
-            self.aggregate_of(&mut scratch) >= bound
-        };
         let order = self.hardest_first();
-        for (k, &i) in order.iter().enumerate() {
-            let Some(s) = cases.get(i) else { continue };
-            let case = self.run_case(s, x, |sim| {
-                let now = sim.time_now();
-                let at_least = self.run_cost().lower_bound(&sim.metrics(), now, s.horizon).min(self.penalty);
-                if let (true, Some(slot)) = (at_least.is_finite(), lower.get_mut(i)) {
-                    *slot = at_least;
-                }
-                let stop = proven(&lower);
-                if stop {
-                    self.account(s.horizon, now);
-                }
-                stop
+        let batches: Vec<&[usize]> = order.chunks(width.max(1)).collect();
+        for (k, batch) in batches.iter().enumerate() {
+            let before = lower.clone();
+            let outcomes = map_indices(batch, |i| {
+                let s = cases.get(i)?;
+                let case = self.run_case(s, x, |sim| self.proven_by(&before, i, sim, s.horizon, bound));
+                Some((i, case, self.count(case)))
             });
-            let cost = self.count(case);
-            if case != Case::Stopped {
-                self.account(s.horizon, s.horizon);
-                if let Some(slot) = lower.get_mut(i) {
+            let mut stopped = false;
+            for (i, case, cost) in outcomes.into_iter().flatten() {
+                if case == Case::Stopped {
+                    stopped = true;
+                } else if let Some(slot) = lower.get_mut(i) {
+                    let horizon = cases.get(i).map_or(0.0, |s| s.horizon);
+                    self.account(horizon, horizon);
                     *slot = cost;
                 }
             }
-            let rest = order.get(k + 1..).unwrap_or_default();
-            if case == Case::Stopped || (!rest.is_empty() && proven(&lower)) {
+            let rest: Vec<usize> =
+                batches.get(k + 1..).unwrap_or_default().iter().flat_map(|b| b.iter().copied()).collect();
+            if stopped || (!rest.is_empty() && self.aggregate_of(&mut lower.clone()) >= bound) {
                 for r in rest.iter().filter_map(|&r| cases.get(r)) {
                     self.account(r.horizon, 0.0);
                     self.count(Case::Stopped);
@@ -96,4 +93,41 @@ impl GainObjective {
         // Every case ran to its end: `lower` holds their costs, as `cost` would have them.
         Bounded::Cost(self.aggregate_of(&mut lower))
     }
+
+    /// Whether case `i`'s run is to stop: the cases finished before its batch (`before`) and
+    /// its own partial cost (or the penalty, should it fail) prove the evaluation at least
+    /// `bound`.
+    fn proven_by(&self, before: &[f64], i: usize, sim: &Simulation<f64>, horizon: f64, bound: f64) -> bool {
+        let now = sim.time_now();
+        let at_least = self.run_cost().lower_bound(&sim.metrics(), now, horizon).min(self.penalty);
+        if !at_least.is_finite() {
+            return false;
+        }
+        let mut all = before.to_vec();
+        if let Some(slot) = all.get_mut(i) {
+            *slot = at_least;
+        }
+        let stop = self.aggregate_of(&mut all) >= bound;
+        if stop {
+            self.account(horizon, now);
+        }
+        stop
+    }
+}
+
+/// The width of an evaluation's batches when it is evaluated alone (the polish's one point at a
+/// time): enough to keep a few threads busy, fixed so that what stops does not depend on them.
+pub(super) const ALONE: usize = 4;
+
+/// `f` of each index, in parallel where there are threads, in order.
+#[cfg(not(target_arch = "wasm32"))]
+fn map_indices<R: Send>(indices: &[usize], f: impl Fn(usize) -> R + Sync + Send) -> Vec<R> {
+    use rayon::prelude::*;
+    indices.par_iter().map(|&i| f(i)).collect()
+}
+
+/// The browser's module has one thread.
+#[cfg(target_arch = "wasm32")]
+fn map_indices<R>(indices: &[usize], f: impl Fn(usize) -> R) -> Vec<R> {
+    indices.iter().map(|&i| f(i)).collect()
 }

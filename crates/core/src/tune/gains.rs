@@ -421,6 +421,10 @@ impl Objective for GainObjective {
     }
 
     fn cost_below(&self, x: &[f64], bound: f64) -> super::Bounded {
-        self.cost_within(x, bound)
+        self.cost_within(x, bound, 1)
+    }
+
+    fn cost_below_alone(&self, x: &[f64], bound: f64) -> super::Bounded {
+        self.cost_within(x, bound, super::early_stop::ALONE)
     }
 }

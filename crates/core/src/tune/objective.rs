@@ -24,6 +24,12 @@ pub trait Objective: Sync {
         let _ = bound;
         Bounded::Cost(self.cost(x))
     }
+
+    /// [`Objective::cost_below`] for a point evaluated alone, as a local search does one at a
+    /// time (nothing else keeps the threads busy meanwhile). The default is `cost_below`.
+    fn cost_below_alone(&self, x: &[f64], bound: f64) -> Bounded {
+        self.cost_below(x, bound)
+    }
 }
 
 impl<F: Fn(&[f64]) -> f64 + Sync + ?Sized> Objective for F {

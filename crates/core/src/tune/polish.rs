@@ -2,11 +2,11 @@
 //! bounded Nelder-Mead simplex search from the best point, restarted from its result with a
 //! simplex five times smaller each time a run finds nothing better (the paper's costs are rugged
 //! at small scales, where one simplex collapses on the first step). Deterministic, and never
-//! worse than where it starts. Each point is evaluated to the end, its cases in parallel: an
-//! evaluation under a bound runs its cases one after the other (`early_stop.rs`), which the
-//! swarm's many members at once keep busy and the simplex's one point at a time would not.
+//! worse than where it starts. A reflected, expanded or contracted point is only compared with
+//! one cost the simplex holds, so it is evaluated under that bound
+//! ([`Objective::cost_below_alone`]); the simplex's own points are evaluated to the end.
 
-use super::{Bounds, Objective};
+use super::{Bounded, Bounds, Objective};
 use serde::{Deserialize, Serialize};
 use std::vec::Vec;
 
@@ -60,12 +60,25 @@ fn by_cost(a: &(Vec<f64>, f64), b: &(Vec<f64>, f64)) -> core::cmp::Ordering {
     a.1.total_cmp(&b.1)
 }
 
-fn cost_of(objective: &(impl Objective + ?Sized), x: &[f64]) -> f64 {
-    let c = objective.cost(x);
+fn finite_or_worst(c: f64) -> f64 {
     if c.is_finite() {
         c
     } else {
         f64::MAX
+    }
+}
+
+fn cost_of(objective: &(impl Objective + ?Sized), x: &[f64]) -> f64 {
+    finite_or_worst(objective.cost(x))
+}
+
+/// The cost at `x` if it is below `bound`, `None` when it is proven not to be: the simplex only
+/// compares a reflected, expanded or contracted point with one cost it holds, so that is all
+/// such a point needs to be evaluated to.
+fn cost_below(objective: &(impl Objective + ?Sized), x: &[f64], bound: f64) -> Option<f64> {
+    match objective.cost_below_alone(x, bound) {
+        Bounded::Cost(c) => Some(finite_or_worst(c)),
+        Bounded::NotBelow => None,
     }
 }
 
@@ -117,6 +130,10 @@ fn nelder_mead(
         evaluations.set(evaluations.get() + 1);
         cost_of(objective, x)
     };
+    let eval_below = |x: &[f64], bound: f64| {
+        evaluations.set(evaluations.get() + 1);
+        cost_below(objective, x, bound)
+    };
     let mut simplex: Vec<(Vec<f64>, f64)> = std::vec![(start.to_vec(), start_cost)];
     for (i, (lo, hi)) in bounds.lower().iter().zip(bounds.upper()).enumerate().take(n) {
         let mut x = start.to_vec();
@@ -146,18 +163,20 @@ fn nelder_mead(
             .collect();
         let mut reflected = toward(&centroid, &worst.0, -1.0);
         clamp(&mut reflected, bounds);
-        let fr = eval(&reflected);
-        let replacement = if fr < best.1 {
-            let mut expanded = toward(&centroid, &worst.0, -2.0);
-            clamp(&mut expanded, bounds);
-            let fe = eval(&expanded);
-            Some(if fe < fr { (expanded, fe) } else { (reflected, fr) })
-        } else if fr < second {
-            Some((reflected, fr))
-        } else {
-            let contracted = toward(&centroid, &worst.0, 0.5);
-            let fc = eval(&contracted);
-            (fc < worst.1).then_some((contracted, fc))
+        let replacement = match eval_below(&reflected, second) {
+            Some(fr) if fr < best.1 => {
+                let mut expanded = toward(&centroid, &worst.0, -2.0);
+                clamp(&mut expanded, bounds);
+                Some(match eval_below(&expanded, fr) {
+                    Some(fe) if fe < fr => (expanded, fe),
+                    _ => (reflected, fr),
+                })
+            }
+            Some(fr) if fr < second => Some((reflected, fr)),
+            _ => {
+                let contracted = toward(&centroid, &worst.0, 0.5);
+                eval_below(&contracted, worst.1).filter(|fc| *fc < worst.1).map(|fc| (contracted, fc))
+            }
         };
         match replacement {
             Some(p) => {

@@ -214,7 +214,15 @@ fn time_limit_stops_the_run() {
 
 /// Three cases of the paper's scenario from other starts, 2 s each, tuned on `cost`.
 fn robust(cost: waylay_core::tune::Cost, aggregate: Aggregate) -> GainObjective {
-    let starts = [(0.0, 0.0, 0.0), (-3.0, 2.0, 1.5), (4.0, -4.0, -2.5)];
+    robust_from(&[(0.0, 0.0, 0.0), (-3.0, 2.0, 1.5), (4.0, -4.0, -2.5)], cost, aggregate)
+}
+
+/// Cases of the paper's scenario from `starts`, 2 s each, tuned on `cost`.
+fn robust_from(
+    starts: &[(f64, f64, f64)],
+    cost: waylay_core::tune::Cost,
+    aggregate: Aggregate,
+) -> GainObjective {
     let cases = starts
         .iter()
         .map(|&(x, y, theta)| {
@@ -376,4 +384,34 @@ fn telling_out_of_turn_or_the_wrong_number_of_costs_is_refused() {
     swarm.ask();
     assert!(swarm.tell(&[Some(1.0); 3]).is_err());
     assert!(swarm.tell(&[Some(f64::NAN); 20]).is_ok(), "a NaN cost counts as the worst");
+}
+
+/// The polish's reflected, expanded and contracted points are evaluated under the one cost each
+/// is compared with: the polish ends where full evaluations take it, bit for bit.
+#[test]
+fn the_polish_under_bounds_ends_where_full_evaluations_take_it() {
+    use waylay_core::tune::{polish, Constraint, Cost, PolishOptions};
+    let composite = Cost {
+        terms: vec![(Metric::ConvergenceTracking, 1.0), (Metric::ItseTracking, 0.01)],
+        constraints: vec![Constraint { metric: Metric::PeakTorque, max: 30.0 }],
+        constraint_weight: 2.0,
+    };
+    let mut stopped = 0;
+    for (cost, aggregate) in [Cost::from(Metric::ItseTracking), composite]
+        .into_iter()
+        .flat_map(|c| Aggregate::ALL.map(|a| (c.clone(), a)))
+    {
+        // Nine cases: the polish's batches of four read the batches before them.
+        let starts: Vec<(f64, f64, f64)> =
+            (0..9).map(|k| (k as f64 - 4.0, 4.0 - k as f64 * 0.7, k as f64 * 0.6 - 2.4)).collect();
+        let objective = robust_from(&starts, cost, aggregate);
+        let full = |x: &[f64]| objective.cost(x);
+        let start = [20.0, 60.0];
+        let opts = PolishOptions { max_evaluations: 60, ..PolishOptions::default() };
+        let bounded = polish(&objective, &objective.bounds(), &start, objective.cost(&start), opts);
+        let whole = polish(&full, &objective.bounds(), &start, objective.cost(&start), opts);
+        assert_eq!(bounded, whole, "{}", aggregate.name());
+        stopped += objective.stopped_runs();
+    }
+    assert!(stopped > 0, "no run stopped early");
 }

@@ -59,10 +59,11 @@ class Scenario:
     def simulate(self) -> Run:
         """One run: the trace as numpy arrays and the summary of ``waylay simulate --json``."""
     def cost(
-        self, x: npt.ArrayLike, below: Optional[float] = None
+        self, x: npt.ArrayLike, below: Union[None, float, Sequence[Optional[float]]] = None
     ) -> Union[Optional[float], list[Optional[float]]]:
         """The tuning cost of a candidate (d,), or of each row of an (n, d) array; with
-        ``below``, None where the cost is proven at least ``below``."""
+        ``below`` (one bound or one per row, as ``Optimizer.bounds()``), None where the cost is
+        proven at least its bound."""
     def tune(
         self,
         seed: Optional[int] = None,
