@@ -33,7 +33,7 @@ trap 'rm -rf "$tmp"' EXIT
 module() {
   cargo build --profile wasm-release -p waylay-wasm --target wasm32-unknown-unknown \
     --no-default-features --features "$2"
-  wasm-opt --flatten --rereloop --merge-similar-functions -Oz -Oz --converge --strip-debug --strip-producers \
+  wasm-opt --flatten --rereloop --merge-similar-functions -Oz -Oz -Oz --converge --strip-debug --strip-producers \
     target/wasm32-unknown-unknown/wasm-release/waylay_wasm.wasm -o "$tmp/$1.wasm"
   wasm-bindgen --target web --no-typescript --out-name "$1" --out-dir "$tmp" "$tmp/$1.wasm"
   rm "$tmp/$1.wasm"

@@ -279,7 +279,8 @@ impl<T: Real> Simulation<T> {
     }
 
     /// As [`Simulation::run`], ending early with `Ok(None)` once `cancel` is set (read every
-    /// 4096 steps), for a caller that can be interrupted.
+    /// 4096 steps), for a caller that can be interrupted (the browser's module has no use for it).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn run_cancellable(
         mut self,
         observer: &mut impl Observer<T>,

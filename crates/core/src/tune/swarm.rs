@@ -164,7 +164,8 @@ impl Initial {
             f.iter().enumerate().fold((0, WORST), |acc, (i, &c)| if c < acc.1 { (i, c) } else { acc });
         let options = self.options;
         let min_neighborhood = ((n as f64 * options.min_neighbors_fraction).floor() as usize).max(2);
-        let best = self.x.get(bi).cloned().unwrap_or_else(|| self.bounds.lower().to_vec());
+        // The options hold at least one member, so `bi` is one.
+        let best = self.x.get(bi).cloned().unwrap_or_default();
         let mean = mean_of(&f.iter().copied().map(Some).collect::<Vec<_>>());
         Ok(Swarm {
             inertia: options.inertia_range.1,
