@@ -5,7 +5,7 @@
 //! summary) is made by the same function of `waylay-cli`, so that the two agree bit for bit.
 //!
 //! Long computations release the GIL and run on a thread of their own while the caller's thread
-//! watches for Ctrl-C ([`interrupt`]); a panic never reaches Python.
+//! watches for Ctrl-C (`interrupt.rs`); a panic never reaches Python.
 #![deny(unsafe_code)]
 
 mod campaign;
