@@ -37,6 +37,10 @@ const ELSEWHERE: &[(&str, &str)] = &[
         ".ci/run installs the package so into a fresh venv, then runs crates/python/tests with pytest",
     ),
     (
+        "crates/ros/tests/netns.sh env RAY_USAGE_STATS_ENABLED=0 target/python-venv/bin/python -m pytest",
+        ".ci/run runs the Python package's tests so, in a network namespace of their own",
+    ),
+    (
         "python examples/python/paper.py",
         "crates/python/tests/test_example.py runs it headless and checks its figures' labels",
     ),
