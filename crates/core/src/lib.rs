@@ -70,8 +70,8 @@ pub mod tune;
 pub use angle::wrap_angle;
 pub use control::{
     saturate, Backstepping, CommandLimits, ControlInput, ControlOutput, Controller, ControllerKind, Kanayama,
-    KinematicController, Lambda2, ModelPredictive, ParamError, ShuntingModel, SlidingMode, SlidingModeTerms,
-    MAX_HORIZON,
+    KinematicController, Lambda2, ModelPredictive, ParamError, Parameters, ShuntingModel, SlidingMode,
+    SlidingModeTerms, MAX_HORIZON,
 };
 pub use heading::{
     smoothstep_blend, solve_interception, Bearing, DesiredHeading, Fallback, HeadingInput, HeadingKind,

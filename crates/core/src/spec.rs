@@ -53,7 +53,7 @@ impl fmt::Display for Accepted {
 /// One parameter's specification.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamSpec {
-    /// Its name, as in the scenario file and in `KinematicController::param`.
+    /// Its name, as in the scenario file and in `Parameters::param`.
     pub name: &'static str,
     /// Its unit (`m`, `1/s`, `` for none).
     pub unit: &'static str,

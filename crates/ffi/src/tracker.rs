@@ -6,7 +6,7 @@ use crate::abi::*;
 use core::ffi::{c_char, CStr};
 use waylay_core::closed_loop::{servo_step, LoopConfig};
 use waylay_core::trajectory::{Circle, Trajectory};
-use waylay_core::{Controller, ControllerKind, HeadingStrategy, KinematicController, Odometry, Tracker};
+use waylay_core::{Controller, ControllerKind, HeadingStrategy, Odometry, Parameters, Tracker};
 
 /// 8-byte words a [`WaylayTracker`] holds (2,560 bytes).
 pub const WAYLAY_TRACKER_WORDS: usize = 320;

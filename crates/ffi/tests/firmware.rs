@@ -11,7 +11,7 @@ use std::process::Command;
 use waylay_core::closed_loop::PlantKind;
 use waylay_core::sim::{Reference, Scenario};
 use waylay_core::trajectory::AnalyticTrajectory;
-use waylay_core::{ControllerKind, HeadingKind, KinematicController};
+use waylay_core::{ControllerKind, HeadingKind, Parameters};
 use waylay_ffi::{WaylayControllerKind, WaylayHeading};
 
 fn root() -> PathBuf {

@@ -160,7 +160,7 @@ pub fn reductions(configs: &[ConfigResult]) -> Vec<ReductionRow> {
 
 /// The values of the parameters `controller` tunes, in its order.
 pub fn gains_of(controller: &waylay_core::Controller<f64>) -> Vec<(String, f64)> {
-    use waylay_core::KinematicController;
+    use waylay_core::Parameters;
     let c = controller;
     c.default_tuned().iter().filter_map(|n| c.param(n).map(|v| ((*n).to_string(), v))).collect()
 }

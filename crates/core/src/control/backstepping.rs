@@ -1,9 +1,9 @@
 //! Backstepping with the biologically-inspired shunting model (eqs. 22-23).
 
-use super::params::check_specs;
+use super::params::law_params;
 use super::{ControlInput, ControlOutput, KinematicController, ParamError};
 use crate::paper;
-use crate::spec::{spec, Accepted, ParamSpec};
+use crate::spec::{spec, Accepted};
 use crate::{Real, Velocity};
 
 /// Grossberg's shunting model of eq. 23:
@@ -104,12 +104,10 @@ impl<T: Real> Default for Backstepping<T> {
     }
 }
 
-const NAMES: &[&str] = &["a", "bd", "b", "d", "k1", "k2", "k3"];
-
-impl<T> Backstepping<T> {
+law_params! {
     /// The parameters of eqs. 22-23: name, unit, default (Tables 2 and 6), accepted range. `bd`
     /// (tuning only) sets `b` and `d` together, as the paper's `B = D`.
-    pub const SPECS: &'static [ParamSpec] = &[
+    Backstepping, "backstepping" {
         spec(
             "k1",
             "1/s",
@@ -117,7 +115,7 @@ impl<T> Backstepping<T> {
             Accepted::NonNegative,
             [0.0, 20.0],
             "k_1 of v_c = k_1 V_x + v_d cos(theta_e), eq. 22 (Table 2)",
-        ),
+        ) => |c| Some(c.k1), |c, v| c.k1 = v;
         spec(
             "k2",
             "1/m^2",
@@ -125,7 +123,7 @@ impl<T> Backstepping<T> {
             Accepted::NonNegative,
             [0.0, 20.0],
             "k_2 of w_c = w_d + k_2 v_d y_e + k_3 v_d sin(theta_e), eq. 22 (Table 2)",
-        ),
+        ) => |c| Some(c.k2), |c, v| c.k2 = v;
         spec(
             "k3",
             "1/m",
@@ -133,7 +131,7 @@ impl<T> Backstepping<T> {
             Accepted::NonNegative,
             [0.0, 20.0],
             "k_3 of eq. 22 (Table 2)",
-        ),
+        ) => |c| Some(c.k3), |c, v| c.k3 = v;
         spec(
             "a",
             "1/s",
@@ -141,7 +139,7 @@ impl<T> Backstepping<T> {
             Accepted::NonNegative,
             paper::GAIN_BOUNDS,
             "decay A of the shunting model, eq. 23 (Table 6, theta_TVR)",
-        ),
+        ) => |c| Some(c.shunting.a), |c, v| c.shunting.a = v;
         spec(
             "b",
             "m",
@@ -149,7 +147,7 @@ impl<T> Backstepping<T> {
             Accepted::Positive,
             paper::GAIN_BOUNDS,
             "upper bound B of V_x in the shunting model, eq. 23 (Table 6, B = D)",
-        ),
+        ) => |c| Some(c.shunting.b), |c, v| c.shunting.b = v;
         spec(
             "d",
             "m",
@@ -157,8 +155,32 @@ impl<T> Backstepping<T> {
             Accepted::Positive,
             paper::GAIN_BOUNDS,
             "lower bound D of V_x, eq. 23; equal to B unless given",
-        ),
-    ];
+        ) => |c| Some(c.shunting.d), |c, v| c.shunting.d = v;
+    }
+    aliases {
+        // `B = D`, as the paper tunes them.
+        "bd" => |c| Some(c.shunting.b), |c, v| {
+            c.shunting.b = v;
+            c.shunting.d = v;
+        };
+    }
+    invariants Self::state_within_bounds
+}
+
+impl<T: Real> Backstepping<T> {
+    /// The shunting state within `[-D, B]`, where eq. 23 keeps it from a start inside.
+    fn state_within_bounds(&self) -> Result<(), ParamError> {
+        let (b, d) = (self.shunting.b.to_f64(), self.shunting.d.to_f64());
+        let v_x = self.v_x.to_f64();
+        if !(v_x >= -d && v_x <= b) {
+            return Err(ParamError::OutOfRange {
+                name: "v_x",
+                value: v_x,
+                accepted: Accepted::Between(-d, b),
+            });
+        }
+        Ok(())
+    }
 }
 
 impl<T: Real> KinematicController<T> for Backstepping<T> {
@@ -180,52 +202,6 @@ impl<T: Real> KinematicController<T> for Backstepping<T> {
     }
     fn reset(&mut self) {
         self.v_x = T::ZERO;
-    }
-    fn param_names(&self) -> &'static [&'static str] {
-        NAMES
-    }
-    fn param(&self, name: &str) -> Option<T> {
-        Some(match name {
-            "a" => self.shunting.a,
-            "b" | "bd" => self.shunting.b,
-            "d" => self.shunting.d,
-            "k1" => self.k1,
-            "k2" => self.k2,
-            "k3" => self.k3,
-            _ => return None,
-        })
-    }
-    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
-        match name {
-            "a" => self.shunting.a = value,
-            "bd" => {
-                self.shunting.b = value;
-                self.shunting.d = value;
-            }
-            "b" => self.shunting.b = value,
-            "d" => self.shunting.d = value,
-            "k1" => self.k1 = value,
-            "k2" => self.k2 = value,
-            "k3" => self.k3 = value,
-            _ => return Err(ParamError::Unknown { controller: "backstepping", accepted: NAMES }),
-        }
-        Ok(())
-    }
-    fn check(&self) -> Result<(), ParamError> {
-        check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))?;
-        let (b, d) = (self.shunting.b.to_f64(), self.shunting.d.to_f64());
-        let v_x = self.v_x.to_f64();
-        if !(v_x >= -d && v_x <= b) {
-            return Err(ParamError::OutOfRange {
-                name: "v_x",
-                value: v_x,
-                accepted: Accepted::Between(-d, b),
-            });
-        }
-        Ok(())
-    }
-    fn specs(&self) -> &'static [ParamSpec] {
-        Self::SPECS
     }
 }
 

@@ -1,10 +1,10 @@
 //! The classical tracking law of Kanayama, Kimura, Miyazaki and Noguchi (1990), a baseline that
 //! none of the paper's tables has.
 
-use super::params::check_specs;
-use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use super::params::law_params;
+use super::{ControlInput, ControlOutput, KinematicController};
 use crate::paper;
-use crate::spec::{spec, Accepted, ParamSpec};
+use crate::spec::{spec, Accepted};
 use crate::{Real, Velocity};
 
 /// Kanayama's law: `v_c = v_d cos theta_e + K_x x_e`,
@@ -38,11 +38,9 @@ impl<T: Real> Default for Kanayama<T> {
     }
 }
 
-const NAMES: &[&str] = &["kx", "ky", "ktheta"];
-
-impl<T> Kanayama<T> {
+law_params! {
     /// The parameters of Kanayama's law; the defaults are Table 2's backstepping `k`.
-    pub const SPECS: &'static [ParamSpec] = &[
+    Kanayama, "kanayama" {
         spec(
             "kx",
             "1/s",
@@ -50,7 +48,7 @@ impl<T> Kanayama<T> {
             Accepted::NonNegative,
             [0.0, 20.0],
             "K_x of v_c = v_d cos(theta_e) + K_x x_e",
-        ),
+        ) => |c| Some(c.kx), |c, v| c.kx = v;
         spec(
             "ky",
             "1/m^2",
@@ -58,7 +56,7 @@ impl<T> Kanayama<T> {
             Accepted::NonNegative,
             [0.0, 80.0],
             "K_y of w_c = w_d + v_d (K_y y_e + K_theta sin(theta_e))",
-        ),
+        ) => |c| Some(c.ky), |c, v| c.ky = v;
         spec(
             "ktheta",
             "1/m",
@@ -66,8 +64,10 @@ impl<T> Kanayama<T> {
             Accepted::NonNegative,
             [0.0, 40.0],
             "K_theta of w_c",
-        ),
-    ];
+        ) => |c| Some(c.ktheta), |c, v| c.ktheta = v;
+    }
+    aliases {}
+    invariants |_| Ok(())
 }
 
 impl<T: Real> KinematicController<T> for Kanayama<T> {
@@ -84,32 +84,5 @@ impl<T: Real> KinematicController<T> for Kanayama<T> {
             guarded: false,
             fallback: false,
         }
-    }
-    fn reset(&mut self) {}
-    fn param_names(&self) -> &'static [&'static str] {
-        NAMES
-    }
-    fn param(&self, name: &str) -> Option<T> {
-        Some(match name {
-            "kx" => self.kx,
-            "ky" => self.ky,
-            "ktheta" => self.ktheta,
-            _ => return None,
-        })
-    }
-    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
-        match name {
-            "kx" => self.kx = value,
-            "ky" => self.ky = value,
-            "ktheta" => self.ktheta = value,
-            _ => return Err(ParamError::Unknown { controller: "kanayama", accepted: NAMES }),
-        }
-        Ok(())
-    }
-    fn check(&self) -> Result<(), ParamError> {
-        check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))
-    }
-    fn specs(&self) -> &'static [ParamSpec] {
-        Self::SPECS
     }
 }

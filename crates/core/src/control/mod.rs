@@ -18,7 +18,7 @@ mod sliding_mode;
 pub use backstepping::{Backstepping, ShuntingModel};
 pub use kanayama::Kanayama;
 pub use mpc::{CommandLimits, ModelPredictive, MAX_HORIZON};
-pub use params::ParamError;
+pub use params::{Access, Alias, Get, ParamError, Parameters, Set};
 pub use sliding_mode::{saturate, Lambda2, SlidingMode, SlidingModeTerms};
 
 use crate::spec::ParamSpec;
@@ -54,25 +54,17 @@ pub struct ControlOutput<T> {
     pub fallback: bool,
 }
 
-/// A kinematic controller: one call per control tick.
+/// A kinematic controller, the law itself: one call per control tick. Its tunable side
+/// (parameters by name, their specs and check) is [`Parameters`], which waylay's laws derive
+/// from one table each; a law of one's own needs only `update` (`examples/custom_law.rs`).
 ///
 /// Implementations never panic and return finite commands for finite input and valid
-/// parameters ([`KinematicController::check`]).
+/// parameters ([`Parameters::check`]).
 pub trait KinematicController<T: Real> {
     /// Computes the command for this tick and advances internal states by `input.dt`.
     fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T>;
-    /// Resets internal states to their initial values.
-    fn reset(&mut self);
-    /// The names of the tunable parameters.
-    fn param_names(&self) -> &'static [&'static str];
-    /// The value of a named parameter.
-    fn param(&self, name: &str) -> Option<T>;
-    /// Sets a named parameter.
-    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError>;
-    /// Checks the parameters; the error names the offending one and the accepted range.
-    fn check(&self) -> Result<(), ParamError>;
-    /// The specs of the parameters (name, unit, default, accepted range).
-    fn specs(&self) -> &'static [ParamSpec];
+    /// Resets internal states to their initial values (a law without states has nothing to do).
+    fn reset(&mut self) {}
 }
 
 impl<T: Real, C: KinematicController<T> + ?Sized> KinematicController<T> for &mut C {
@@ -81,21 +73,6 @@ impl<T: Real, C: KinematicController<T> + ?Sized> KinematicController<T> for &mu
     }
     fn reset(&mut self) {
         (**self).reset()
-    }
-    fn param_names(&self) -> &'static [&'static str] {
-        (**self).param_names()
-    }
-    fn param(&self, name: &str) -> Option<T> {
-        (**self).param(name)
-    }
-    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
-        (**self).set_param(name, value)
-    }
-    fn check(&self) -> Result<(), ParamError> {
-        (**self).check()
-    }
-    fn specs(&self) -> &'static [ParamSpec] {
-        (**self).specs()
     }
 }
 
@@ -199,7 +176,7 @@ impl<T: Real> Controller<T> {
     /// its defaults, and so does any controller with a heading the paper does not have.
     ///
     /// ```
-    /// use waylay_core::{Controller, ControllerKind, HeadingKind, KinematicController};
+    /// use waylay_core::{Controller, ControllerKind, HeadingKind, Parameters};
     /// let c = Controller::<f64>::paper_tuned(ControllerKind::Backstepping, HeadingKind::LineOfSight);
     /// assert_eq!((c.param("a"), c.param("d")), (Some(94.2135), Some(18.2315)));
     /// ```
@@ -263,7 +240,7 @@ impl<T: Real> Controller<T> {
     pub fn name(&self) -> &'static str {
         self.kind().name()
     }
-    fn inner(&self) -> &dyn KinematicController<T> {
+    fn inner(&self) -> &dyn Parameters<T> {
         match self {
             Self::SlidingMode(c) => c,
             Self::Backstepping(c) => c,
@@ -271,7 +248,7 @@ impl<T: Real> Controller<T> {
             Self::Mpc(c) => c,
         }
     }
-    fn inner_mut(&mut self) -> &mut dyn KinematicController<T> {
+    fn inner_mut(&mut self) -> &mut dyn Parameters<T> {
         match self {
             Self::SlidingMode(c) => c,
             Self::Backstepping(c) => c,
@@ -292,8 +269,16 @@ impl<T: Real> KinematicController<T> for Controller<T> {
         }
     }
     fn reset(&mut self) {
-        self.inner_mut().reset()
+        match self {
+            Self::SlidingMode(c) => c.reset(),
+            Self::Backstepping(c) => c.reset(),
+            Self::Kanayama(c) => c.reset(),
+            Self::Mpc(c) => c.reset(),
+        }
     }
+}
+
+impl<T: Real> Parameters<T> for Controller<T> {
     fn param_names(&self) -> &'static [&'static str] {
         self.inner().param_names()
     }

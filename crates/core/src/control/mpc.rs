@@ -2,8 +2,9 @@
 //! linearised about the reference, a quadratic cost over a horizon, and bounds on the command and
 //! its rate, solved as a QP by OSQP at every control tick (with the `mpc` feature).
 
-use super::{ControlInput, ControlOutput, KinematicController, ParamError};
-use crate::spec::{spec, Accepted, ParamSpec};
+use super::params::law_params;
+use super::{ControlInput, ControlOutput, KinematicController};
+use crate::spec::{spec, Accepted};
 use crate::{Real, Velocity};
 
 /// Longest horizon (control periods).
@@ -124,12 +125,9 @@ impl<T: Real> Default for ModelPredictive<T> {
     }
 }
 
-const NAMES: &[&str] =
-    &["horizon", "period", "q_x", "q_y", "q_theta", "r_v", "r_w", "v_max", "w_max", "accel_max", "alpha_max"];
-
-impl<T> ModelPredictive<T> {
+law_params! {
     /// The MPC's parameters.
-    pub const SPECS: &'static [ParamSpec] = &[
+    ModelPredictive, "mpc" {
         spec(
             "horizon",
             "",
@@ -137,7 +135,7 @@ impl<T> ModelPredictive<T> {
             Accepted::Between(1.0, MAX_HORIZON as f64),
             [1.0, 30.0],
             "horizon N in MPC periods (rounded)",
-        ),
+        ) => |c| Some(c.horizon), |c, v| c.horizon = v;
         spec(
             "period",
             "s",
@@ -145,7 +143,7 @@ impl<T> ModelPredictive<T> {
             Accepted::Between(1e-4, 1.0),
             [0.005, 0.1],
             "the MPC's own period T: it solves every T (50 Hz by default) and holds its command between",
-        ),
+        ) => |c| Some(c.period), |c, v| c.period = v;
         spec(
             "q_x",
             "1/m^2",
@@ -153,8 +151,8 @@ impl<T> ModelPredictive<T> {
             Accepted::NonNegative,
             [0.0, 100.0],
             "weight of x_e^2 in the cost (Q)",
-        ),
-        spec("q_y", "1/m^2", Some(Q[1]), Accepted::NonNegative, [0.0, 100.0], "weight of y_e^2 (Q)"),
+        ) => |c| Some(c.q[0]), |c, v| c.q[0] = v;
+        spec("q_y", "1/m^2", Some(Q[1]), Accepted::NonNegative, [0.0, 100.0], "weight of y_e^2 (Q)") => |c| Some(c.q[1]), |c, v| c.q[1] = v;
         spec(
             "q_theta",
             "1/rad^2",
@@ -162,8 +160,8 @@ impl<T> ModelPredictive<T> {
             Accepted::NonNegative,
             [0.0, 100.0],
             "weight of theta_e^2 (Q)",
-        ),
-        spec("r_v", "s^2/m^2", Some(R[0]), Accepted::Positive, [0.001, 10.0], "weight of (v_c - v_d)^2 (R)"),
+        ) => |c| Some(c.q[2]), |c, v| c.q[2] = v;
+        spec("r_v", "s^2/m^2", Some(R[0]), Accepted::Positive, [0.001, 10.0], "weight of (v_c - v_d)^2 (R)") => |c| Some(c.r[0]), |c, v| c.r[0] = v;
         spec(
             "r_w",
             "s^2/rad^2",
@@ -171,7 +169,7 @@ impl<T> ModelPredictive<T> {
             Accepted::Positive,
             [0.001, 10.0],
             "weight of (w_c - w_d)^2 (R)",
-        ),
+        ) => |c| Some(c.r[1]), |c, v| c.r[1] = v;
         spec(
             "v_max",
             "m/s",
@@ -179,7 +177,7 @@ impl<T> ModelPredictive<T> {
             Accepted::Positive,
             [0.1, 20.0],
             "largest |v_c|; default: the wheel-speed limit times R, none without",
-        ),
+        ) => |c| c.limits.v, |c, v| c.limits.v = Some(v);
         spec(
             "w_max",
             "rad/s",
@@ -187,7 +185,7 @@ impl<T> ModelPredictive<T> {
             Accepted::Positive,
             [0.1, 100.0],
             "largest |w_c|; default: the wheel-speed limit times R / L",
-        ),
+        ) => |c| c.limits.w, |c, v| c.limits.w = Some(v);
         spec(
             "accel_max",
             "m/s^2",
@@ -195,7 +193,7 @@ impl<T> ModelPredictive<T> {
             Accepted::Positive,
             [0.1, 100.0],
             "largest |v_c'|; default: 2 T_max / (m R) from the torque limit",
-        ),
+        ) => |c| c.limits.accel, |c, v| c.limits.accel = Some(v);
         spec(
             "alpha_max",
             "rad/s^2",
@@ -203,8 +201,10 @@ impl<T> ModelPredictive<T> {
             Accepted::Positive,
             [0.1, 500.0],
             "largest |w_c'|; default: 2 L T_max / (R I) from the torque limit",
-        ),
-    ];
+        ) => |c| c.limits.alpha, |c, v| c.limits.alpha = Some(v);
+    }
+    aliases {}
+    invariants |_| Ok(())
 }
 
 impl<T: Real> ModelPredictive<T> {
@@ -273,52 +273,6 @@ impl<T: Real> KinematicController<T> for ModelPredictive<T> {
         self.feedback = None;
         self.last = None;
         self.since = T::ZERO;
-    }
-    fn param_names(&self) -> &'static [&'static str] {
-        NAMES
-    }
-    fn param(&self, name: &str) -> Option<T> {
-        let l = &self.limits;
-        match name {
-            "horizon" => Some(self.horizon),
-            "period" => Some(self.period),
-            "q_x" => self.q.first().copied(),
-            "q_y" => self.q.get(1).copied(),
-            "q_theta" => self.q.get(2).copied(),
-            "r_v" => self.r.first().copied(),
-            "r_w" => self.r.get(1).copied(),
-            "v_max" => l.v,
-            "w_max" => l.w,
-            "accel_max" => l.accel,
-            "alpha_max" => l.alpha,
-            _ => None,
-        }
-    }
-    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
-        let [qx, qy, qt] = &mut self.q;
-        let [rv, rw] = &mut self.r;
-        let l = &mut self.limits;
-        match name {
-            "horizon" => self.horizon = value,
-            "period" => self.period = value,
-            "q_x" => *qx = value,
-            "q_y" => *qy = value,
-            "q_theta" => *qt = value,
-            "r_v" => *rv = value,
-            "r_w" => *rw = value,
-            "v_max" => l.v = Some(value),
-            "w_max" => l.w = Some(value),
-            "accel_max" => l.accel = Some(value),
-            "alpha_max" => l.alpha = Some(value),
-            _ => return Err(ParamError::Unknown { controller: "mpc", accepted: NAMES }),
-        }
-        Ok(())
-    }
-    fn check(&self) -> Result<(), ParamError> {
-        super::params::check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))
-    }
-    fn specs(&self) -> &'static [ParamSpec] {
-        Self::SPECS
     }
 }
 

@@ -1,10 +1,10 @@
 //! The first-order sliding-mode controller (FOSMC) of eqs. 19-21, made explicit in docs/CONVENTIONS.md.
 
-use super::params::check_specs;
-use super::{ControlInput, ControlOutput, KinematicController, ParamError};
+use super::params::law_params;
+use super::{ControlInput, ControlOutput, KinematicController};
 use crate::paper;
 use crate::spec::spec;
-use crate::spec::{Accepted, ParamSpec};
+use crate::spec::Accepted;
 use crate::{Real, Velocity};
 
 /// How `lambda_2` is chosen.
@@ -106,31 +106,33 @@ impl<T: Real> Default for SlidingMode<T> {
     }
 }
 
-const NAMES: &[&str] = &["g1", "g2", "phi", "lambda1", "lambda2", "lambda3", "kappa", "singularity_margin"];
-
 /// The guard's default margin (docs/CONVENTIONS.md, the sliding-mode controller made explicit).
 const SINGULARITY_MARGIN: f64 = 0.05;
 
-impl<T> SlidingMode<T> {
+law_params! {
     /// The parameters of eqs. 19-21: name, unit, default (Tables 2 and 3), accepted range.
-    pub const SPECS: &'static [ParamSpec] = &[
+    SlidingMode, "sliding_mode" {
         spec("g1", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[0]), Accepted::NonNegative, paper::GAIN_BOUNDS,
-            "switching gain g_1 of G = diag(g_1, g_2), eq. 21 (Table 3, theta_TVR)"),
+            "switching gain g_1 of G = diag(g_1, g_2), eq. 21 (Table 3, theta_TVR)") => |c| Some(c.g1), |c, v| c.g1 = v;
         spec("g2", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[1]), Accepted::NonNegative, paper::GAIN_BOUNDS,
-            "switching gain g_2 of eq. 21 (Table 3, theta_TVR)"),
+            "switching gain g_2 of eq. 21 (Table 3, theta_TVR)") => |c| Some(c.g2), |c, v| c.g2 = v;
         spec("phi", "", Some(paper::SLIDING_MODE_CONSTANTS.phi), Accepted::Positive, [0.05, 2.0],
-            "boundary layer phi of sat(sigma*), eq. 21 (Table 2)"),
+            "boundary layer phi of sat(sigma*), eq. 21 (Table 2)") => |c| Some(c.phi), |c, v| c.phi = v;
         spec("lambda1", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda1), Accepted::Positive, [0.1, 10.0],
-            "lambda_1 of sigma_1 = lambda_1 x_e, eq. 20 (Table 2)"),
+            "lambda_1 of sigma_1 = lambda_1 x_e, eq. 20 (Table 2)") => |c| Some(c.lambda1), |c, v| c.lambda1 = v;
         spec("lambda2", "1/m", Some(paper::SLIDING_MODE_CONSTANTS.lambda2), Accepted::NonNegative, [0.0, 10.0],
-            "fixed lambda_2 of sigma_2 = lambda_2 y_e + lambda_3 theta_e, eq. 20 (Table 2)"),
+            "fixed lambda_2 of sigma_2 = lambda_2 y_e + lambda_3 theta_e, eq. 20 (Table 2)") => |c| match c.lambda2 { Lambda2::Fixed(l) => Some(l), Lambda2::StateDependent { .. } => None },
+            |c, v| c.lambda2 = Lambda2::Fixed(v);
         spec("lambda3", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda3), Accepted::Positive, [0.1, 10.0],
-            "lambda_3 of sigma_2, eq. 20 (Table 2)"),
+            "lambda_3 of sigma_2, eq. 20 (Table 2)") => |c| Some(c.lambda3), |c, v| c.lambda3 = v;
         spec("kappa", "", Some(1.0), Accepted::Between(0.0, 1.0), [0.0, 1.0],
-            "k of the state-dependent lambda_2 = lambda_3 k / (|x_e| + 1) (the paper's condition)"),
+            "k of the state-dependent lambda_2 = lambda_3 k / (|x_e| + 1) (the paper's condition)") => |c| match c.lambda2 { Lambda2::StateDependent { kappa } => Some(kappa), Lambda2::Fixed(_) => None },
+            |c, v| c.lambda2 = Lambda2::StateDependent { kappa: v };
         spec("singularity_margin", "m", Some(SINGULARITY_MARGIN), Accepted::Positive, [0.01, 0.5],
-            "smallest |lambda_2 x_e + lambda_3| the inversion of B_0sigma uses (det B_0sigma = lambda_1 times it)"),
-    ];
+            "smallest |lambda_2 x_e + lambda_3| the inversion of B_0sigma uses (det B_0sigma = lambda_1 times it)") => |c| Some(c.singularity_margin), |c, v| c.singularity_margin = v;
+    }
+    aliases {}
+    invariants |_| Ok(())
 }
 
 impl<T: Real> SlidingMode<T> {
@@ -181,49 +183,6 @@ impl<T: Real> KinematicController<T> for SlidingMode<T> {
             guarded: t.guarded,
             fallback: false,
         }
-    }
-    fn reset(&mut self) {}
-    fn param_names(&self) -> &'static [&'static str] {
-        NAMES
-    }
-    fn param(&self, name: &str) -> Option<T> {
-        Some(match name {
-            "g1" => self.g1,
-            "g2" => self.g2,
-            "phi" => self.phi,
-            "lambda1" => self.lambda1,
-            "lambda2" => match self.lambda2 {
-                Lambda2::Fixed(l) => l,
-                Lambda2::StateDependent { .. } => return None,
-            },
-            "lambda3" => self.lambda3,
-            "kappa" => match self.lambda2 {
-                Lambda2::StateDependent { kappa } => kappa,
-                Lambda2::Fixed(_) => return None,
-            },
-            "singularity_margin" => self.singularity_margin,
-            _ => return None,
-        })
-    }
-    fn set_param(&mut self, name: &str, value: T) -> Result<(), ParamError> {
-        match name {
-            "g1" => self.g1 = value,
-            "g2" => self.g2 = value,
-            "phi" => self.phi = value,
-            "lambda1" => self.lambda1 = value,
-            "lambda2" => self.lambda2 = Lambda2::Fixed(value),
-            "lambda3" => self.lambda3 = value,
-            "kappa" => self.lambda2 = Lambda2::StateDependent { kappa: value },
-            "singularity_margin" => self.singularity_margin = value,
-            _ => return Err(ParamError::Unknown { controller: "sliding_mode", accepted: NAMES }),
-        }
-        Ok(())
-    }
-    fn check(&self) -> Result<(), ParamError> {
-        check_specs(Self::SPECS, &|n| self.param(n).map(Real::to_f64))
-    }
-    fn specs(&self) -> &'static [ParamSpec] {
-        Self::SPECS
     }
 }
 

@@ -4,8 +4,7 @@ use super::{Reference, ScenarioError, TargetSensing};
 use crate::closed_loop::{CommandBound, Limits, PlantKind, Thresholds};
 use crate::trajectory::{AnalyticTrajectory, Circle};
 use crate::{
-    Controller, HeadingStrategy, KinematicController, Pose, RateSource, Real, RobotParams, Velocity,
-    VelocityLoop,
+    Controller, HeadingStrategy, Parameters, Pose, RateSource, Real, RobotParams, Velocity, VelocityLoop,
 };
 
 /// Seeded Gaussian measurement noise on the pose the controller sees.

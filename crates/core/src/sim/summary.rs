@@ -2,7 +2,7 @@
 //! command line prints and writes and what the browser shows, computed once here.
 
 use super::{LimitCounts, Metrics, Scenario, StepRecord};
-use crate::KinematicController;
+use crate::Parameters;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::collections::BTreeMap;
 use std::string::{String, ToString};

@@ -2,7 +2,7 @@
 //! refuse a job that would run for days (each size alone bounded, their product not).
 
 use super::Scenario;
-use crate::control::KinematicController;
+use crate::control::Parameters;
 use crate::ControllerKind;
 
 /// What one MPC solve costs, in integration steps: a 10 s paper run at 50 Hz takes 41 ms with
@@ -31,7 +31,7 @@ pub fn run_work(s: &Scenario<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::{Controller, KinematicController, ModelPredictive};
+    use crate::control::{Controller, ModelPredictive, Parameters};
 
     #[test]
     fn an_mpc_run_counts_its_solves() {

@@ -11,7 +11,7 @@
 use super::gains::{Case, GainObjective};
 use super::{Bounded, Objective};
 use crate::sim::Simulation;
-use crate::KinematicController;
+use crate::Parameters;
 use std::vec::Vec;
 
 impl GainObjective {

@@ -2,7 +2,7 @@
 
 use super::{Bounds, Cost, Objective, TuneError};
 use crate::sim::{Scenario, Simulation};
-use crate::KinematicController;
+use crate::Parameters;
 use core::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use serde::{Deserialize, Serialize};
 use std::string::String;

@@ -6,8 +6,8 @@ use crate::key::{choice, Key};
 use crate::reader::Table;
 use crate::InputError;
 use waylay_core::{
-    Controller, ControllerKind, Fallback, HeadingKind, HeadingStrategy, InterceptHeading,
-    KinematicController, LineOfSight, ParamError, ProportionalNavigation, PurePursuit, RateSource,
+    Controller, ControllerKind, Fallback, HeadingKind, HeadingStrategy, InterceptHeading, LineOfSight,
+    ParamError, Parameters, ProportionalNavigation, PurePursuit, RateSource,
 };
 
 const STRATEGY: Key = choice("strategy", &HeadingKind::NAMES, "intercept", "\"reference\" (theta_r, eq. 9), \"line_of_sight\" (theta_TR, eq. 12), \"intercept\" (theta_TVR, eqs. 14-16), or the classical \"pure_pursuit\" and \"proportional_navigation\"");

@@ -8,7 +8,7 @@ use waylay_core::closed_loop::{CommandBound, PlantKind};
 use waylay_core::spec::Num;
 use waylay_core::sweep::SweepSpec;
 use waylay_core::tune::{Aggregate, Constraint, Cost, Metric, PolishOptions, SwarmOptions, TunedParam};
-use waylay_core::{Accepted, Controller, KinematicController, Pose};
+use waylay_core::{Accepted, Controller, Parameters, Pose};
 
 /// Most extra starts of a tuning.
 pub const MAX_STARTS: usize = 1_000;
