@@ -89,7 +89,7 @@ fn a_recording_is_streamed_to_disk_and_a_signal_leaves_nothing_behind() {
 }
 
 #[test]
-#[ignore = "slow tier: the recording read by the mcap and rosbags Python packages (a venv; 6 s)"]
+#[ignore = "slow tier: the recording read by the mcap and rosbags Python packages (a venv; 3 s)"]
 fn independent_readers_decode_every_message_with_the_standard_definitions() {
     let python = std::env::var_os("WAYLAY_PYTHON")
         .map_or_else(|| root().join("target/interop-venv/bin/python"), PathBuf::from);

@@ -18,7 +18,7 @@ const ELSEWHERE: &[(&str, &str)] = &[
     ("cd examples/firmware && cargo run --release", "tests/firmware.rs builds and runs the firmware on QEMU"),
     (
         "tune scenarios/real-robot.toml",
-        "crates/cli/tests/real_robot.rs runs it (415 s) and checks docs/real-robot",
+        "crates/cli/tests/real_robot.rs runs it (128 s) and checks docs/real-robot",
     ),
     ("sweep runs/real-robot/tuned.toml", "crates/cli/tests/real_robot.rs runs it on the tune it made"),
     (
@@ -79,7 +79,7 @@ fn readme_commands() -> Vec<String> {
 }
 
 #[test]
-#[ignore = "slow tier: every README command, `compare --tune` among them (432 s here)"]
+#[ignore = "slow tier: every README command, `compare --tune` among them (112 s here)"]
 fn every_readme_command_runs() {
     let commands = readme_commands();
     assert!(commands.len() >= 10, "the README shows its commands in sh blocks: {commands:?}");

@@ -22,7 +22,7 @@ fn committed(name: &str) -> String {
 }
 
 #[test]
-#[ignore = "slow tier: the real-robot tune and campaign (about 420 s)"]
+#[ignore = "slow tier: the real-robot tune and campaign (128 s here)"]
 fn the_real_robot_gains_keep_the_limits_converge_and_pass_the_campaign() {
     let dir = tempfile::tempdir().unwrap();
     let (tuned_dir, campaign) = (dir.path().join("real-robot"), dir.path().join("campaign"));

@@ -55,7 +55,7 @@ fn quick_reproduction_matches_the_committed_one() {
 
 /// The full run takes about 15 s here; the committed report must be exactly what it produces.
 #[test]
-#[ignore = "slow tier: the full reproduction (about 100 s)"]
+#[ignore = "slow tier: the full reproduction (13 s here)"]
 fn full_reproduction_matches_the_committed_one() {
     matches_committed(false, "docs/reproduction");
 }

@@ -33,7 +33,7 @@ fn the_thorough_tune_is_the_papers_problem() {
 }
 
 #[test]
-#[ignore = "slow tier: a swarm of 200 (about 100 s)"]
+#[ignore = "slow tier: a swarm of 200 (5 s here)"]
 fn the_thorough_tune_ends_within_a_tenth_of_a_percent_of_the_dense_search() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("thorough");

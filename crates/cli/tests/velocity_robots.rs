@@ -200,7 +200,7 @@ fn the_committed_burger_gains_pass_their_campaign_at_10_hz() {
 
 /// The README's Burger commands: each tune gives the committed gains, bit for bit.
 #[test]
-#[ignore = "slow tier: two robust tunes of the Burger (111 s here)"]
+#[ignore = "slow tier: two robust tunes of the Burger (29 s here)"]
 fn the_burger_tunes_give_the_committed_gains() {
     for (every, committed) in [("10", "tuned-30hz.toml"), ("30", "tuned-10hz.toml")] {
         let dir = tempfile::tempdir().unwrap();

@@ -85,7 +85,7 @@ fn run(cmd: &mut Command) -> String {
 }
 
 #[test]
-#[ignore = "slow tier: builds the static library for the Cortex-M and runs the firmware on QEMU (about 60 s)"]
+#[ignore = "slow tier: builds the static library for the Cortex-M and runs the firmware on QEMU (64 s here)"]
 fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
     let file = root().join("docs/turtlebot3-burger/tuned-30hz.toml");
     let scenario = waylay_scenario::load(&file).unwrap().scenario;

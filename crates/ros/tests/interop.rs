@@ -17,7 +17,7 @@ fn python() -> PathBuf {
 }
 
 #[test]
-#[ignore = "slow tier: Cyclone DDS in Python as the robot (a venv with cyclonedds and pytest; 7 s)"]
+#[ignore = "slow tier: Cyclone DDS in Python as the robot (a venv with cyclonedds and pytest; 6 s)"]
 fn a_robot_on_cyclone_dds_hears_the_node_and_is_stopped_by_it() {
     let python = python();
     assert!(python.exists(), "{}: make the venv as .ci/run does, or set WAYLAY_PYTHON", python.display());
