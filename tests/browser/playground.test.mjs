@@ -246,6 +246,10 @@ test('a blown-up run says it diverged, and a finished run that never converged s
   assert.ok(cells.includes('diverged'), cells.join(' | '));
   assert.ok(!cells.includes('not yet'), cells.join(' | '));
   assert.match(await page.textContent('#diverged'), /diverged/);
+  // At its end the run is refused as the command line refuses the same file, in its words.
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  assert.equal(await page.textContent('#error-text'),
+    "error: the run failed: the tracking error's integrals turned non-finite at t = 10.0000 s");
   // A line-of-sight run on the paper's circle ends without converging its tracking error.
   await page.click('#paper');
   await page.waitForFunction(() => document.getElementById('diverged').hidden);

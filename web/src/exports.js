@@ -77,14 +77,17 @@ export function traceCsv() {
   return traceCsvParts().join('');
 }
 
-/** The whole run's summary, as `waylay simulate --json` prints it. */
+/** The whole run's summary, the JSON `waylay simulate --json` prints, on one line. */
 export function summaryJson() {
   return withWholeRun((pg) => pg.summary_json());
 }
 
 export function saveToml() { download(new Blob([state.toml], { type: 'application/toml' }), state.name); }
 export function saveCsv() { download(new Blob(traceCsvParts(), { type: 'text/csv' }), `${stem()}-trace.csv`); }
-export function saveJson() { download(new Blob([summaryJson() + '\n'], { type: 'application/json' }), `${stem()}-summary.json`); }
+export function saveJson() {
+  const text = JSON.stringify(JSON.parse(summaryJson()), null, 2);
+  download(new Blob([text + '\n'], { type: 'application/json' }), `${stem()}-summary.json`);
+}
 
 /** Saves the canvas `id` as `<scenario>-<id>.png`. */
 export function savePng(id) {

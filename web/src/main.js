@@ -170,7 +170,7 @@ function hooks() {
     state,
     toml: () => state.toml,
     setToml: (text, name) => setScenario(text, { name, refit: true }),
-    runToEnd: () => { while (state.run && state.run.step(20000)) { /* to the horizon */ } dirty = true; return state.run ? state.run.summary_json() : null; },
+    runToEnd: () => { while (state.run && !state.run.finished()) advance(20000); dirty = true; return state.run ? state.run.summary_json() : null; },
     stepTo: (t) => { while (state.run && !state.run.finished() && clock() < t) state.run.step(1000); dirty = true; },
     ghosts: () => state.ghosts.length,
     px: (x, y) => { const c = $('world'), r = c.getBoundingClientRect(); const [px, py] = toPx(x, y); return [px * r.width / c.width, py * r.height / c.height]; },

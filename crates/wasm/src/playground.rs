@@ -66,14 +66,15 @@ impl Playground {
         })
     }
 
-    /// Takes up to `n` samples; returns whether the run goes on. Throws if the run fails.
+    /// Takes up to `n` samples; returns whether the run goes on. Throws if the run fails, and at
+    /// its end if an integral overflowed, with the command line's message for the same file.
     pub fn step(&mut self, n: u32) -> Result<bool, JsError> {
         for _ in 0..n {
             if self.done {
                 break;
             }
-            match self.sim.step(&mut self.recorder) {
-                Ok(true) => {}
+            let failed = match self.sim.step(&mut self.recorder) {
+                Ok(true) => None,
                 Ok(false) => {
                     self.done = true;
                     // The last sample always enters the trace.
@@ -81,11 +82,15 @@ impl Playground {
                         let s = self.recorder.state;
                         self.recorder.rows.extend_from_slice(&s);
                     }
+                    self.sim.overflow()
                 }
                 Err(e) => {
                     self.done = true;
-                    return Err(JsError::new(&format!("error: the run failed: {e}")));
+                    Some(e)
                 }
+            };
+            if let Some(e) = failed {
+                return Err(JsError::new(&format!("error: the run failed: {e}")));
             }
         }
         Ok(!self.done)
@@ -122,10 +127,12 @@ impl Playground {
         self.sim.scenario().horizon
     }
 
-    /// The summary so far, as `waylay simulate --json` prints it (equal to it at the horizon).
+    /// The summary so far, the JSON `waylay simulate --json` prints (equal to it at the horizon),
+    /// on one line: the page indents it for a download, which keeps the pretty printer's code out
+    /// of the module.
     pub fn summary_json(&self) -> String {
         let s = RunSummary::new(&self.title, self.sim.scenario(), &self.sim.metrics());
-        serde_json::to_string_pretty(&s).unwrap_or_default()
+        serde_json::to_string(&s).unwrap_or_default()
     }
 
     /// The metrics so far, in the order of `Metric::ALL` (the specs' `measures`); NaN for a
@@ -176,7 +183,7 @@ mod tests {
         let loaded = load_str("scenario.toml", PAPER).unwrap();
         let r = Simulation::new(loaded.scenario.clone()).unwrap().run(&mut ()).unwrap();
         let cli = RunSummary::new(&loaded.title(), &loaded.scenario, &r.metrics);
-        assert_eq!(p.summary_json(), serde_json::to_string_pretty(&cli).unwrap());
+        assert_eq!(p.summary_json(), serde_json::to_string(&cli).unwrap());
         // Every 10th of the 10,001 samples, with the last one, in rows of FIELDS.
         assert_eq!(p.trace_len(), 1001 * N);
         assert_eq!(p.recorder.rows[p.trace_len() - N], 10.0);

@@ -298,13 +298,19 @@ impl<T: Real> Simulation<T> {
 
     /// The run's result at its end: its metrics, unless one overflowed.
     fn result(&self) -> Result<RunResult<T>, SimError> {
-        let metrics = self.run.metrics();
-        if let Some(quantity) = metrics.first_non_finite() {
-            let config = self.run.config();
-            let time = (config.dt.to_f64()) * config.steps as f64;
-            return Err(SimError::NonFinite { time, quantity });
+        match self.overflow() {
+            Some(e) => Err(e),
+            None => Ok(RunResult { metrics: self.run.metrics(), final_state: *self.run.state() }),
         }
-        Ok(RunResult { metrics, final_state: *self.run.state() })
+    }
+
+    /// The error a run ends with when one of its integrals overflowed (the command line's "the
+    /// run failed"), for a caller that steps the run itself to the horizon; `None` otherwise.
+    pub fn overflow(&self) -> Option<SimError> {
+        let quantity = self.run.metrics().first_non_finite()?;
+        let config = self.run.config();
+        let time = (config.dt.to_f64()) * config.steps as f64;
+        Some(SimError::NonFinite { time, quantity })
     }
 
     /// Runs to the horizon, recording a trace decimated by `decimation`.
