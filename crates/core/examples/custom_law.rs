@@ -30,13 +30,7 @@ impl KinematicController<f32> for MyLaw {
         let (sin_e, cos_e) = Real::sin_cos(e.theta);
         let feedforward = Velocity::new(input.v_d * cos_e, input.w_d);
         let feedback = Velocity::new(self.k_x * e.x, input.v_d * (self.k_y * e.y + self.k_theta * sin_e));
-        ControlOutput {
-            command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),
-            feedforward,
-            feedback,
-            guarded: false,
-            fallback: false,
-        }
+        ControlOutput::sum(feedforward, feedback)
     }
 }
 

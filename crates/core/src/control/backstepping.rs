@@ -192,13 +192,7 @@ impl<T: Real> KinematicController<T> for Backstepping<T> {
         let feedback =
             Velocity::new(self.k1 * self.v_x, self.k2 * input.v_d * e.y + self.k3 * input.v_d * sin_e);
         self.v_x = self.shunting.step(self.v_x, e.x, input.dt);
-        ControlOutput {
-            command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),
-            feedforward,
-            feedback,
-            guarded: false,
-            fallback: false,
-        }
+        ControlOutput::sum(feedforward, feedback)
     }
     fn reset(&mut self) {
         self.v_x = T::ZERO;

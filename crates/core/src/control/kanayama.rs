@@ -77,12 +77,6 @@ impl<T: Real> KinematicController<T> for Kanayama<T> {
         let (sin_e, cos_e) = e.theta.sin_cos();
         let feedforward = Velocity::new(input.v_d * cos_e, input.w_d);
         let feedback = Velocity::new(self.kx * e.x, input.v_d * (self.ky * e.y + self.ktheta * sin_e));
-        ControlOutput {
-            command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),
-            feedforward,
-            feedback,
-            guarded: false,
-            fallback: false,
-        }
+        ControlOutput::sum(feedforward, feedback)
     }
 }

@@ -54,6 +54,21 @@ pub struct ControlOutput<T> {
     pub fallback: bool,
 }
 
+impl<T: Real> ControlOutput<T> {
+    /// The output of a law that adds an error feedback to a feed-forward (m/s, rad/s):
+    /// `command = feedforward + feedback`, no guard acted and no fallback.
+    #[inline]
+    pub fn sum(feedforward: Velocity<T>, feedback: Velocity<T>) -> Self {
+        Self {
+            command: Velocity::new(feedforward.v + feedback.v, feedforward.w + feedback.w),
+            feedforward,
+            feedback,
+            guarded: false,
+            fallback: false,
+        }
+    }
+}
+
 /// A kinematic controller, the law itself: one call per control tick. Its tunable side
 /// (parameters by name, their specs and check) is [`Parameters`], which waylay's laws derive
 /// from one table each; a law of one's own needs only `update` (`examples/custom_law.rs`).

@@ -176,13 +176,7 @@ impl<T: Real> KinematicController<T> for SlidingMode<T> {
     #[inline]
     fn update(&mut self, input: &ControlInput<T>) -> ControlOutput<T> {
         let t = self.terms(input);
-        ControlOutput {
-            command: Velocity::new(t.equivalent.v + t.switching.v, t.equivalent.w + t.switching.w),
-            feedforward: t.equivalent,
-            feedback: t.switching,
-            guarded: t.guarded,
-            fallback: false,
-        }
+        ControlOutput { guarded: t.guarded, ..ControlOutput::sum(t.equivalent, t.switching) }
     }
 }
 
