@@ -67,6 +67,17 @@ pub fn interruptible<T: Send>(
     })
 }
 
+/// Runs a short `work` (at most a tenth of a second or so) on the caller's thread with the GIL
+/// released, where `interruptible`'s thread would cost more than a generation of a small tune
+/// spends on it (Ctrl-C is then seen once `work` returns); a panic becomes a `RunError` too.
+pub fn briefly<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
+    py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| on_a_pool(work))))
+        .map_err(|_| {
+            RunError::new_err("internal error: the computation panicked (a bug of waylay: please report it)")
+        })?
+        .map_err(|why| RunError::new_err(format!("cannot start the worker threads: {why}")))
+}
+
 /// Whether the worker has returned (or unwound), for the caller's thread to wait on.
 #[derive(Default)]
 struct Finished {

@@ -4,7 +4,7 @@
 use crate::errors::{bad_value, cli_error, scenario_error, RunError};
 use crate::interrupt::interruptible;
 use crate::scenario::Scenario;
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::AtomicBool;
@@ -21,7 +21,7 @@ use waylay_scenario::ScenarioFile;
 /// The candidates `x`: one (`(d,)`, returned as one row and `false`) or several (`(n, d)`,
 /// `true`), each of the `params`' values, finite and within their bounds.
 pub fn candidates(x: &Bound<'_, PyAny>, params: &[TunedParam]) -> PyResult<(bool, Vec<Vec<f64>>)> {
-    let (many, rows) = match x.extract::<Vec<Vec<f64>>>() {
+    let (many, rows) = match float_rows(x).map_or_else(|| x.extract::<Vec<Vec<f64>>>(), Ok) {
         Ok(rows) => (true, rows),
         Err(_) => match x.extract::<Vec<f64>>() {
             Ok(row) => (false, vec![row]),
@@ -55,6 +55,13 @@ pub fn candidates(x: &Bound<'_, PyAny>, params: &[TunedParam]) -> PyResult<(bool
         }
     }
     Ok((many, rows))
+}
+
+/// The rows of a float64 numpy array of two dimensions (`ask()`'s), read in place rather than
+/// element by element through Python objects; `None` for anything else.
+fn float_rows(x: &Bound<'_, PyAny>) -> Option<Vec<Vec<f64>>> {
+    let array = x.cast::<PyArray2<f64>>().ok()?.try_readonly().ok()?;
+    Some(array.as_array().rows().into_iter().map(|r| r.to_vec()).collect())
 }
 
 /// The outcome of a tune: `best_cost`, `gains` (name to value), `history` (the best cost after

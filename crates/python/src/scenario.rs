@@ -2,7 +2,7 @@
 //! with it (run, cost, tune, sweep) and its text (edited with the user's comments kept).
 
 use crate::errors::{bad_value, cli_error, scenario_error};
-use crate::interrupt::interruptible;
+use crate::interrupt::{briefly, interruptible};
 use crate::run::Run;
 use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
@@ -69,6 +69,11 @@ impl Scenario {
     }
 }
 
+/// The most integration steps a `cost` call runs on the caller's thread ([`briefly`]), where
+/// Ctrl-C is seen only when it returns: a fifth of a second on one core at the paper's 0.2 us a
+/// step (a generation of the paper's tune is 200,000); more run off it, watched for Ctrl-C.
+const BRIEF_STEPS: f64 = 1e6;
+
 /// An objective and its cancel flag.
 #[derive(Clone)]
 struct Shared {
@@ -87,8 +92,8 @@ fn bounds_of(below: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Vec<Option<
     let bounds = match below {
         None => vec![None; n],
         Some(b) if b.is_none() => vec![None; n],
-        Some(b) => match b.extract::<f64>() {
-            Ok(v) => vec![Some(v); n],
+        Some(b) => match float_values(b).map_or_else(|| b.extract::<f64>().map(|v| vec![Some(v); n]), Ok) {
+            Ok(v) => v,
             Err(_) => b.extract::<Vec<Option<f64>>>().map_err(|_| {
                 pyo3::exceptions::PyTypeError::new_err(format!(
                     "below: expected a number, or a sequence of {n} (or None)"
@@ -103,6 +108,14 @@ fn bounds_of(below: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Vec<Option<
         return Err(bad_value("below: NaN is not a bound: expected a number (or None)"));
     }
     Ok(bounds)
+}
+
+/// The values of a float64 numpy array of one dimension (`bounds()`'s), read in place; `None`
+/// for anything else.
+fn float_values(b: &Bound<'_, PyAny>) -> Option<Vec<Option<f64>>> {
+    use numpy::{PyArray1, PyArrayMethods};
+    let array = b.cast::<PyArray1<f64>>().ok()?.try_readonly().ok()?;
+    Some(array.as_array().iter().map(|&v| Some(v)).collect())
 }
 
 /// A Python value as the TOML text of a value, or why it is not one.
@@ -204,7 +217,9 @@ impl Scenario {
     /// tuner computes it over every case of `[tune]`; an `(n, d)` array gives a list of `n`.
     /// With `below` (one bound, or one per row), `None` where the cost is proven at least its
     /// bound (the runs stop as soon as their partial cost shows it), else the cost; an
-    /// `Optimizer`'s `bounds()` are such bounds.
+    /// `Optimizer`'s `bounds()` are such bounds. A call of at most a million integration steps
+    /// runs on the calling thread (Ctrl-C is seen when it returns); a bigger one stops within a
+    /// fraction of a second of Ctrl-C.
     #[pyo3(signature = (x, below = None))]
     fn cost(
         &self,
@@ -216,7 +231,7 @@ impl Scenario {
         let (many, rows) = crate::optimizer::candidates(x, objective.params())?;
         let bounds = bounds_of(below, rows.len())?;
         cancel.store(false, std::sync::atomic::Ordering::Relaxed);
-        let costs: Vec<Option<f64>> = interruptible(py, &cancel, || {
+        let evaluate = || -> Vec<Option<f64>> {
             use rayon::prelude::*;
             rows.par_iter()
                 .zip(&bounds)
@@ -228,7 +243,11 @@ impl Scenario {
                     },
                 })
                 .collect()
-        })?;
+        };
+        let steps =
+            rows.len() as f64 * objective.scenarios().iter().map(waylay_core::sim::run_work).sum::<f64>();
+        let costs =
+            if steps <= BRIEF_STEPS { briefly(py, evaluate)? } else { interruptible(py, &cancel, evaluate)? };
         if many {
             Ok(costs.into_pyobject(py)?.into_any().unbind())
         } else {

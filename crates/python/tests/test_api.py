@@ -184,7 +184,15 @@ def test_a_scenario_pickles_as_its_text(paper):
     assert back.to_toml() == paper.to_toml() and back.file == paper.file
 
 
-@pytest.mark.parametrize("call", ["tune()", "with_values({'simulation.horizon': 100000.0, 'simulation.trace_decimation': 1000}).simulate()"])
+@pytest.mark.parametrize(
+    "call",
+    [
+        "tune()",
+        "with_values({'simulation.horizon': 100000.0, 'simulation.trace_decimation': 1000}).simulate()",
+        # A generation too big to run on the caller's thread (the initial swarm, no bounds).
+        "cost(s.optimizer().ask())",
+    ],
+)
 def test_ctrl_c_raises_keyboard_interrupt_within_a_fraction_of_a_second(root, call):
     import signal
     import sys

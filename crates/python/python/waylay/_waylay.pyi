@@ -63,7 +63,9 @@ class Scenario:
     ) -> Union[Optional[float], list[Optional[float]]]:
         """The tuning cost of a candidate (d,), or of each row of an (n, d) array; with
         ``below`` (one bound or one per row, as ``Optimizer.bounds()``), None where the cost is
-        proven at least its bound."""
+        proven at least its bound. A call of at most a million integration steps runs on the
+        calling thread (Ctrl-C is seen when it returns); a bigger one stops within a fraction of
+        a second of Ctrl-C."""
     def tune(
         self,
         seed: Optional[int] = None,
