@@ -89,7 +89,8 @@ test('Compare after a finished run restarts every run from t = 0 and plays them'
   const legend = await page.evaluate(() => window.__waylay.figures().world.legend);
   assert.deepEqual(legend.filter((l) => l.startsWith('ghost')), ['ghost: theta_r', 'ghost: theta_TR', 'ghost: theta_PP', 'ghost: theta_PN']);
   const head = await page.$$eval('#metrics thead th', (ts) => ts.map((t) => t.textContent));
-  assert.deepEqual(head, ['metric (unit)', 'this run', 'theta_r', 'theta_TR', 'theta_PP', 'theta_PN']);
+  // The run's own column names its heading, as the ghosts' do.
+  assert.deepEqual(head, ['metric (unit)', 'this run (theta_TVR)', 'theta_r', 'theta_TR', 'theta_PP', 'theta_PN']);
   await page.click('#compare');
   assert.equal(await page.evaluate(() => window.__waylay.ghosts()), 0);
 });
@@ -286,4 +287,16 @@ test('Restart goes back to t = 0 and keeps the edits; Paper defaults restores th
   assert.match(await toml(), /g2 = 50\.0/);
   await page.click('#paper');
   assert.equal(await toml(), paperText());
+});
+
+test("the target-speed slider spans its key's scale: to 8 m/s on the circle, to 1 rad/s on a lemniscate", async () => {
+  await page.click('#paper');
+  assert.equal(await page.getAttribute('#refspeed', 'max'), '8');
+  assert.equal(await page.textContent('#refspeed-out'), '4 m/s');
+  await page.selectOption('#reference', 'lemniscate');
+  await page.waitForFunction(() => window.__waylay.state.file.reference.kind === 'lemniscate');
+  // The lemniscate's speed is the rate of its parameter, 0.5 rad/s by default.
+  assert.equal(await page.getAttribute('#refspeed', 'max'), '1');
+  assert.equal(await page.textContent('#refspeed-out'), '0.5 rad/s');
+  await page.click('#paper');
 });

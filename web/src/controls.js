@@ -93,20 +93,27 @@ function syncControls() {
   $('torque').value = f.robot.torque_limit ?? '';
   const key = speedKey(f.reference.kind);
   $('refspeed').disabled = !key;
+  // From 0 to twice the key's default (4 m/s on the paper's circle, a curve's 0.5 rad/s), or to
+  // the value the file holds if that is more: a rate and a speed share no scale.
+  const top = key ? Math.max(2 * Math.abs(key.default || 1), Math.abs(f.reference[key.name])) : 8;
+  $('refspeed').max = top;
+  $('refspeed').step = top / 80;
   $('refspeed').value = key ? f.reference[key.name] : 0;
   $('refspeed-out').value = key ? `${f.reference[key.name]} ${key.unit}` : 'n/a';
   $('refspeed').setAttribute('aria-valuetext', $('refspeed-out').value);
   syncGains();
 }
 
-/** The metrics table: one column for the run, one per ghost while comparing (rebuilt only when
- * the columns change, not at each drag move). */
+/** The metrics table: one column for the run, named by its heading's symbol, one per ghost while
+ * comparing (rebuilt only when the columns change, not at each drag move). */
 function buildMetrics() {
-  const columns = state.ghosts.map((g) => g.strategy).join(',');
+  const own = state.file?.heading.strategy;
+  const symbol = (name) => state.specs.strategies.find((s) => s.name === name)?.symbol ?? name;
+  const columns = [own, ...state.ghosts.map((g) => g.strategy)].join(',');
   if ($('metrics').dataset.columns === columns && $('metrics').tBodies[0]) return;
   $('metrics').dataset.columns = columns;
-  const head = el('tr', {}, [el('th', { textContent: 'metric (unit)' }), el('th', { textContent: 'this run' })]);
-  for (const g of state.ghosts) head.append(el('th', { textContent: state.specs.strategies.find((s) => s.name === g.strategy).symbol }));
+  const head = el('tr', {}, [el('th', { textContent: 'metric (unit)' }), el('th', { textContent: own ? `this run (${symbol(own)})` : 'this run' })]);
+  for (const g of state.ghosts) head.append(el('th', { textContent: symbol(g.strategy) }));
   const rows = state.specs.measures.map((m) => {
     const tr = el('tr', { title: m.doc }, [el('td', {}, [metricLabel(m), el('span', { className: 'unit', textContent: m.unit })])]);
     for (let k = 0; k <= state.ghosts.length; k++) tr.append(el('td', { className: 'num' }));
