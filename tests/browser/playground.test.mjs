@@ -300,3 +300,11 @@ test("the target-speed slider spans its key's scale: to 8 m/s on the circle, to 
   assert.equal(await page.textContent('#refspeed-out'), '0.5 rad/s');
   await page.click('#paper');
 });
+
+test('the torque-limit box steps down to 0.5 N m, not to the 0 that the scenario refuses', async () => {
+  await page.click('#paper');
+  await page.fill('#torque', '0.5');
+  await page.press('#torque', 'ArrowDown');
+  assert.equal(await page.inputValue('#torque'), '0.5');
+  await page.click('#paper');
+});
