@@ -89,3 +89,22 @@ test('every input, select, button and the canvas has an accessible name', async 
   assert.equal(await page.getAttribute('#world', 'tabindex'), '0');
   await page.close();
 });
+
+test('390x844 on a touch screen: tapping a metric row shows its meaning below the table', async () => {
+  const page = await open({ width: 390, height: 844, touch: true });
+  assert.equal(await page.textContent('#metric-doc'), '');
+  const row = page.locator('#metrics tbody tr').first();
+  await row.scrollIntoViewIfNeeded();
+  // A finger's tap, as Chromium's touch emulation turns it into a click.
+  const box = await row.boundingBox();
+  const cdp = await page.context().newCDPSession(page);
+  const at = [{ x: box.x + box.width / 2, y: box.y + box.height / 2 }];
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: at });
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await page.waitForFunction(() => document.getElementById('metric-doc').textContent !== '');
+  const doc = await page.textContent('#metric-doc');
+  assert.equal(doc, await row.getAttribute('title'));
+  assert.match(doc, /ITSE/);
+  assert.match(await page.textContent('#metrics-set legend'), /tap a row/);
+  await page.close();
+});

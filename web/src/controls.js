@@ -119,8 +119,15 @@ function buildMetrics() {
     for (let k = 0; k <= state.ghosts.length; k++) tr.append(el('td', { className: 'num' }));
     return tr;
   });
-  const caption = el('caption', { textContent: 'The run\'s metrics (hover or focus a row for its meaning)' });
+  const caption = el('caption', { textContent: 'The run\'s metrics (point at or tap a row for its meaning)' });
   $('metrics').replaceChildren(caption, el('thead', {}, [head]), el('tbody', {}, rows));
+}
+
+/** Shows the meaning of the row pointed at or tapped below the table: a touch screen shows no
+ * tooltip. */
+function explainRow(e) {
+  const row = e.target.closest?.('tbody tr');
+  if (row && $('metric-doc').textContent !== row.title) $('metric-doc').textContent = row.title;
 }
 
 // A metric's short name: its sentence up to the colon ("ITSE (tracking)").
@@ -202,4 +209,5 @@ export function buildControls() {
     else setKey('robot.torque_limit', Number.isFinite(v) ? tomlNumber(v) : JSON.stringify(e.target.value));
   });
   on('scenario', () => { syncControls(); buildMetrics(); updateMetrics(); });
+  for (const type of ['mouseover', 'click']) $('metrics').addEventListener(type, explainRow);
 }
