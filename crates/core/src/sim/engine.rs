@@ -298,16 +298,24 @@ impl<T: Real> Simulation<T> {
 
     /// The run's result at its end: its metrics, unless one overflowed.
     fn result(&self) -> Result<RunResult<T>, SimError> {
-        match self.overflow() {
+        let metrics = self.run.metrics();
+        match self.overflow_in(&metrics) {
             Some(e) => Err(e),
-            None => Ok(RunResult { metrics: self.run.metrics(), final_state: *self.run.state() }),
+            None => Ok(RunResult { metrics, final_state: *self.run.state() }),
         }
     }
 
     /// The error a run ends with when one of its integrals overflowed (the command line's "the
     /// run failed"), for a caller that steps the run itself to the horizon; `None` otherwise.
     pub fn overflow(&self) -> Option<SimError> {
-        let quantity = self.run.metrics().first_non_finite()?;
+        self.overflow_in(&self.run.metrics())
+    }
+
+    /// [`Simulation::overflow`] of the run's `metrics`, computed once by the caller (inlined into
+    /// both: the page's module has no bytes to spare for a call).
+    #[inline(always)]
+    fn overflow_in(&self, metrics: &Metrics<T>) -> Option<SimError> {
+        let quantity = metrics.first_non_finite()?;
         let config = self.run.config();
         let time = (config.dt.to_f64()) * config.steps as f64;
         Some(SimError::NonFinite { time, quantity })
