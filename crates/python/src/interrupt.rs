@@ -60,21 +60,17 @@ pub fn interruptible<T: Send>(
             (Some(e), _) => Err(e),
             (None, Ok(Ok(value))) => Ok(value),
             (None, Ok(Err(why))) => Err(RunError::new_err(format!("cannot start the worker threads: {why}"))),
-            (None, Err(_)) => Err(RunError::new_err(
-                "internal error: the computation panicked (a bug of waylay: please report it)",
-            )),
+            (None, Err(_)) => Err(panicked()),
         }
     })
 }
 
-/// Runs a short `work` (at most a tenth of a second or so) on the caller's thread with the GIL
+/// Runs a short `work` (a fifth of a second or so at most) on the caller's thread with the GIL
 /// released, where `interruptible`'s thread would cost more than a generation of a small tune
 /// spends on it (Ctrl-C is then seen once `work` returns); a panic becomes a `RunError` too.
 pub fn briefly<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
     py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| on_a_pool(work))))
-        .map_err(|_| {
-            RunError::new_err("internal error: the computation panicked (a bug of waylay: please report it)")
-        })?
+        .map_err(|_| panicked())?
         .map_err(|why| RunError::new_err(format!("cannot start the worker threads: {why}")))
 }
 
@@ -103,4 +99,9 @@ impl Drop for Done<'_> {
         *self.0.done.lock().unwrap_or_else(PoisonError::into_inner) = true;
         self.0.changed.notify_all();
     }
+}
+
+/// The error of a computation that panicked.
+fn panicked() -> PyErr {
+    RunError::new_err("internal error: the computation panicked (a bug of waylay: please report it)")
 }
