@@ -9,6 +9,7 @@
 
 # %%
 import argparse
+import os
 import pathlib
 import sys
 
@@ -24,7 +25,38 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 parser = argparse.ArgumentParser(description=__doc__)
 parser.add_argument("--out", type=pathlib.Path, default=ROOT / "runs" / "python")
 args, _ = parser.parse_known_args()
+
+# What this script writes carries its mark; it replaces only such files, by a temporary name and
+# a rename, and never a symlink, a folder or a file of the user's.
+MARK = "waylay examples/python/paper.py"
+FIGURES = [args.out / "paths.svg", args.out / "errors.svg"]
+
+
+def refused(path):
+    """Why `path` is not this script's to replace, or None."""
+    if path.is_symlink() or (path.exists() and not path.is_file()):
+        return "not a regular file"
+    if path.exists():
+        with open(path, "rb") as f:
+            if MARK.encode() not in f.read(1 << 16):
+                return "not written by this script"
+    return None
+
+
+if args.out.is_symlink():
+    sys.exit(f"error: {args.out}: a symlink; --out takes a folder of its own")
 args.out.mkdir(parents=True, exist_ok=True)
+for path in FIGURES:
+    if (why := refused(path)) is not None:
+        sys.exit(f"error: {path}: {why}; nothing was replaced (choose another --out)")
+
+
+def save(fig, path):
+    """`fig` as SVG at `path`, marked as this script's, through a temporary name."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    fig.savefig(tmp, format="svg", metadata={"Creator": MARK})
+    os.replace(tmp, path)
+
 # Text stays text in the SVG, so that its labels can be read (and tested).
 plt.rcParams["svg.fonttype"] = "none"
 
@@ -53,7 +85,7 @@ ax.set_ylabel("y (m)")
 ax.set_aspect("equal")
 ax.set_title("The robot's paths with the tuned FOSMC gains")
 ax.legend(loc="upper right")
-fig.savefig(args.out / "paths.svg")
+save(fig, FIGURES[0])
 
 # %% The tracking errors
 fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
@@ -64,5 +96,5 @@ for h, run in runs.items():
 axes[-1].set_xlabel("t (s)")
 axes[0].set_title("Tracking errors")
 axes[0].legend(loc="upper right")
-fig.savefig(args.out / "errors.svg")
+save(fig, FIGURES[1])
 print(f"wrote {args.out / 'paths.svg'} and {args.out / 'errors.svg'}")
