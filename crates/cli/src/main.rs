@@ -308,10 +308,6 @@ fn main() -> ExitCode {
         Err(code) => return code,
     };
     waylay_cli::interrupt::install();
-    if let Err(e) = waylay_cli::output::keep_stdout_for_results() {
-        let _ = writeln!(std::io::stderr(), "error: {e}");
-        return ExitCode::from(1);
-    }
     match run(cli) {
         Ok(()) | Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         Err(e) => {

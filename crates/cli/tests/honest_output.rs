@@ -77,21 +77,18 @@ fn a_sweep_over_huge_starts_counts_failed_runs_and_draws_its_figures() {
 }
 
 #[test]
-fn json_stays_json_when_the_qp_solver_prints() {
+fn a_qp_without_a_solution_falls_back_and_says_so() {
     let dir = tempfile::tempdir().unwrap();
     let text = paper()
         .replace("kind = \"sliding_mode\"\ng1 = 13.1741\ng2 = 32.7398\n", "kind = \"mpc\"\nq_x = 1e300\n");
-    // With a wheel-speed limit the MPC has bounds, so OSQP solves it (and prints); without, the
-    // QP is solved directly.
+    // With a wheel-speed limit the MPC has bounds; a weight of 1e300 overflows its Hessian.
     let text =
         text[..text.find("[tune]").unwrap()].replace("[robot]\n", "[robot]\nwheel_speed_limit = 200.0\n");
-    let text = &text;
     let p = dir.path().join("mpc.toml");
-    std::fs::write(&p, text).unwrap();
+    std::fs::write(&p, &text).unwrap();
     let o = waylay(&["simulate", p.to_str().unwrap(), "--json"]);
-    let parsed: Result<Value, _> = serde_json::from_slice(&o.stdout);
-    assert!(parsed.is_ok(), "stdout is not JSON: {}", String::from_utf8_lossy(&o.stdout));
-    assert!(stderr(&o).contains("non-convex"), "OSQP's message goes to standard error");
+    let parsed: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    assert_eq!(parsed["fallback_ticks"], 500, "every period of 10 s at 50 Hz: {parsed}");
 }
 
 #[test]

@@ -1,9 +1,11 @@
-//! The MPC's solve time per tick (OSQP, N = 20, warm-started from the previous plan), and a
-//! whole ten-second run of the paper's circle with it at 50 Hz:
-//! `cargo bench -p waylay-core --bench mpc`.
+//! The MPC's solve time per tick (N = 20, bounded, the factor kept from the last tick), and a
+//! whole ten-second run of the paper's circle with it at 50 Hz: unbounded (the feedback law),
+//! and at 1 m/s on 1 N m and 70 rad/s per wheel, where the bounds bind and every period solves
+//! the QP: `cargo bench -p waylay-core --bench mpc`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use waylay_core::sim::{Scenario, Simulation};
+use waylay_core::sim::{Reference, Scenario, Simulation};
+use waylay_core::trajectory::AnalyticTrajectory;
 use waylay_core::{
     ControlInput, Controller, HeadingStrategy, KinematicController, ModelPredictive, PostureError,
 };
@@ -34,6 +36,17 @@ fn run(c: &mut Criterion) {
         Scenario { strategy: HeadingStrategy::Reference, controller: Controller::mpc(), ..Scenario::paper() };
     c.bench_function("paper circle, 10 s, MPC at 50 Hz", |b| {
         b.iter(|| black_box(Simulation::new(s.clone()).unwrap().run(&mut ()).unwrap().metrics))
+    });
+    let mut bounded = s.clone();
+    bounded.limits.torque = Some(1.0);
+    bounded.limits.wheel_speed = Some(70.0);
+    if let Reference::Analytic(AnalyticTrajectory::Circle(circle)) = &mut bounded.reference {
+        circle.speed = 1.0;
+    }
+    let run = Simulation::new(bounded.clone()).unwrap().run(&mut ()).unwrap();
+    assert_eq!(run.metrics.fallback_ticks, 0, "every period solves");
+    c.bench_function("paper circle at 1 m/s, 1 N m, 70 rad/s, 10 s, MPC at 50 Hz", |b| {
+        b.iter(|| black_box(Simulation::new(bounded.clone()).unwrap().run(&mut ()).unwrap().metrics))
     });
 }
 

@@ -19,32 +19,10 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 pub use waylay_core::sim::{trace_row as row, RunSummary, TRACE_COLUMNS};
 
-/// Standard output as it was when the command started, once [`keep_stdout_for_results`] ran.
-static RESULTS: std::sync::OnceLock<std::sync::Mutex<File>> = std::sync::OnceLock::new();
-
-/// Keeps standard output for what the command prints through [`say`], and sends whatever else
-/// the process writes to file descriptor 1 (the `printf` of linked C code: OSQP reports a
-/// non-convex problem there) to standard error, so that `--json` stays JSON.
-pub fn keep_stdout_for_results() -> CliResult<()> {
-    let fail = |e: std::io::Error| CliError::Run(format!("cannot set up standard output: {e}"));
-    let kept = rustix::io::dup(std::io::stdout()).map_err(|e| fail(e.into()))?;
-    rustix::stdio::dup2_stdout(std::io::stderr()).map_err(|e| fail(e.into()))?;
-    let _ = RESULTS.set(std::sync::Mutex::new(File::from(kept)));
-    Ok(())
-}
-
 /// Prints `text` on standard output.
 pub fn say(text: &str) -> CliResult<()> {
-    let written = match RESULTS.get() {
-        Some(kept) => {
-            let mut out = kept.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-            out.write_all(text.as_bytes()).and_then(|()| out.flush())
-        }
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes()).and_then(|()| out.flush())
-        }
-    };
+    let mut out = std::io::stdout().lock();
+    let written = out.write_all(text.as_bytes()).and_then(|()| out.flush());
     written.map_err(|e| match e.kind() {
         std::io::ErrorKind::BrokenPipe => CliError::BrokenPipe,
         _ => CliError::Run(format!("cannot write to standard output: {e}")),

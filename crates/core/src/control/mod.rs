@@ -5,7 +5,7 @@
 //! - [`Backstepping`]: backstepping with the biologically-inspired shunting model (eqs. 22-23).
 //! - [`Kanayama`]: the classical Kanayama et al. (1990) tracking law, a baseline.
 //! - [`ModelPredictive`]: linear MPC on the linearised posture error (Kühne et al. 2004), solved
-//!   by OSQP with the `mpc` feature.
+//!   by a dual active-set method with the `mpc` feature.
 //!
 //! [`Controller`] holds any of them, so that the controller is a run-time choice.
 

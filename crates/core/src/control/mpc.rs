@@ -1,6 +1,7 @@
 //! Linear model-predictive tracking (Kühne, Lages and da Silva 2004): the posture error of eq. 7
 //! linearised about the reference, a quadratic cost over a horizon, and bounds on the command and
-//! its rate, solved as a QP by OSQP at every control tick (with the `mpc` feature).
+//! its rate, solved as a QP at every MPC period by a dual active-set method (with the `mpc`
+//! feature).
 
 use super::params::law_params;
 use super::{ControlInput, ControlOutput, KinematicController};
@@ -64,8 +65,10 @@ impl<T: Real> CommandLimits<T> {
 /// at 20-100 Hz), whatever the control loop's rate: between solves it holds its command. Each
 /// solve minimises `sum_k=1..N e_k' Q e_k + sum_k=0..N-1 u_k' R u_k` subject to the bounds on
 /// `v_c`, `w_c` and on their change per period (from the previous command), and applies `u_0`.
-/// The solver starts from the previous plan and its constraints' multipliers, shifted by one
-/// period (warm start). When it fails
+/// Without bounds the minimiser is the linear feedback `u_0 = K e`; with them the QP is solved
+/// by Goldfarb and Idnani's dual active-set method from a factorisation of the cost's Hessian,
+/// which depends on `v_d`, `w_d`, `T`, `N`, `Q` and `R` only and is kept while they stay (a
+/// thread's last one, with `std`). When the QP has no solution
 /// (or without the `mpc` feature) the command is the feed-forward `(v_d cos theta_e, w_d)`
 /// clipped to the bounds, and [`ControlOutput::fallback`] is set.
 ///
@@ -88,13 +91,9 @@ pub struct ModelPredictive<T> {
     pub r: [T; 2],
     /// Bounds on the command.
     pub limits: CommandLimits<T>,
-    plan: [T; 2 * MAX_HORIZON],
-    /// The multipliers of the last solve's constraints (speeds, then their changes).
-    duals: [T; 4 * MAX_HORIZON],
     /// Without bounds the law is the linear feedback `u_0 = K e`: `K` (2 x 3), with the bits of
     /// the horizon, period, `v_d`, `w_d`, `Q` and `R` it was computed for.
     feedback: Option<([u64; 9], [[f64; 3]; 2])>,
-    planned: usize,
     last: Option<Velocity<T>>,
     since: T,
 }
@@ -115,10 +114,7 @@ impl<T: Real> Default for ModelPredictive<T> {
             q: Q.map(T::lit),
             r: R.map(T::lit),
             limits: CommandLimits::default(),
-            plan: [T::ZERO; 2 * MAX_HORIZON],
-            duals: [T::ZERO; 4 * MAX_HORIZON],
             feedback: None,
-            planned: 0,
             last: None,
             since: T::ZERO,
         }
@@ -261,15 +257,11 @@ impl<T: Real> KinematicController<T> for ModelPredictive<T> {
             Some(u) => (self.clip(u, self.period), false),
             None => (self.fallback(&at_period), true),
         };
-        if fallback {
-            self.planned = 0;
-        }
         self.last = Some(command);
         self.since = input.dt;
         output(command, fallback)
     }
     fn reset(&mut self) {
-        self.planned = 0;
         self.feedback = None;
         self.last = None;
         self.since = T::ZERO;
@@ -286,5 +278,7 @@ fn solve<T: Real>(c: &mut ModelPredictive<T>, input: &ControlInput<T>) -> Option
     qp::solve(c, input)
 }
 
+#[cfg(feature = "mpc")]
+mod dual;
 #[cfg(feature = "mpc")]
 mod qp;

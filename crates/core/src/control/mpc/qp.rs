@@ -1,18 +1,17 @@
-//! The MPC's quadratic program, condensed onto the inputs and solved by OSQP (the `mpc` feature).
+//! The MPC's quadratic program, condensed onto the inputs (the `mpc` feature), allocation-free.
 //!
 //! Variables `z = (u_0, ..., u_N-1)`, `u_k = (v_k - v_d, w_k - w_d)`. The predicted errors are
 //! `e_k = A^k e_0 + sum_j<k A^(k-1-j) B u_j`, so the cost is `z' H z + 2 f' z` with
-//! `H = sum_k G_k' Q G_k + R`, `f = sum_k G_k' Q A^k e_0`; the rows of the constraint matrix are
-//! the speeds and their changes per period.
+//! `H = sum_k G_k' Q G_k + R`, `f = sum_k G_k' Q A^k e_0 = F e_0`; the constraints bound the
+//! speeds and their changes per period. `H` and `F` depend on the period, `v_d`, `w_d`, the
+//! horizon and the weights, not on the error: one factorisation serves every period that shares
+//! them (a circle's whole run), and the bounded QP is solved from it by the dual active-set
+//! method ([`super::dual`]).
 
+use super::dual::{self, Mat, Row, M, ROWS};
 use super::{CommandLimits, ModelPredictive, MAX_HORIZON};
 use crate::control::ControlInput;
 use crate::{Real, Velocity};
-use osqp::{CscMatrix, Problem, Settings, Status};
-use std::vec::Vec;
-
-/// OSQP's infinity.
-const INF: f64 = 1e30;
 
 type M3 = [[f64; 3]; 3];
 /// The response of the error (3 rows) to one input (2 columns).
@@ -42,6 +41,16 @@ fn add(v: &mut [f64], i: usize, x: f64) {
     }
 }
 
+fn at(m: &Mat, i: usize, j: usize) -> f64 {
+    m.get(i).and_then(|r| r.get(j)).copied().unwrap_or(0.0)
+}
+
+fn set(m: &mut Mat, i: usize, j: usize, x: f64) {
+    if let Some(s) = m.get_mut(i).and_then(|r| r.get_mut(j)) {
+        *s = x;
+    }
+}
+
 /// The linearised model over one period `t`: `A` and `B`.
 fn model(t: f64, v_d: f64, w_d: f64) -> (M3, G) {
     let a = [[1.0, t * w_d, 0.0], [-t * w_d, 1.0, t * v_d], [0.0, 0.0, 1.0]];
@@ -49,28 +58,28 @@ fn model(t: f64, v_d: f64, w_d: f64) -> (M3, G) {
     (a, [[-t, 0.0], [0.0, 0.0], [0.0, -t]])
 }
 
-/// `(H, f)` of the condensed cost for `n` steps (row-major `H`, `2n x 2n`), in `O(n^2)`. With
+/// `H` (`2n x 2n`) and `f` of the condensed cost for `n <= MAX_HORIZON` steps, in `O(n^2)`. With
 /// `M_p = A^p B` the predicted error `e_k+1` responds to `u_j` (`j <= k`) by `M_k-j`, so the
 /// block `(j1, j2)` of `H` for `j1 >= j2` is `sum_p=0..n-1-j1 M_p' Q M_p+j1-j2` (plus `R` on the
 /// diagonal) and `f_j = sum_p=0..n-1-j M_p' Q A^p+j+1 e_0`: a running sum per block diagonal.
-fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (Vec<f64>, Vec<f64>) {
-    let m = 2 * n;
+fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (Mat, [f64; M]) {
+    let n = n.min(MAX_HORIZON);
     // M_p for p < n, and Q A^i e_0 for i = 1..n.
-    let mut responses: Vec<G> = Vec::with_capacity(n);
-    let mut weighted: Vec<[f64; 3]> = Vec::with_capacity(n);
+    let mut responses = [[[0.0; 2]; 3]; MAX_HORIZON];
+    let mut weighted = [[0.0; 3]; MAX_HORIZON];
     let (mut mp, mut free) = (b, e0);
-    for _ in 0..n {
-        responses.push(mp);
+    for (response, w) in responses.iter_mut().zip(&mut weighted).take(n) {
+        *response = mp;
         mp = times(&a, &mp);
         free = a.map(|row| dot(&row, &free));
-        weighted.push([q[0] * free[0], q[1] * free[1], q[2] * free[2]]);
+        *w = [q[0] * free[0], q[1] * free[1], q[2] * free[2]];
     }
-    // (M_p' Q M_s)[c1][c2] and (M_p' w)[c].
+    // (M_p' Q M_s)[c1][c2].
     let block = |p: &G, s: &G, c1: usize, c2: usize| -> f64 {
         (0..3).map(|row| q.get(row).copied().unwrap_or(0.0) * entry(p, row, c1) * entry(s, row, c2)).sum()
     };
-    let mut h = std::vec![0.0; m * m];
-    let mut f = std::vec![0.0; m];
+    let mut h = [[0.0; M]; M];
+    let mut f = [0.0; M];
     for d in 0..n {
         // Block diagonal d: j1 = j2 + d, summed from the last j1 (the shortest sum) back.
         let mut acc = [[0.0; 2]; 2];
@@ -86,8 +95,8 @@ fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (V
             let j2 = j1 - d;
             for (c1, row) in acc.iter().enumerate() {
                 for (c2, x) in row.iter().enumerate() {
-                    set(&mut h, (2 * j1 + c1) * m + 2 * j2 + c2, *x);
-                    set(&mut h, (2 * j2 + c2) * m + 2 * j1 + c1, *x);
+                    set(&mut h, 2 * j1 + c1, 2 * j2 + c2, *x);
+                    set(&mut h, 2 * j2 + c2, 2 * j1 + c1, *x);
                 }
             }
         }
@@ -102,8 +111,12 @@ fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (V
         }
     }
     for k in 0..n {
-        add(&mut h, (2 * k) * m + 2 * k, r[0]);
-        add(&mut h, (2 * k + 1) * m + 2 * k + 1, r[1]);
+        if let Some(row) = h.get_mut(2 * k) {
+            add(row, 2 * k, r[0]);
+        }
+        if let Some(row) = h.get_mut(2 * k + 1) {
+            add(row, 2 * k + 1, r[1]);
+        }
     }
     (h, f)
 }
@@ -112,126 +125,51 @@ fn entry(g: &G, row: usize, c: usize) -> f64 {
     g.get(row).and_then(|r| r.get(c)).copied().unwrap_or(0.0)
 }
 
-fn set(v: &mut [f64], i: usize, x: f64) {
-    if let Some(s) = v.get_mut(i) {
-        *s = x;
-    }
-}
-
-/// The constraint rows (row-major, `4n x 2n`) and bounds: `v_k`, `w_k` within their bounds, and
-/// their changes per period (the first from the last command).
-fn constraints(
-    n: usize,
-    t: f64,
-    nominal: [f64; 2],
-    l: &CommandLimits<f64>,
-    prev: Option<[f64; 2]>,
-) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let (m, rows) = (2 * n, 4 * n);
-    let mut a = std::vec![0.0; rows * m];
-    let (mut lo, mut hi) = (std::vec![-INF; rows], std::vec![INF; rows]);
-    let bound = [l.v, l.w];
-    let rate = [l.accel, l.alpha];
-    let mut set = |row: usize, lower: f64, upper: f64| {
-        if let (Some(x), Some(y)) = (lo.get_mut(row), hi.get_mut(row)) {
-            (*x, *y) = (lower, upper);
-        }
-    };
-    for k in 0..n {
-        for (s, ((&nom, &bound), &rate)) in nominal.iter().zip(&bound).zip(&rate).enumerate() {
-            let row = 2 * k + s;
-            add(&mut a, row * m + 2 * k + s, 1.0);
-            if let Some(b) = bound {
-                set(row, -b - nom, b - nom);
-            }
-            let row = 2 * n + 2 * k + s;
-            add(&mut a, row * m + 2 * k + s, 1.0);
-            if k > 0 {
-                add(&mut a, row * m + 2 * (k - 1) + s, -1.0);
-            }
-            let centre = match (k, prev) {
-                (0, Some(p)) => p.get(s).map(|p| p - nom),
-                (0, None) => None,
-                _ => Some(0.0),
-            };
-            if let (Some(r), Some(centre)) = (rate, centre) {
-                set(row, centre - r * t, centre + r * t);
-            }
-        }
-    }
-    (a, lo, hi)
-}
-
-/// OSQP's settings. A fixed rho-adaptation interval: OSQP's default adapts on wall-clock time,
-/// which would make the result depend on the machine's load. No scaling and no polish: on this
-/// small, well-conditioned QP they cost more than they gain (the setup fell from 117 to 38 us);
-/// checking termination every 5 iterations lets a warm start stop after 5.
-fn settings() -> Settings {
-    Settings::default()
-        .verbose(false)
-        .warm_start(true)
-        .adaptive_rho_interval(Some(25))
-        .max_iter(4000)
-        .eps_abs(1e-5)
-        .eps_rel(1e-5)
-        .scaling(None)
-        .check_termination(Some(5))
-        .polish(false)
-}
-
-/// The previous plan shifted by one period, its last input repeated.
-fn shifted(plan: &[f64]) -> Vec<f64> {
-    let mut x = plan.to_vec();
-    x.rotate_left(2);
-    let m = x.len();
-    if m >= 4 {
-        x.copy_within(m - 4..m - 2, m - 2);
-    }
-    x
-}
-
-/// The minimiser of `z' H z + 2 f' z` with no constraint, `H z = -f`, by the Cholesky
-/// factorisation of `H` (row-major, `m x m`), which `R > 0` makes positive definite: the exact
-/// solution of a QP whose bounds are all infinite, in one factorisation where the ADMM of OSQP
-/// iterates to its tolerance. `None` if `H` is not positive definite. A dense factorisation of at
-/// most 60 x 60 is a dozen lines; a linear-algebra crate would be a large dependency for it.
-fn unconstrained(h: &[f64], f: &[f64], m: usize) -> Option<Vec<f64>> {
-    if h.len() != m * m || f.len() != m {
-        return None;
-    }
-    // Row-major lower factor: row i holds L[i][0..=i].
-    let mut l = std::vec![0.0; m * m];
-    for i in 0..m {
-        let (done, rest) = l.split_at_mut(i * m);
-        let row = rest.get_mut(..m)?;
+/// The lower Cholesky factor `L` of `H` (`m x m`, `H = L L'`), which `R > 0` makes positive
+/// definite; `None` if it is not. A dense factorisation of at most 60 x 60 is a dozen lines; a
+/// linear-algebra crate would be a large dependency for it.
+fn cholesky(h: &Mat, m: usize) -> Option<Mat> {
+    let mut l = [[0.0; M]; M];
+    for i in 0..m.min(M) {
+        let (done, rest) = l.split_at_mut(i);
+        let row = rest.first_mut()?;
         for j in 0..=i {
-            let other = if j < i { done.get(j * m..j * m + j)? } else { row.get(..j)? };
+            let other = if j < i { done.get(j)?.get(..j)? } else { row.get(..j)? };
             let dot: f64 = row.get(..j)?.iter().zip(other).map(|(x, y)| x * y).sum();
-            let v = h.get(i * m + j)? - dot;
+            let v = at(h, i, j) - dot;
             let entry = if j == i {
                 if !(v > 0.0) {
                     return None;
                 }
-                v.sqrt()
+                libm::sqrt(v)
             } else {
-                v / done.get(j * m + j)?
+                v / done.get(j)?.get(j)?
             };
             *row.get_mut(j)? = entry;
         }
     }
-    let at = |i: usize, j: usize| l.get(i * m + j).copied().unwrap_or(0.0);
-    // L y = -f, then L' z = y.
-    let mut y = std::vec![0.0; m];
+    Some(l)
+}
+
+/// `z` with `H z = -f`, from `H`'s factor `L`: `L y = -f`, then `L' z = y`.
+fn substitute(l: &Mat, f: &[f64; M], m: usize) -> Option<[f64; M]> {
+    let mut y = [0.0; M];
     for i in 0..m {
-        let dot: f64 = (0..i).map(|k| at(i, k) * y.get(k).copied().unwrap_or(0.0)).sum();
-        *y.get_mut(i)? = (-f.get(i)? - dot) / at(i, i);
+        let dot: f64 = (0..i).map(|k| at(l, i, k) * y.get(k).copied().unwrap_or(0.0)).sum();
+        *y.get_mut(i)? = (-f.get(i)? - dot) / at(l, i, i);
     }
-    let mut z = std::vec![0.0; m];
+    let mut z = [0.0; M];
     for i in (0..m).rev() {
-        let dot: f64 = (i + 1..m).map(|k| at(k, i) * z.get(k).copied().unwrap_or(0.0)).sum();
-        *z.get_mut(i)? = (y.get(i)? - dot) / at(i, i);
+        let dot: f64 = (i + 1..m).map(|k| at(l, k, i) * z.get(k).copied().unwrap_or(0.0)).sum();
+        *z.get_mut(i)? = (y.get(i)? - dot) / at(l, i, i);
     }
     Some(z)
+}
+
+/// The minimiser of `z' H z + 2 f' z` with no constraint, `H z = -f`: the exact solution of a QP
+/// whose bounds are all infinite.
+fn unconstrained(h: &Mat, f: &[f64; M], m: usize) -> Option<[f64; M]> {
+    substitute(&cholesky(h, m)?, f, m)
 }
 
 /// Without bounds the QP's minimiser is linear in the error, `z = -H^-1 F e_0` (`f = F e_0`):
@@ -253,10 +191,83 @@ fn feedback_gain(n: usize, model: (M3, G), q: [f64; 3], r: [f64; 2]) -> Option<[
     Some(k)
 }
 
-/// Solves this tick's QP; `None` when the solver fails or the data are not finite.
+/// What the bounded QPs of one `H` share: `L^-T` (`H = L L'`), and the unconstrained minimiser's
+/// response to each unit error, `-H^-1 F`.
+pub(super) struct Factor {
+    l_inv_t: Mat,
+    response: [[f64; 3]; M],
+}
+
+impl Factor {
+    fn new(n: usize, model: (M3, G), q: [f64; 3], r: [f64; 2]) -> Option<Self> {
+        let m = 2 * n;
+        let (h, _) = cost(n, model, [0.0; 3], q, r);
+        let l = cholesky(&h, m)?;
+        let mut response = [[0.0; 3]; M];
+        for i in 0..3 {
+            let mut unit = [0.0; 3];
+            *unit.get_mut(i)? = 1.0;
+            let z = substitute(&l, &cost(n, model, unit, q, r).1, m)?;
+            for (row, zi) in response.iter_mut().zip(&z).take(m) {
+                *row.get_mut(i)? = *zi;
+            }
+        }
+        // L^-1 by forward substitution, column by column of the identity; stored transposed.
+        let mut l_inv_t = [[0.0; M]; M];
+        for c in 0..m {
+            for i in c..m {
+                let dot: f64 = (c..i).map(|k| at(&l, i, k) * at(&l_inv_t, c, k)).sum();
+                let unit = if i == c { 1.0 } else { 0.0 };
+                set(&mut l_inv_t, c, i, (unit - dot) / at(&l, i, i));
+            }
+        }
+        Some(Self { l_inv_t, response })
+    }
+}
+
+/// The constraint rows on `z` of [`dual::solve`] and their count: `v_k`, `w_k` within their
+/// bounds, and their changes per period (the first from the last command), each side of each.
+fn constraints(
+    n: usize,
+    t: f64,
+    nominal: [f64; 2],
+    l: &CommandLimits<f64>,
+    prev: Option<[f64; 2]>,
+) -> ([Row; ROWS], usize) {
+    let mut rows = [Row { i: 0, minus: None, sign: 1.0, bound: 0.0 }; ROWS];
+    let mut count = 0;
+    let mut push = |i: usize, minus: Option<usize>, lo: f64, hi: f64| {
+        for (sign, bound) in [(1.0, lo), (-1.0, -hi)] {
+            if let Some(slot) = rows.get_mut(count) {
+                *slot = Row { i, minus, sign, bound };
+                count += 1;
+            }
+        }
+    };
+    let bound = [l.v, l.w];
+    let rate = [l.accel, l.alpha];
+    for k in 0..n.min(MAX_HORIZON) {
+        for (s, ((&nom, &bound), &rate)) in nominal.iter().zip(&bound).zip(&rate).enumerate() {
+            let i = 2 * k + s;
+            if let Some(b) = bound {
+                push(i, None, -b - nom, b - nom);
+            }
+            let centre = match (k, prev) {
+                (0, Some(p)) => p.get(s).map(|p| p - nom),
+                (0, None) => None,
+                _ => Some(0.0),
+            };
+            if let (Some(r), Some(centre)) = (rate, centre) {
+                push(i, k.checked_sub(1).map(|k| 2 * k + s), centre - r * t, centre + r * t);
+            }
+        }
+    }
+    (rows, count)
+}
+
+/// Solves this tick's QP; `None` when it is infeasible or the data are not finite.
 pub(super) fn solve<T: Real>(c: &mut ModelPredictive<T>, input: &ControlInput<T>) -> Option<Velocity<T>> {
     let n = c.steps();
-    let m = 2 * n;
     let (t, v_d, w_d) = (input.dt.to_f64(), input.v_d.to_f64(), input.w_d.to_f64());
     let e = &input.error;
     let e0 = [e.x.to_f64(), e.y.to_f64(), e.theta.to_f64()];
@@ -268,74 +279,72 @@ pub(super) fn solve<T: Real>(c: &mut ModelPredictive<T>, input: &ControlInput<T>
     if !(t > 0.0) || ![t, v_d, w_d].iter().chain(&e0).chain(&q).chain(&r).all(|x| x.is_finite()) {
         return None;
     }
+    let key = [n as f64, t, v_d, w_d, q[0], q[1], q[2], r[0], r[1]].map(f64::to_bits);
     if [limits.v, limits.w, limits.accel, limits.alpha].iter().all(Option::is_none) {
-        let key = [n as f64, t, v_d, w_d, q[0], q[1], q[2], r[0], r[1]].map(f64::to_bits);
         let k = match c.feedback {
             Some((at, k)) if at == key => k,
             _ => feedback_gain(n, model(t, v_d, w_d), q, r)?,
         };
         c.feedback = Some((key, k));
-        c.planned = 0;
         let u = k.map(|row| dot(&row, &e0));
         return Some(Velocity::new(T::lit(v_d + u[0]), T::lit(w_d + u[1])));
     }
-    let (h, f) = cost(n, model(t, v_d, w_d), e0, q, r);
-    let (a, lo, hi) = constraints(n, t, [v_d, w_d], &limits, prev);
-    let p = CscMatrix::from_row_iter_dense(m, m, h.iter().map(|x| 2.0 * x)).into_upper_tri();
-    let q_lin: Vec<f64> = f.iter().map(|x| 2.0 * x).collect();
-    let a = CscMatrix::from_row_iter(4 * n, m, a.iter().copied());
-    let mut problem = Problem::new(p, &q_lin, a, &lo, &hi, &settings()).ok()?;
-    if c.planned == n {
-        let plan: Vec<f64> = c.plan.iter().take(m).map(|v| v.to_f64()).collect();
-        // Each half of the rows (the speeds, then their changes) shifts like the plan.
-        let duals: Vec<f64> = c.duals.iter().take(2 * m).map(|v| v.to_f64()).collect();
-        let (speeds, changes) = duals.split_at(m);
-        let y: Vec<f64> = shifted(speeds).into_iter().chain(shifted(changes)).collect();
-        problem.warm_start(&shifted(&plan), &y);
-    }
-    let (x, y): (Vec<f64>, Vec<f64>) = match problem.solve() {
-        Status::Solved(s) | Status::SolvedInaccurate(s) => (s.x().to_vec(), s.y().to_vec()),
-        _ => return None,
-    };
-    finish(c, n, x, y, [v_d, w_d])
+    let (rows, count) = constraints(n, t, [v_d, w_d], &limits, prev);
+    let z = with_factor(
+        key,
+        || Factor::new(n, model(t, v_d, w_d), q, r),
+        |factor| {
+            let mut x0 = [0.0; M];
+            for (x, row) in x0.iter_mut().zip(&factor.response) {
+                *x = dot(row, &e0);
+            }
+            dual::solve(2 * n, &factor.l_inv_t, &x0, rows.get(..count)?)
+        },
+    )?;
+    let (u0, u1) = (z.first().copied()?, z.get(1).copied()?);
+    Some(Velocity::new(T::lit(v_d + u0), T::lit(w_d + u1)))
 }
 
-/// Keeps the plan `x` and the multipliers `y` of a solve for the next one's warm start, and
-/// returns the command: the first input over the reference's `(v_d, w_d)`.
-fn finish<T: Real>(
-    c: &mut ModelPredictive<T>,
-    n: usize,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    [v_d, w_d]: [f64; 2],
-) -> Option<Velocity<T>> {
-    if x.len() != 2 * n || y.len() != 4 * n || !x.iter().chain(&y).all(|v| v.is_finite()) {
-        return None;
+/// Runs `solve` on the factor of `key` (the bits of the horizon, period, `v_d`, `w_d`, `Q` and
+/// `R`): a thread's last one is kept (a circle's run factors once) rather than in the
+/// controller, whose every value it would make 29 KB larger. The factor is a pure function of
+/// `key`, so which thread computed it does not change a bit.
+#[cfg(feature = "std")]
+fn with_factor<R>(
+    key: [u64; 9],
+    build: impl FnOnce() -> Option<Factor>,
+    solve: impl FnOnce(&Factor) -> Option<R>,
+) -> Option<R> {
+    use std::boxed::Box;
+    std::thread_local! {
+        static LAST: core::cell::RefCell<Option<([u64; 9], Box<Factor>)>> = const { core::cell::RefCell::new(None) };
     }
-    for (slot, v) in c.plan.iter_mut().zip(&x) {
-        *slot = T::lit(*v);
-    }
-    for (slot, v) in c.duals.iter_mut().zip(&y) {
-        *slot = T::lit(*v);
-    }
-    c.planned = n.min(MAX_HORIZON);
-    let (u0, u1) = (x.first().copied()?, x.get(1).copied()?);
-    Some(Velocity::new(T::lit(v_d + u0), T::lit(w_d + u1)))
+    LAST.with(|last| {
+        let mut last = last.try_borrow_mut().ok()?;
+        if last.as_ref().is_none_or(|(at, _)| *at != key) {
+            *last = Some((key, Box::new(build()?)));
+        }
+        solve(&last.as_ref()?.1)
+    })
+}
+
+/// Without `std` (a firmware), the factor is computed at each solve, on the stack.
+#[cfg(not(feature = "std"))]
+fn with_factor<R>(
+    _: [u64; 9],
+    build: impl FnOnce() -> Option<Factor>,
+    solve: impl FnOnce(&Factor) -> Option<R>,
+) -> Option<R> {
+    solve(&build()?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// `H`, `f`, the constraint rows and their lower and upper bounds.
-    type Qp = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
-
-    /// The QP of a tick with no bounds, from an error of `e0` on the paper's circle.
-    fn tick_qp(n: usize, e0: [f64; 3]) -> Qp {
-        let (h, f) = cost(n, model(0.02, 4.0, 1.0), e0, [10.0, 10.0, 1.0], [0.1, 0.1]);
-        let (a, lo, hi) = constraints(n, 0.02, [4.0, 1.0], &CommandLimits::default(), None);
-        (h, f, a, lo, hi)
-    }
+    use osqp::{CscMatrix, Problem, Settings, Status};
+    use proptest::prelude::*;
+    use std::vec;
+    use std::vec::Vec;
 
     /// `H` and `f` summed as their definition reads: every step `k`, every pair of inputs.
     fn naive(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (Vec<f64>, Vec<f64>) {
@@ -374,8 +383,18 @@ mod tests {
             let args = (n, model(0.02, 4.0, 1.0), e0, [10.0, 3.0, 1.0], [0.1, 0.2]);
             let ((h, f), (h0, f0)) =
                 (cost(args.0, args.1, args.2, args.3, args.4), naive(args.0, args.1, args.2, args.3, args.4));
-            for (x, y) in h.iter().zip(&h0).chain(f.iter().zip(&f0)) {
-                assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "n = {n}: {x} against {y}");
+            let m = 2 * n;
+            for i in 0..m {
+                for j in 0..m {
+                    let (x, y) = (h[i][j], h0[i * m + j]);
+                    assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "n = {n}: {x} against {y}");
+                }
+                assert!(
+                    (f[i] - f0[i]).abs() <= 1e-12 * (1.0 + f0[i].abs()),
+                    "n = {n}: {} against {}",
+                    f[i],
+                    f0[i]
+                );
             }
         }
     }
@@ -395,20 +414,45 @@ mod tests {
         }
     }
 
+    /// OSQP's minimiser of `z' H z + 2 f' z` subject to `rows` (one-sided each), at the 1e-5
+    /// tolerance the MPC used it at, and whether its polish (an exact solve on the active set it
+    /// found) succeeded when `polish`.
+    fn osqp(h: &Mat, f: &[f64; M], m: usize, rows: &[Row], polish: bool) -> (Vec<f64>, bool) {
+        let p =
+            CscMatrix::from_row_iter_dense(m, m, (0..m * m).map(|k| 2.0 * h[k / m][k % m])).into_upper_tri();
+        let q: Vec<f64> = f.iter().take(m).map(|x| 2.0 * x).collect();
+        // Without a row OSQP still needs a constraint: x0 within +-infinity.
+        let mut a = vec![0.0; rows.len().max(1) * m];
+        let (mut lo, hi) = (vec![-1e30; rows.len().max(1)], vec![1e30; rows.len().max(1)]);
+        for (k, row) in rows.iter().enumerate() {
+            a[k * m + row.i] += row.sign;
+            if let Some(j) = row.minus {
+                a[k * m + j] -= row.sign;
+            }
+            lo[k] = row.bound;
+        }
+        let a = CscMatrix::from_row_iter_dense(rows.len().max(1), m, a);
+        let settings = Settings::default()
+            .verbose(false)
+            .eps_abs(1e-5)
+            .eps_rel(1e-5)
+            .max_iter(20_000)
+            .adaptive_rho_interval(Some(25))
+            .polish(polish);
+        let mut problem = Problem::new(p, &q, a, &lo, &hi, &settings).unwrap();
+        match problem.solve() {
+            Status::Solved(s) => (s.x().to_vec(), s.polish_status() == osqp::PolishStatus::Successful),
+            other => panic!("OSQP: {other:?}"),
+        }
+    }
+
     #[test]
     fn without_bounds_the_direct_solution_is_the_one_osqp_iterates_to() {
         for (n, e0) in [(20, [0.5, -0.3, 0.2]), (5, [-2.0, 1.0, -1.0]), (30, [0.01, 0.02, -0.03])] {
-            let (h, f, a, lo, hi) = tick_qp(n, e0);
+            let (h, f) = cost(n, model(0.02, 4.0, 1.0), e0, [10.0, 10.0, 1.0], [0.1, 0.1]);
             let m = 2 * n;
             let direct = unconstrained(&h, &f, m).unwrap();
-            let p = CscMatrix::from_row_iter_dense(m, m, h.iter().map(|x| 2.0 * x)).into_upper_tri();
-            let q: Vec<f64> = f.iter().map(|x| 2.0 * x).collect();
-            let a = CscMatrix::from_row_iter(4 * n, m, a.iter().copied());
-            let mut problem = Problem::new(p, &q, a, &lo, &hi, &settings()).unwrap();
-            let osqp = match problem.solve() {
-                Status::Solved(s) | Status::SolvedInaccurate(s) => s.x().to_vec(),
-                _ => panic!("OSQP failed"),
-            };
+            let (osqp, _) = osqp(&h, &f, m, &[], false);
             let scale = osqp.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
             for (d, o) in direct.iter().zip(&osqp) {
                 // OSQP stops at eps_abs = eps_rel = 1e-5.
@@ -416,8 +460,60 @@ mod tests {
             }
             // And it is the minimiser: H z + f = 0.
             for i in 0..m {
-                let r: f64 = (0..m).map(|j| h[i * m + j] * direct[j]).sum::<f64>() + f[i];
+                let r: f64 = (0..m).map(|j| h[i][j] * direct[j]).sum::<f64>() + f[i];
                 assert!(r.abs() < 1e-9 * (1.0 + f[i].abs()), "row {i}: {r}");
+            }
+        }
+    }
+
+    type Tick = (usize, f64, [f64; 2], [f64; 3], CommandLimits<f64>, Option<[f64; 2]>);
+
+    /// One bounded tick: horizon, period, `(v_d, w_d)`, error, limits and the last command.
+    fn tick() -> impl Strategy<Value = Tick> {
+        let limit = |lo: f64, hi: f64| proptest::option::weighted(0.8, lo..hi);
+        (
+            1usize..=MAX_HORIZON,
+            0.005f64..0.1,
+            (-4.0f64..4.0, -2.0f64..2.0),
+            (-2.0f64..2.0, -2.0f64..2.0, -1.5f64..1.5),
+            (limit(0.5, 6.0), limit(0.5, 4.0), limit(0.5, 20.0), limit(0.5, 40.0)),
+            proptest::option::of((-1.0f64..1.0, -1.0f64..1.0)),
+        )
+            .prop_map(|(n, t, (v, w), (x, y, th), (lv, lw, la, lb), prev)| {
+                let limits = CommandLimits { v: lv, w: lw, accel: la, alpha: lb };
+                // The last command was within the speed bounds (the MPC clips it there).
+                let clip = |x: f64, b: Option<f64>| b.map_or(x, |b| x.clamp(-b, b));
+                let prev = prev.map(|(a, b)| [clip(v + a, lv), clip(w + b, lw)]);
+                (n, t, [v, w], [x, y, th], limits, prev)
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// The plan is OSQP's, at the 1e-5 tolerance the MPC ran OSQP at and polished (an exact
+        /// solve on the active set OSQP found), within 1e-5 of the plan's size.
+        #[test]
+        fn bounded_plans_are_the_ones_osqp_finds((n, t, [v_d, w_d], e0, limits, prev) in tick()) {
+            let (q, r) = ([10.0, 10.0, 1.0], [0.1, 0.1]);
+            let model = model(t, v_d, w_d);
+            let (h, f) = cost(n, model, e0, q, r);
+            let (rows, count) = constraints(n, t, [v_d, w_d], &limits, prev);
+            let rows = &rows[..count];
+            let factor = Factor::new(n, model, q, r).unwrap();
+            let mut x0 = [0.0; M];
+            for (x, row) in x0.iter_mut().zip(&factor.response) {
+                *x = dot(row, &e0);
+            }
+            let m = 2 * n;
+            let ours = dual::solve(m, &factor.l_inv_t, &x0, rows).expect("feasible: the last command holds");
+            let (theirs, polished) = osqp(&h, &f, m, rows, true);
+            // An unpolished ADMM point is only as near as its residuals (a few in a hundred
+            // cases); the optimality conditions are the dual module's test.
+            prop_assume!(polished);
+            let scale = theirs.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
+            for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+                prop_assert!((a - b).abs() <= 1e-5 * scale, "u{i}: {a} against OSQP's {b}");
             }
         }
     }
