@@ -5,12 +5,14 @@
 //! Prints, through semihosting, the run's summary with every number as its exact f32 bits, then
 //! how many instructions one control step takes and how much stack it uses; then runs the loop as
 //! a firmware does (`timer`): from the SysTick exception at 1 kHz, with the pose from wheel-encoder
-//! odometry, and reports its cost and the share of an 80 MHz Cortex-M4F it takes. Exits with 0 (a
-//! panic exits with 1).
+//! odometry, and reports its cost and the share of an 80 MHz Cortex-M4F it takes; last, the
+//! model-predictive law's bounded QP solved on the device (`mpc`). Exits with 0 (a panic exits
+//! with 1).
 
 #![no_std]
 #![no_main]
 
+mod mpc;
 mod timer;
 
 use core::panic::PanicInfo;
@@ -73,12 +75,12 @@ fn elapsed(start: u32, end: u32) -> u32 {
     start.wrapping_sub(end) & 0x00FF_FFFF
 }
 
-/// Stack bytes `f` uses, by painting the free stack below the current frame first.
-fn stack_used(f: impl FnOnce()) -> usize {
+/// Stack bytes `f` uses, by painting `depth` bytes of the free stack below the current frame
+/// first.
+fn stack_used(depth: usize, f: impl FnOnce()) -> usize {
     const PAINT: u32 = 0xDEAD_BEEF;
-    const DEPTH: usize = 16 * 1024;
     let sp = cortex_m::register::msp::read() as usize;
-    let bottom = sp - DEPTH;
+    let bottom = sp - depth;
     let top = sp - 256; // leave the caller's frame alone
     let mut a = bottom;
     while a < top {
@@ -143,7 +145,7 @@ fn main() -> ! {
     hprintln!("control_step instructions_mean {}", total * 40 / config.steps as u64);
     let mut t2 = tracker;
     let target = circle.sample(0.0);
-    let used = stack_used(|| {
+    let used = stack_used(16 * 1024, || {
         let _ = control_step(
             &mut t2,
             &Pose::new(6.0, 2.0, core::f32::consts::PI),
@@ -154,12 +156,13 @@ fn main() -> ! {
     });
     hprintln!("control_step stack_bytes {}", used);
     hprintln!("tracker_state_bytes {}", core::mem::size_of::<Tracker<f32>>());
-    from_the_timer(p.SYST, &config);
+    from_the_timer(&mut p.SYST, &config);
+    mpc::solves(&mut p.SYST);
     exit(debug::EXIT_SUCCESS)
 }
 
 /// 3. The loop as a firmware runs it: 10 s of 1 kHz SysTick exceptions with encoder odometry.
-fn from_the_timer(mut syst: SYST, config: &LoopConfig<f32>) {
+fn from_the_timer(syst: &mut SYST, config: &LoopConfig<f32>) {
     let tracker = Tracker::new(
         HeadingStrategy::intercept(),
         Controller::sliding_mode(),

@@ -120,3 +120,33 @@ fn the_timer_driven_loop_with_odometry_tracks_the_circle() {
     assert!(number("timer final_distance_to_target_m ") < 0.05);
     assert!(out.contains("timer control_step instructions_mean"));
 }
+
+/// The MPC on the device (no `std`: the factor computed at every solve) commands what the host
+/// (`std`: the factor kept) commands, bit for bit, and never falls back.
+#[test]
+fn the_mpc_on_the_device_commands_what_the_host_commands() {
+    use waylay_core::{ControlInput, KinematicController, ModelPredictive, PostureError};
+    let out = firmware_output();
+    // examples/firmware/src/mpc.rs: the same law and the same 20 periods.
+    let mut mpc = ModelPredictive::<f32>::default();
+    mpc.limits.v = Some(6.0);
+    mpc.limits.accel = Some(15.0);
+    let mut command = None;
+    for k in 0..20u32 {
+        let e = k as f32 * 0.01;
+        let input = ControlInput {
+            error: PostureError { x: 0.3 - e, y: 0.2, theta: 0.1 },
+            v_d: 4.0,
+            w_d: 1.0,
+            dt: 0.02,
+        };
+        let o = mpc.update(&input);
+        assert!(!o.fallback);
+        command = Some(o.command);
+    }
+    let command = command.unwrap();
+    assert_eq!(value(&out, "mpc_v"), command.v.to_bits(), "v: device {out}");
+    assert_eq!(value(&out, "mpc_w"), command.w.to_bits(), "w: device {out}");
+    assert!(out.contains("mpc fallbacks 0\n"), "{out}");
+    assert!(out.contains("mpc solve instructions_mean"), "{out}");
+}
