@@ -26,7 +26,9 @@ pub use gains::{cvar, default_params, Aggregate, GainObjective, TunedParam};
 pub use landscape::{landscape, Landscape};
 pub use metric::Metric;
 pub use objective::{Bounded, Objective};
-pub use options::{Bounds, Evolution, InertiaRule, Mutation, Optimizer, SwarmOptions, TuneError};
+pub use options::{
+    Bounds, Evolution, InertiaRule, InitialDesign, Mutation, Optimizer, SwarmOptions, TuneError,
+};
 pub use polish::{polish, PolishOptions, PolishResult};
 pub use report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
 pub use swarm::{Initial, Swarm};

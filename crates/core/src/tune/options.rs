@@ -113,12 +113,33 @@ pub struct Evolution {
     pub differential_weight: (f64, f64),
     /// The crossover probability `CR` (SciPy: 0.7).
     pub crossover: f64,
+    /// How the initial population is drawn (SciPy: a Latin hypercube).
+    pub initial: InitialDesign,
 }
 
 impl Default for Evolution {
     fn default() -> Self {
-        Self { mutation: Mutation::Best1Bin, differential_weight: (0.5, 1.0), crossover: 0.7 }
+        Self {
+            mutation: Mutation::Best1Bin,
+            differential_weight: (0.5, 1.0),
+            crossover: 0.7,
+            initial: InitialDesign::LatinHypercube,
+        }
     }
+}
+
+/// How the initial population is drawn in the bounds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialDesign {
+    /// Each coordinate uniform in its range, independently (MATLAB's swarm).
+    #[default]
+    Uniform,
+    /// A Latin hypercube (McKay, Beckman and Conover 1979; SciPy's default): each coordinate's
+    /// range cut into one stratum per member, each stratum holding one member, the strata of
+    /// the coordinates paired at random. It covers each range evenly where uniform draws leave
+    /// gaps.
+    LatinHypercube,
 }
 
 /// Where a differential-evolution mutant starts.

@@ -2,7 +2,7 @@
 //! evolution moves the same population in its own way (`evolution.rs`).
 
 use super::report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
-use super::{Bounded, Bounds, InertiaRule, Objective, Optimizer, SwarmOptions, TuneError};
+use super::{Bounded, Bounds, InertiaRule, InitialDesign, Objective, Optimizer, SwarmOptions, TuneError};
 use core::sync::atomic::{AtomicBool, Ordering};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -38,6 +38,7 @@ impl Clock {
     }
 }
 use std::format;
+use std::vec;
 use std::vec::Vec;
 
 mod evolution;
@@ -86,6 +87,36 @@ pub struct Initial {
     v: Vec<Vec<f64>>,
     rng: ChaCha8Rng,
     started: Clock,
+}
+
+/// `n` positions uniform in the bounds, each with a velocity uniform in `[-span, span]`.
+fn uniform(rng: &mut ChaCha8Rng, n: usize, lo: &[f64], hi: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut x = Vec::with_capacity(n);
+    let mut v = Vec::with_capacity(n);
+    for _ in 0..n {
+        let xi: Vec<f64> = lo.iter().zip(hi).map(|(l, h)| l + (h - l) * rng.random::<f64>()).collect();
+        let vi: Vec<f64> =
+            lo.iter().zip(hi).map(|(l, h)| (h - l) * (2.0 * rng.random::<f64>() - 1.0)).collect();
+        x.push(xi);
+        v.push(vi);
+    }
+    (x, v)
+}
+
+/// `n` positions of a Latin hypercube in the bounds ([`InitialDesign::LatinHypercube`]): for
+/// each coordinate, member `i` lies in stratum `perm(i)` of `n`, at a uniform point inside it.
+fn latin_hypercube(rng: &mut ChaCha8Rng, n: usize, lo: &[f64], hi: &[f64]) -> Vec<Vec<f64>> {
+    use rand::seq::SliceRandom;
+    let mut x = vec![Vec::with_capacity(lo.len()); n];
+    for (l, h) in lo.iter().zip(hi) {
+        let mut strata: Vec<usize> = (0..n).collect();
+        strata.shuffle(rng);
+        for (xi, stratum) in x.iter_mut().zip(strata) {
+            let within = (stratum as f64 + rng.random::<f64>()) / n as f64;
+            xi.push(l + (h - l) * within);
+        }
+    }
+    x
 }
 
 /// A non-finite cost counts as the worst cost (finite, so that checkpoints stay valid JSON).
@@ -196,7 +227,8 @@ impl Initial {
 
 impl Swarm {
     /// Creates and evaluates the initial swarm: positions uniform in the bounds, velocities
-    /// uniform in `[-span, span]` (iteration 0).
+    /// uniform in `[-span, span]` (iteration 0); for differential evolution a Latin hypercube
+    /// unless its [`crate::tune::InitialDesign`] is uniform.
     pub fn new(
         options: SwarmOptions,
         bounds: Bounds,
@@ -216,15 +248,14 @@ impl Swarm {
         let n = options.swarm_size_for(bounds.len());
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let (lo, hi) = (bounds.lower(), bounds.upper());
-        let mut x = Vec::with_capacity(n);
-        let mut v = Vec::with_capacity(n);
-        for _ in 0..n {
-            let xi: Vec<f64> = lo.iter().zip(hi).map(|(l, h)| l + (h - l) * rng.random::<f64>()).collect();
-            let vi: Vec<f64> =
-                lo.iter().zip(hi).map(|(l, h)| (h - l) * (2.0 * rng.random::<f64>() - 1.0)).collect();
-            x.push(xi);
-            v.push(vi);
-        }
+        let (x, v) = match options.optimizer {
+            Optimizer::DifferentialEvolution(e) if e.initial == InitialDesign::LatinHypercube => {
+                let x = latin_hypercube(&mut rng, n, lo, hi);
+                // Velocities only the swarm moves by, kept for the checkpoint's shape.
+                (x, vec![vec![0.0; lo.len()]; n])
+            }
+            _ => uniform(&mut rng, n, lo, hi),
+        };
         Ok(Initial { options, bounds, x, v, rng, started })
     }
 

@@ -5,7 +5,7 @@
 use crate::key::{choice, int, num, opt_int, opt_num, Dv, Key, Ty};
 use crate::reader::Table;
 use crate::InputError;
-use waylay_core::tune::{Evolution, InertiaRule, Mutation, Optimizer, SwarmOptions};
+use waylay_core::tune::{Evolution, InertiaRule, InitialDesign, Mutation, Optimizer, SwarmOptions};
 use waylay_core::Accepted;
 
 /// Most particles a swarm (or members a population) may have.
@@ -99,6 +99,12 @@ const DIFFERENTIAL_WEIGHT: Key = Key {
         "range of the weight F of p_r1 - p_r2, drawn anew each generation (SciPy's dither)",
     ),
 };
+const INITIAL: Key = choice(
+    "initial",
+    &["latin_hypercube", "uniform"],
+    "latin_hypercube",
+    "how the initial population is drawn: a Latin hypercube (SciPy's default: each range cut into one stratum per member) or uniform draws",
+);
 const CROSSOVER: Key = num(
     "crossover",
     "",
@@ -113,6 +119,7 @@ pub const EVOLUTION_KEYS: &[Key] = &[
     MUTATION,
     DIFFERENTIAL_WEIGHT,
     CROSSOVER,
+    INITIAL,
     STALL,
     TOLERANCE,
     ITERATIONS,
@@ -164,7 +171,11 @@ fn stops(t: &Table<'_>) -> Result<SwarmOptions, InputError> {
 fn read_evolution(t: &Table<'_>) -> Result<SwarmOptions, InputError> {
     let [lo, hi] = t.opt_interval(&DIFFERENTIAL_WEIGHT)?.unwrap_or([0.5, 1.0]);
     let mutation = if t.choice(&MUTATION)? == "rand1bin" { Mutation::Rand1Bin } else { Mutation::Best1Bin };
-    let e = Evolution { mutation, differential_weight: (lo, hi), crossover: t.num(&CROSSOVER)? };
+    let initial = match t.choice(&INITIAL)? {
+        "uniform" => InitialDesign::Uniform,
+        _ => InitialDesign::LatinHypercube,
+    };
+    let e = Evolution { mutation, differential_weight: (lo, hi), crossover: t.num(&CROSSOVER)?, initial };
     let o = SwarmOptions {
         swarm_size: to_usize(t.opt_int(&POPULATION)?),
         optimizer: Optimizer::DifferentialEvolution(e),
