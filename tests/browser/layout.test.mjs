@@ -80,10 +80,11 @@ test('every input, select, button and the canvas has an accessible name', async 
       || el.getAttribute('aria-label') || (el.tagName === 'BUTTON' && el.textContent.trim())))
     .map((el) => el.id || el.outerHTML.slice(0, 80)));
   assert.deepEqual(unnamed, []);
-  // Sliders say their value in words, with the unit.
-  assert.match(await page.textContent('#rate-out'), /^1× real time$/);
+  // Sliders say their value in words, with the unit (the first second plays slowed).
+  const rate = '0.20× real time for the first second, then 1× real time';
+  assert.equal(await page.textContent('#rate-out'), rate);
   // The rate slider's value in words, and the metrics table's caption, for assistive technology.
-  assert.equal(await page.getAttribute('#rate', 'aria-valuetext'), '1× real time');
+  assert.equal(await page.getAttribute('#rate', 'aria-valuetext'), rate);
   assert.match(await page.textContent('#metrics caption'), /metrics/);
   assert.match(await page.textContent('#refspeed-out'), /^4 m\/s$/);
   assert.equal(await page.getAttribute('#world', 'tabindex'), '0');

@@ -11,7 +11,8 @@ after(stop);
 test('a 1,000 s run plays at 50 fps or more from start to end', async () => {
   await setToml(page, paperText().replace('horizon = 10.0', 'horizon = 1000.0'), 'long.toml');
   await page.$eval('#rate', (r) => { r.value = r.max; r.dispatchEvent(new Event('input')); });
-  assert.equal(await page.textContent('#rate-out'), '100× real time');
+  await page.uncheck('#slow-start');
+  await page.waitForFunction(() => document.getElementById('rate-out').value === '100× real time');
   const t0 = await page.evaluate(() => { window.__waylay.frames.length = 0; document.getElementById('play').click(); return performance.now(); });
   await page.waitForFunction(() => window.__waylay.state.run.finished(), null, { timeout: 60000, polling: 500 });
   const frames = await page.evaluate((since) => window.__waylay.frames.filter((t) => t >= since), t0);

@@ -308,3 +308,28 @@ test('the torque-limit box steps down to 0.5 N m, not to the 0 that the scenario
   assert.equal(await page.inputValue('#torque'), '0.5');
   await page.click('#paper');
 });
+
+test('the first simulated second plays at most at 0.2x, and the rate says so, unless unticked', async () => {
+  const p = await open();
+  const rate = () => p.evaluate(() => window.__waylay.playRate());
+  const setRate = (v) => p.$eval('#rate', (r, v) => { r.value = v; r.dispatchEvent(new Event('input')); }, v);
+  assert.equal(await p.isChecked('#slow-start'), true);
+  assert.equal(await rate(), 0.2);
+  assert.equal(await p.textContent('#rate-out'), '0.20× real time for the first second, then 1× real time');
+  assert.equal(await p.getAttribute('#rate', 'aria-valuetext'), await p.textContent('#rate-out'));
+  // A slower rate than 0.2x is kept as it is.
+  await setRate(-1);
+  assert.equal(await rate(), 0.1);
+  await setRate(0);
+  // From the first second on, the slider's rate.
+  await p.evaluate(() => window.__waylay.stepTo(1.0));
+  assert.equal(await rate(), 1);
+  await p.waitForFunction(() => document.getElementById('rate-out').value === '1× real time');
+  await p.click('#reset');
+  assert.equal(await rate(), 0.2);
+  await p.uncheck('#slow-start');
+  assert.equal(await rate(), 1);
+  await p.waitForFunction(() => document.getElementById('rate-out').value === '1× real time');
+  assert.deepEqual(p.problems, []);
+  await p.close();
+});

@@ -56,12 +56,30 @@ function syncPlay() {
   $('clock').textContent = `t = ${t.toFixed(2)} s of ${horizon} s`;
 }
 
+/** The most the first simulated second plays at while "slow first second" is on (× real time). */
+const SLOW_START = 0.2;
+
+function rateText(r) {
+  return `${r < 1 ? r.toPrecision(2) : Math.round(r * 10) / 10}× real time`;
+}
+
+/** The rate the run plays at now: the slider's, at most SLOW_START in the first second. */
+function playRate() {
+  const slowed = $('slow-start').checked && clock() < 1 && state.rate > SLOW_START;
+  return slowed ? SLOW_START : state.rate;
+}
+
+function showRate() {
+  const r = playRate();
+  const text = r === state.rate ? rateText(r) : `${rateText(r)} for the first second, then ${rateText(state.rate)}`;
+  if ($('rate-out').value !== text) $('rate-out').value = text;
+  // A screen reader says the rate, not the slider's exponent.
+  $('rate').setAttribute('aria-valuetext', text);
+}
+
 function setRate(log10) {
   state.rate = 10 ** log10;
-  const r = state.rate;
-  $('rate-out').value = `${r < 1 ? r.toPrecision(2) : Math.round(r * 10) / 10}× real time`;
-  // A screen reader says the rate, not the slider's exponent.
-  $('rate').setAttribute('aria-valuetext', $('rate-out').value);
+  showRate();
 }
 
 let last = null;
@@ -71,7 +89,7 @@ function frame(ts) {
   const elapsed = last === null ? 0 : Math.min((ts - last) / 1000, 0.1);
   last = ts;
   if (state.playing && state.run && state.file) {
-    const steps = state.carry + state.rate * elapsed / state.file.simulation.dt;
+    const steps = state.carry + playRate() * elapsed / state.file.simulation.dt;
     const n = Math.floor(steps);
     state.carry = steps - n;
     advance(n);
@@ -83,6 +101,7 @@ function frame(ts) {
     drawCharts();
     updateMetrics();
     syncPlay();
+    showRate();
   }
   requestAnimationFrame(frame);
 }
@@ -122,6 +141,7 @@ function wire() {
   $('fit').addEventListener('click', () => { state.view.fitted = false; announce('scenario'); });
   $('paper').addEventListener('click', paperDefaults);
   $('rate').addEventListener('input', (e) => setRate(Number(e.target.value)));
+  $('slow-start').addEventListener('change', () => { dirty = true; });
   $('compare').addEventListener('click', toggleCompare);
   $('tune').addEventListener('click', startTune);
   $('cancel').addEventListener('click', cancelTune);
@@ -177,6 +197,7 @@ function hooks() {
     startPx: () => api.px(...state.file.robot.initial_pose),
     targetPx: () => api.px(...state.run.target_pose(0)),
     figures: () => ({ world: { ...figure }, ...JSON.parse(JSON.stringify(chartFigures)) }),
+    playRate,
     csv: traceCsv,
     summaryJson,
   });
