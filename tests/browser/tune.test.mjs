@@ -48,9 +48,19 @@ test('a finished tune applies the polished gains, and Revert restores the ones b
   assert.notEqual(g1(tuned), g1(before));
   // The status's gains are the file's, to every digit.
   assert.ok(status.includes(`g1 = ${g1(tuned)}`), status);
+  // What the gains changed besides the cost, from the two whole runs.
+  const run = () => page.evaluate(() => JSON.parse(window.__waylay.runToEnd()));
+  const p3 = (v) => v.toPrecision(3);
+  const after = await run();
+  const note = await page.textContent('#tune-note');
   assert.equal(await page.textContent('#tune-offer'), 'Revert to the gains before tuning');
   await page.click('#tune-offer');
   assert.equal(await toml(), before);
+  assert.equal(await page.textContent('#tune-note'), '', 'the note goes with the tuned gains');
+  const was = await run();
+  const ratio = (after.torque_energy / was.torque_energy).toPrecision(2);
+  assert.ok(note.startsWith(`With the tuned gains: itse_control ${p3(was.itse_control)} → ${p3(after.itse_control)}; `
+    + `torque energy ${p3(was.torque_energy)} → ${p3(after.torque_energy)} (${ratio}×)`), note);
   assert.equal(await page.isHidden('#tune-offer'), true);
   const cost = await page.evaluate(() => window.__waylay.state.tune.history.length);
   assert.ok(cost >= 4);

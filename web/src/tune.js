@@ -4,7 +4,7 @@
 // gains stay as they were, and "Apply best so far" offers the swarm's best. A failure is shown.
 import { state, announce, messageOf } from './state.js';
 import { setScenario } from './scenario.js';
-import { set_params } from '../pkg/waylay_wasm.js';
+import { set_params, Playground } from '../pkg/waylay_wasm.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -25,6 +25,41 @@ function finish() {
   $('tune').disabled = !state.file;
   $('cancel').disabled = true;
   announce('tune');
+}
+
+/** The summary of `text`'s whole run, as `waylay simulate --json` prints it. */
+function wholeSummary(text) {
+  const pg = new Playground(text, state.name);
+  try {
+    while (pg.step(20000)) { /* to the horizon */ }
+    return JSON.parse(pg.summary_json());
+  } finally {
+    pg.free();
+  }
+}
+
+const figure = (v) => (Number.isFinite(v) ? v.toPrecision(3) : 'n/a');
+
+/**
+ * What the tuned gains changed besides the cost: the cost's own metric and the torque energy
+ * before and after (a cost of the tracking error alone can buy it with far larger torques).
+ */
+function tradeOff(beforeText, afterText) {
+  const [b, a] = [wholeSummary(beforeText), wholeSummary(afterText)];
+  const cost = state.file?.tune?.cost;
+  const parts = [];
+  if (typeof cost === 'string' && Number.isFinite(b[cost]) && Number.isFinite(a[cost])) {
+    parts.push(`${cost} ${figure(b[cost])} → ${figure(a[cost])}`);
+  }
+  const [e0, e1] = [b.torque_energy, a.torque_energy];
+  if (Number.isFinite(e0) && Number.isFinite(e1) && e0 > 0 && cost !== 'torque_energy') {
+    const ratio = e1 / e0;
+    parts.push(`torque energy ${figure(e0)} → ${figure(e1)} (${ratio.toPrecision(2)}×)`);
+    if (ratio >= 2 && typeof cost === 'string') {
+      parts.push(`the cost does not weigh it: a weighted cost, cost = { ${cost} = 1.0, torque_energy = 1e-6 } in [tune], trades the two`);
+    }
+  }
+  return parts.length ? `With the tuned gains: ${parts.join('; ')}.` : '';
 }
 
 function gainsText(m) {
@@ -62,6 +97,11 @@ function onMessage(m) {
     announce('scenario');
   } else if (m.type === 'done') {
     const before = state.toml;
+    try {
+      $('tune-note').textContent = tradeOff(before, m.tuned);
+    } catch (e) {
+      $('tune-note').textContent = '';
+    }
     setScenario(m.tuned);
     offer('Revert to the gains before tuning', before);
     status(`done (${m.reason}): best J = ${m.best.toPrecision(6)}, gains applied: ${gainsText(m)}`);
@@ -82,6 +122,7 @@ export function startTune() {
   state.tune.result = null;
   state.tune.toml = state.toml;
   offer('', null);
+  $('tune-note').textContent = '';
   $('tune').disabled = true; $('cancel').disabled = false; $('progress').value = 0;
   status('starting: the first swarm is being evaluated');
   worker.onmessage = (ev) => onMessage(ev.data);
@@ -100,6 +141,7 @@ export function takeOffer() {
   const o = state.tune.offer;
   if (!o) return;
   offer('', null);
+  $('tune-note').textContent = '';
   setScenario(o.text);
   status(`${o.label}: done`);
 }
