@@ -264,6 +264,27 @@ test('a blown-up run says it diverged, and a finished run that never converged s
   await page.click('#paper');
 });
 
+test('a run held by its torque limit that never settles says why, with the share of the steps', async () => {
+  await page.click('#paper');
+  const held = (await page.evaluate(() => window.__waylay.state.toml)).replace('[robot]\n', '[robot]\ntorque_limit = 50.0\n');
+  await page.evaluate((t) => window.__waylay.setToml(t, 'held.toml'), held);
+  const summary = JSON.parse(await page.evaluate(() => window.__waylay.runToEnd()));
+  assert.equal(summary.convergence_tracking_s, null, 'the premise: the robot never settles');
+  assert.ok(summary.limited.torque >= 0.5, `${summary.limited.torque}`);
+  await page.waitForFunction(() => !document.getElementById('diverged').hidden);
+  assert.equal(await page.textContent('#diverged'),
+    `The robot never settles on the target: the torque limit (50 N m) held the wheel torques on ${Math.round(100 * summary.limited.torque)} % `
+    + `of the steps, so the robot cannot turn and speed up as the controller asks, and it ends ${summary.final_distance_m.toPrecision(3)} m `
+    + 'from the target. Raise the limit, or tune the gains with it.');
+  // Before its end, and on the paper's robot, nothing is said.
+  await page.click('#reset');
+  await page.waitForFunction(() => document.getElementById('diverged').hidden);
+  await page.click('#paper');
+  await page.evaluate(() => window.__waylay.runToEnd());
+  await page.waitForTimeout(100);
+  assert.equal(await page.isHidden('#diverged'), true);
+});
+
 test('a gain past its slider\'s range widens the slider, which then shows it', async () => {
   await page.click('#paper');
   const typical = await page.evaluate(() => Number(document.querySelector('[data-gain="g1"]').max));

@@ -170,8 +170,29 @@ export function updateMetrics() {
     });
   });
   const note = diverged ? 'This run diverged: its error and energy integrals overflowed, and the robot left the plane. '
-    + 'The command line refuses this scenario ("the run failed"); lower the gain or the value you raised.' : '';
+    + 'The command line refuses this scenario ("the run failed"); lower the gain or the value you raised.' : saturation();
   if ($('diverged').textContent !== note) { $('diverged').textContent = note; $('diverged').hidden = !note; }
+}
+
+// The finished run whose saturation was explained, and the explanation (its summary is read once).
+const explained = { run: null, text: '' };
+
+/** Why a finished run never settled on the target when its torque limit held the wheels most of
+ * the time: the robot cannot turn and speed up as the controller asks. Empty otherwise. */
+function saturation() {
+  const pg = state.run;
+  if (!pg.finished()) return '';
+  if (explained.run === pg) return explained.text;
+  const s = JSON.parse(pg.summary_json());
+  const share = s.limited?.torque ?? 0;
+  const limit = state.file?.robot?.torque_limit;
+  explained.run = pg;
+  explained.text = s.convergence_tracking_s === null && share >= 0.5 && Number.isFinite(limit)
+    ? `The robot never settles on the target: the torque limit (${limit} N m) held the wheel torques on `
+      + `${Math.round(100 * share)} % of the steps, so the robot cannot turn and speed up as the controller asks, `
+      + `and it ends ${s.final_distance_m.toPrecision(3)} m from the target. Raise the limit, or tune the gains with it.`
+    : '';
+  return explained.text;
 }
 
 function buildExplanations() {
