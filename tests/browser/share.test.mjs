@@ -73,6 +73,30 @@ test('each figure downloads as a PNG of the canvas', async () => {
   }
 });
 
+test('the world downloads without the on-screen hint, at its size and at twice it', async () => {
+  await page.click('#paper');
+  assert.match((await page.evaluate(() => window.__waylay.figures().world)).hint, /Press Play/);
+  // The hint's box on screen: dark, at the canvas's centre, 94 px above its bottom (above its text).
+  const [W, H, onScreen] = await page.$eval('#world', (c) => [c.width, c.height, c.getContext('2d').getImageData(c.width / 2, c.height - 94, 1, 1).data[0]]);
+  assert.ok(onScreen < 100, `the hint is on screen: ${onScreen}`);
+  for (const [ratio, button, suffix] of [[1, '#png-world', ''], [2, '#png-world-2x', '-2x']]) {
+    const [d] = await Promise.all([page.waitForEvent('download'), page.click(button)]);
+    assert.equal(d.suggestedFilename(), `paper-circle-world${suffix}.png`);
+    const bytes = await readFile(await d.path());
+    assert.deepEqual([bytes.readUInt32BE(16), bytes.readUInt32BE(20)], [W * ratio, H * ratio]);
+    const inFile = await page.evaluate(async ([b64, x, y]) => {
+      const bmp = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+      const c = new OffscreenCanvas(bmp.width, bmp.height), g = c.getContext('2d');
+      g.drawImage(bmp, 0, 0);
+      return g.getImageData(x, y, 1, 1).data[0];
+    }, [bytes.toString('base64'), (W / 2) * ratio, (H - 94) * ratio]);
+    assert.ok(inFile > 200, `no hint in the ${ratio}x file: ${inFile}`);
+  }
+  // The page's own canvas still shows it.
+  assert.ok(await page.$eval('#world', (c) => c.getContext('2d').getImageData(c.width / 2, c.height - 94, 1, 1).data[0]) < 100);
+  assert.deepEqual(page.problems, []);
+});
+
 test('the figures: world legend, ticks in metres and a scale bar; charts with titles, units, time ticks and legends', async () => {
   await page.evaluate(() => window.__waylay.runToEnd());
   await page.waitForTimeout(100);

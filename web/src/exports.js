@@ -3,6 +3,7 @@
 // figure as a PNG.
 import { Playground } from '../pkg/waylay_wasm.js';
 import { state, traceOf } from './state.js';
+import { worldPng } from './world.js';
 
 /** Hands `blob` to the browser as a download named `name`. */
 function download(blob, name) {
@@ -89,7 +90,13 @@ export function saveJson() {
   download(new Blob([text + '\n'], { type: 'application/json' }), `${stem()}-summary.json`);
 }
 
-/** Saves the canvas `id` as `<scenario>-<id>.png`. */
-export function savePng(id) {
-  document.getElementById(id).toBlob((b) => b && download(b, `${stem()}-${id}.png`), 'image/png');
+/** Saves the canvas `id` as `<scenario>-<id>.png`; the world without its on-screen hint, at
+ * `ratio` times its pixels (`-2x` in the name for 2). */
+export function savePng(id, ratio = 1) {
+  const name = `${stem()}-${id}${ratio === 1 ? '' : `-${ratio}x`}.png`;
+  if (id === 'world') {
+    worldPng(ratio).then((b) => download(b, name));
+    return;
+  }
+  document.getElementById(id).toBlob((b) => b && download(b, name), 'image/png');
 }

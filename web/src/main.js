@@ -164,6 +164,7 @@ function wire() {
     try { fn(); } catch (e) { state.error = `error: the export failed: ${e.message ?? e}`; announce('scenario'); }
   };
   for (const id of ['world', 'errors', 'signals']) $(`png-${id}`).addEventListener('click', guarded(() => savePng(id)));
+  $('png-world-2x').addEventListener('click', guarded(() => savePng('world', 2)));
   $('export-csv').addEventListener('click', guarded(saveCsv));
   $('export-json').addEventListener('click', guarded(saveJson));
   // Space plays and pauses wherever the user is not typing, a focused button included: the

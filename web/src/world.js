@@ -12,6 +12,8 @@ const HANDLE = 0.8; // length of the heading handle (m)
 
 let canvas, ctx, back, trail;
 const drawn = { epoch: -1, view: '', main: 0, ghosts: [] };
+// While an export draws: the on-screen hint is left out of the file.
+let exporting = false;
 
 /** What the last frame drew, for the tests and for anyone reading the page's figures. */
 export const figure = { legend: [], xTicks: [], yTicks: [], scale: '', hint: '' };
@@ -59,7 +61,7 @@ function fit() {
 
 function drawBack() {
   const g = back.getContext('2d');
-  const W = back.width, H = back.height;
+  const W = canvas.width, H = canvas.height;
   g.fillStyle = '#fbfbfb'; g.fillRect(0, 0, W, H);
   const [wx0, wy1] = toWorld(0, 0), [wx1, wy0] = toWorld(W, H);
   const step = niceStep(wx1 - wx0, 8);
@@ -160,7 +162,7 @@ function legend(entries) {
 
 function hint(text) {
   figure.hint = text;
-  if (!text) return;
+  if (!text || exporting) return;
   ctx.font = '13px sans-serif';
   const w = ctx.measureText(text).width + 16;
   const x = (canvas.width - w) / 2, y = canvas.height - 96;
@@ -183,8 +185,8 @@ export function drawWorld() {
   }
   if (!state.view.fitted) fit();
   drawTrails();
-  ctx.drawImage(back, 0, 0);
-  ctx.drawImage(trail, 0, 0);
+  ctx.drawImage(back, 0, 0, canvas.width, canvas.height);
+  ctx.drawImage(trail, 0, 0, canvas.width, canvas.height);
   const F = state.fields, s = sampleOf(state.run);
   const started = Number.isFinite(s[F.x]);
   const p0 = state.file.robot.initial_pose;
@@ -219,4 +221,33 @@ export function drawWorld() {
   if (state.run.finished()) hint(`Finished at t = ${t.toFixed(2)} s: Play replays from the start`);
   else if (!started && !state.playing) hint('Press Play (or Space) to start; drag the robot, its heading handle or the target');
   else hint('');
+}
+
+/**
+ * The world as it stands, `ratio` times the canvas's pixels in each direction, without the
+ * on-screen hint, as a PNG: drawn anew onto layers of that size under a scaling transform, so
+ * that lines and text keep their proportions.
+ */
+export function worldPng(ratio) {
+  const real = { canvas, ctx, back, trail }, was = { ...drawn };
+  const [W, H] = [canvas.width, canvas.height];
+  const layer = () => {
+    const c = new OffscreenCanvas(W * ratio, H * ratio);
+    c.getContext('2d').setTransform(ratio, 0, 0, ratio, 0, 0);
+    return c;
+  };
+  const out = layer();
+  try {
+    ({ canvas, back, trail } = { canvas: { width: W, height: H }, back: layer(), trail: layer() });
+    ctx = out.getContext('2d');
+    drawn.epoch = -1;
+    exporting = true;
+    drawWorld();
+  } finally {
+    ({ canvas, ctx, back, trail } = real);
+    Object.assign(drawn, was);
+    exporting = false;
+    drawWorld();
+  }
+  return out.convertToBlob({ type: 'image/png' });
 }
