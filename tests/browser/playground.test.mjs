@@ -354,3 +354,31 @@ test('the first simulated second plays at most at 0.2x, and the rate says so, un
   assert.deepEqual(p.problems, []);
   await p.close();
 });
+
+test('a scenario the form made into another is named after what it is, and says where it came from', async () => {
+  await page.click('#paper');
+  await page.selectOption('#controller', 'backstepping');
+  await page.selectOption('#reference', 'lemniscate');
+  let text = await toml();
+  const first = "# Edited in the playground from paper-circle: backstepping with intercept on a lemniscate, dynamic plant; the comments below are paper-circle's.";
+  assert.equal(text.split('\n')[0], first);
+  assert.match(text, /^name = "lemniscate-backstepping-intercept"$/m);
+  assert.match(text, /^# The paper's scenario/m, "the file's own comments are kept, under the line that says whose they are");
+  assert.equal(await page.evaluate(() => window.__waylay.state.name), 'lemniscate-backstepping-intercept.toml');
+  const [d] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
+  assert.equal(d.suggestedFilename(), 'lemniscate-backstepping-intercept.toml');
+  // Another change replaces that line; the origin stays the file the page started from.
+  await page.selectOption('#strategy', 'reference');
+  text = await toml();
+  assert.equal(text.split('\n').filter((l) => l.startsWith('# Edited in the playground')).length, 1);
+  assert.equal(text.split('\n')[0], first.replace('with intercept', 'with reference'));
+  assert.match(text, /^name = "lemniscate-backstepping-reference"$/m);
+  // The command line reads it as the page does.
+  const dir = join(artifacts, 'retitled');
+  execFileSync('mkdir', ['-p', dir]);
+  const file = join(dir, 'lemniscate-backstepping-reference.toml');
+  await (await import('node:fs/promises')).writeFile(file, text);
+  assert.match(cli(['validate', file]), /^name = "lemniscate-backstepping-reference"$/m);
+  await page.click('#paper');
+  assert.equal(await page.evaluate(() => window.__waylay.state.name), 'paper-circle.toml');
+});

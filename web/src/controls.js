@@ -1,9 +1,9 @@
 // The form controls, built from the specs wasm exports (the page holds no list of controllers,
 // gains, headings, trajectories or metrics of its own), kept equal to the scenario text, and
 // disabled while the text is bad. Also the metrics table and the explanations.
-import { set_controller, set_reference, remove_value } from '../pkg/waylay_wasm.js';
+import { set_controller, set_reference, set_value, remove_value } from '../pkg/waylay_wasm.js';
 import { state, on } from './state.js';
-import { edit, setKey } from './scenario.js';
+import { edit, editKind, setKey } from './scenario.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -212,9 +212,9 @@ export function buildControls() {
   const model = s.plant.find((k) => k.name === 'model');
   fillSelect('plant', model.choices.map((c) => [c, c === 'dynamic' ? 'dynamic (eq. 8)' : 'ideal kinematic']));
   buildExplanations();
-  $('controller').addEventListener('change', (e) => edit((t) => set_controller(t, e.target.value)));
-  $('strategy').addEventListener('change', (e) => setKey('heading.strategy', JSON.stringify(e.target.value)));
-  $('reference').addEventListener('change', (e) => edit((t) => set_reference(t, e.target.value), { refit: true }));
+  $('controller').addEventListener('change', (e) => editKind((t) => set_controller(t, e.target.value)));
+  $('strategy').addEventListener('change', (e) => editKind((t) => set_value(t, 'heading.strategy', JSON.stringify(e.target.value))));
+  $('reference').addEventListener('change', (e) => editKind((t) => set_reference(t, e.target.value), { refit: true }));
   $('refspeed').addEventListener('input', (e) => {
     const key = state.file && speedKey(state.file.reference.kind);
     if (key) $('refspeed-out').value = `${Number(e.target.value)} ${key.unit}`;
@@ -223,7 +223,7 @@ export function buildControls() {
     const key = speedKey(state.file.reference.kind);
     if (key) setKey(`reference.${key.name}`, tomlNumber(Number(Number(e.target.value).toFixed(2))));
   });
-  $('plant').addEventListener('change', (e) => setKey('plant.model', JSON.stringify(e.target.value)));
+  $('plant').addEventListener('change', (e) => editKind((t) => set_value(t, 'plant.model', JSON.stringify(e.target.value))));
   $('torque').addEventListener('change', (e) => {
     const v = Number(e.target.value);
     if (e.target.value === '') edit((t) => remove_value(t, 'robot.torque_limit'));

@@ -63,6 +63,37 @@ export function edit(change, options = {}) {
   setScenario(next, options);
 }
 
+// The first line of a scenario the form made into another: what it is now, and where it came from.
+const EDITED = '# Edited in the playground from ';
+
+/** `text`, which the form made into another scenario (its controller, heading, trajectory or
+ * plant changed), named after what it is now, with a first comment that says so: the name and
+ * the header comment it came with describe the one it came from. */
+function retitled(text) {
+  const f = JSON.parse(scenario_json(text, state.name));
+  const name = `${f.reference.kind}-${f.controller.kind}-${f.heading.strategy}`.replace(/_/g, '-');
+  const first = text.slice(0, text.indexOf('\n') + 1);
+  const origin = first.startsWith(EDITED) ? first.slice(EDITED.length).split(':')[0] : state.name.replace(/\.toml$/i, '');
+  const line = `${EDITED}${origin}: ${f.controller.kind} with ${f.heading.strategy} on a ${f.reference.kind}, `
+    + `${f.plant.model} plant; the comments below are ${origin}'s.\n`;
+  const named = set_value(text, 'name', JSON.stringify(name));
+  return { text: line + (first.startsWith(EDITED) ? named.slice(named.indexOf('\n') + 1) : named), name: `${name}.toml` };
+}
+
+/** Applies `change(text)`, a wasm edit that makes the scenario another (the form's controller,
+ * heading, trajectory or plant), and names it after what it is now ([`retitled`]). */
+export function editKind(change, options = {}) {
+  let next;
+  try {
+    next = retitled(change(state.toml));
+  } catch (e) {
+    state.error = messageOf(e);
+    announce('scenario');
+    return;
+  }
+  setScenario(next.text, { ...options, name: next.name });
+}
+
 /** Sets one key (`controller.g1`) to a TOML value (`13.2`, `"intercept"`). A value the scenario
  * refuses leaves the scenario and its run as they were: only that key is marked, with the
  * message, so that the student corrects it where it was typed. */
