@@ -382,3 +382,19 @@ test('a scenario the form made into another is named after what it is, and says 
   await page.click('#paper');
   assert.equal(await page.evaluate(() => window.__waylay.state.name), 'paper-circle.toml');
 });
+
+test('the predicted interception point is drawn while it steers, not once the robot is on the target', async () => {
+  await page.click('#paper');
+  await page.selectOption('#controller', 'backstepping');
+  const drawn = async (t) => {
+    await page.evaluate((t) => window.__waylay.stepTo(t), t);
+    await page.waitForTimeout(50);
+    return page.evaluate(() => window.__waylay.figures().world.intercept);
+  };
+  assert.equal(await drawn(0.2), true, 'on the way to the target');
+  // After the catch the prediction wanders up to 2.5 m off the path; the robot is within the
+  // blend radius, where the heading is theta_r.
+  assert.equal(await drawn(5), false);
+  assert.equal(await drawn(9.9), false);
+  await page.click('#paper');
+});

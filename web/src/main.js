@@ -192,7 +192,11 @@ function hooks() {
     toml: () => state.toml,
     setToml: (text, name) => setScenario(text, { name, refit: true }),
     runToEnd: () => { while (state.run && !state.run.finished()) advance(20000); dirty = true; return state.run ? state.run.summary_json() : null; },
-    stepTo: (t) => { while (state.run && !state.run.finished() && clock() < t) state.run.step(1000); dirty = true; },
+    stepTo: (t) => {
+      const dt = state.file ? state.file.simulation.dt : 1e-3;
+      while (state.run && !state.run.finished() && clock() < t) state.run.step(Math.min(1000, Math.max(1, Math.ceil((t - clock()) / dt))));
+      dirty = true;
+    },
     ghosts: () => state.ghosts.length,
     px: (x, y) => { const c = $('world'), r = c.getBoundingClientRect(); const [px, py] = toPx(x, y); return [px * r.width / c.width, py * r.height / c.height]; },
     startPx: () => api.px(...state.file.robot.initial_pose),

@@ -16,7 +16,7 @@ const drawn = { epoch: -1, view: '', main: 0, ghosts: [] };
 let exporting = false;
 
 /** What the last frame drew, for the tests and for anyone reading the page's figures. */
-export const figure = { legend: [], xTicks: [], yTicks: [], scale: '', hint: '' };
+export const figure = { legend: [], xTicks: [], yTicks: [], scale: '', hint: '', intercept: false };
 
 export function setupWorld(el) {
   canvas = el;
@@ -194,7 +194,11 @@ export function drawWorld() {
   const target = started ? [s[F.x_d], s[F.y_d], s[F.theta_r]] : state.run.target_pose(0);
   ctx.strokeStyle = '#999'; ctx.setLineDash([5, 4]); ctx.lineWidth = 1;
   ctx.beginPath(); ctx.moveTo(...toPx(x, y)); ctx.lineTo(...toPx(target[0], target[1])); ctx.stroke(); ctx.setLineDash([]);
-  if (started && Number.isFinite(s[F.intercept_x])) {
+  // Within the blend radius the heading is the target's own (theta_r): the prediction, ill-posed
+  // with the robot on the target, no longer steers and is not drawn.
+  const steering = Math.hypot(x - target[0], y - target[1]) > (state.file.heading.blend_radius ?? 0);
+  figure.intercept = started && Number.isFinite(s[F.intercept_x]) && steering;
+  if (figure.intercept) {
     const [ix, iy] = toPx(s[F.intercept_x], s[F.intercept_y]);
     ctx.strokeStyle = INTERCEPT; ctx.lineWidth = 2; ctx.beginPath(); ctx.arc(ix, iy, 7, 0, 2 * Math.PI); ctx.stroke();
     ctx.beginPath(); ctx.moveTo(...toPx(x, y)); ctx.lineTo(ix, iy); ctx.stroke();
