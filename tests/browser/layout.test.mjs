@@ -109,3 +109,25 @@ test('390x844 on a touch screen: tapping a metric row shows its meaning below th
   assert.match(await page.textContent('#metrics-set legend'), /tap a row/);
   await page.close();
 });
+
+test('no label of the plane covers another, whatever the view: the axes\' names beside the ticks', async () => {
+  const page = await open();
+  const overlaps = async () => page.evaluate(() => {
+    const boxes = window.__waylay.figures().world.labels.map((l) => [l.x, l.y - 11, l.x + l.w, l.y]);
+    const hit = [];
+    boxes.forEach((a, i) => boxes.slice(i + 1).forEach((b, j) => {
+      if (a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]) hit.push([i, i + 1 + j]);
+    }));
+    return hit.map(([i, j]) => [window.__waylay.figures().world.labels[i].text, window.__waylay.figures().world.labels[j].text]);
+  });
+  assert.ok((await page.evaluate(() => window.__waylay.figures().world.labels.map((l) => l.text))).includes('y (m)'));
+  assert.deepEqual(await overlaps(), []);
+  // Views whose top tick lands at the top edge, where "y (m)" was drawn over it.
+  for (const cy of [0.3, 0.9, 1.7, 2.4, 3.1]) {
+    await page.evaluate((cy) => { window.__waylay.state.view.cy = cy; window.__waylay.state.epoch += 1; }, cy);
+    await page.evaluate(() => window.__waylay.stepTo(0));
+    await page.waitForTimeout(60);
+    assert.deepEqual(await overlaps(), [], `view centred at y = ${cy}`);
+  }
+  await page.close();
+});

@@ -16,7 +16,7 @@ const drawn = { epoch: -1, view: '', main: 0, ghosts: [] };
 let exporting = false;
 
 /** What the last frame drew, for the tests and for anyone reading the page's figures. */
-export const figure = { legend: [], xTicks: [], yTicks: [], scale: '', hint: '', intercept: false };
+export const figure = { legend: [], xTicks: [], yTicks: [], scale: '', hint: '', intercept: false, labels: [] };
 
 export function setupWorld(el) {
   canvas = el;
@@ -70,9 +70,14 @@ function drawBack() {
   for (const x of xs) { const [px] = toPx(x, 0); g.beginPath(); g.moveTo(px, 0); g.lineTo(px, H); g.stroke(); }
   for (const y of ys) { const [, py] = toPx(0, y); g.beginPath(); g.moveTo(0, py); g.lineTo(W, py); g.stroke(); }
   g.fillStyle = '#666'; g.font = '11px sans-serif';
-  for (const x of xs) { const [px] = toPx(x, 0); g.fillText(tickLabel(x, step), px + 2, H - 4); }
-  for (const y of ys) { const [, py] = toPx(0, y); g.fillText(tickLabel(y, step), 3, py - 2); }
-  g.fillText('x (m)', W - 36, H - 16); g.fillText('y (m)', 3, 12);
+  // Each label's box (left, baseline, width), for the tests: none may cover another.
+  figure.labels = [];
+  const label = (text, x, y) => { g.fillText(text, x, y); figure.labels.push({ text, x, y, w: g.measureText(text).width }); };
+  const yLabel = [3 + Math.max(0, ...ys.map((y) => g.measureText(tickLabel(y, step)).width)) + 6, 12];
+  for (const x of xs) { const [px] = toPx(x, 0); label(tickLabel(x, step), px + 2, H - 4); }
+  for (const y of ys) { const [, py] = toPx(0, y); label(tickLabel(y, step), 3, py - 2); }
+  // The axes' names beside the tick labels' columns, not over a label.
+  label('x (m)', W - 36, H - 16); label('y (m)', ...yLabel);
   figure.xTicks = xs.map((x) => tickLabel(x, step));
   figure.yTicks = ys.map((y) => tickLabel(y, step));
   // A scale bar of one round length.
