@@ -131,3 +131,21 @@ test('no label of the plane covers another, whatever the view: the axes\' names 
   }
   await page.close();
 });
+
+test('390x844 with Compare on: the metrics table scrolls sideways and says so; at 1366 px it fits and says nothing', async () => {
+  const phone = await open({ width: 390, height: 844, touch: true });
+  assert.equal(await phone.isHidden('#metrics-cue'), true, 'one column fits');
+  await phone.click('#compare');
+  await phone.waitForFunction(() => !document.getElementById('metrics-cue').hidden);
+  const [scroll, client] = await phone.$eval('#metrics-set', (b) => [b.scrollWidth, b.clientWidth]);
+  assert.ok(scroll > client, `${scroll} > ${client}`);
+  assert.match(await phone.textContent('#metrics-cue'), /swipe it sideways/);
+  await phone.close();
+  const laptop = await open({ width: 1366, height: 768 });
+  await laptop.click('#compare');
+  await laptop.waitForTimeout(200);
+  const [s2, c2] = await laptop.$eval('#metrics-set', (b) => [b.scrollWidth, b.clientWidth]);
+  assert.ok(s2 <= c2 + 1, `${s2} <= ${c2}`);
+  assert.equal(await laptop.isHidden('#metrics-cue'), true);
+  await laptop.close();
+});

@@ -231,4 +231,11 @@ export function buildControls() {
   });
   on('scenario', () => { syncControls(); buildMetrics(); updateMetrics(); });
   for (const type of ['mouseover', 'click']) $('metrics').addEventListener(type, explainRow);
+  // Say so when the table is wider than its box (a phone with Compare's five columns).
+  const cue = () => {
+    const box = $('metrics-set'), wide = box.scrollWidth > box.clientWidth + 1;
+    if ($('metrics-cue').hidden === wide) $('metrics-cue').hidden = !wide;
+  };
+  new ResizeObserver(cue).observe($('metrics'));
+  new ResizeObserver(cue).observe($('metrics-set'));
 }
