@@ -149,3 +149,21 @@ test('390x844 with Compare on: the metrics table scrolls sideways and says so; a
   assert.equal(await laptop.isHidden('#metrics-cue'), true);
   await laptop.close();
 });
+
+test('the charts\' text is 11 CSS pixels on a 390 px phone as on a laptop, their legends inside', async () => {
+  for (const [width, height] of [[390, 844], [1366, 768]]) {
+    const page = await open({ width, height, touch: width < 500 });
+    await page.evaluate(() => window.__waylay.stepTo(2));
+    await page.waitForTimeout(200);
+    for (const id of ['errors', 'signals']) {
+      const [shown, end, W] = await page.evaluate((id) => {
+        const c = document.getElementById(id), f = window.__waylay.figures()[id];
+        return [f.textPx * c.getBoundingClientRect().width / c.width, f.legendEnd, c.width];
+      }, id);
+      assert.ok(Math.abs(shown - 11) < 0.5, `${id} at ${width} px: ${shown} CSS px`);
+      // Its legend stays inside the chart (on a second row where the title leaves no room).
+      assert.ok(end <= W, `${id} at ${width} px: legend ends at ${end} of ${W}`);
+    }
+    await page.close();
+  }
+});

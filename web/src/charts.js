@@ -15,7 +15,15 @@ const CHARTS = {
     series: [['v_c', 'v_c (m/s)', '#8e44ad'], ['w_c', 'w_c (rad/s)', '#e67e22']],
   },
 };
+/** The margins at text scale 1 (canvas pixels). */
 const PAD = { left: 46, right: 10, top: 22, bottom: 30 };
+
+/** How much larger than its canvas pixels a chart's text is drawn: a canvas shown narrower than
+ * its 640 pixels (a phone's column) keeps its text at 11 CSS pixels instead of shrinking to 6. */
+function textScale(el) {
+  const shown = el.getBoundingClientRect().width;
+  return shown > 0 ? Math.max(1, el.width / shown) : 1;
+}
 
 const charts = {};
 
@@ -24,16 +32,28 @@ export const chartFigures = {};
 
 export function setupCharts(elements) {
   for (const [id, el] of Object.entries(elements)) {
-    charts[id] = { el, ctx: el.getContext('2d'), layer: new OffscreenCanvas(el.width, el.height), epoch: -1, rows: 0, lo: 0, hi: 0 };
+    const c = { el, spec: CHARTS[id], ctx: el.getContext('2d'), layer: new OffscreenCanvas(el.width, el.height), epoch: -1, rows: 0, lo: 0, hi: 0, k: 1, scale: 1 };
+    charts[id] = c;
+    // The text scale follows the canvas's shown size, read when it changes (not every frame).
+    new ResizeObserver(() => { c.scale = textScale(el); }).observe(el);
   }
 }
 
 function frameOf(c) {
-  const W = c.el.width, H = c.el.height, horizon = state.file.simulation.horizon;
+  const W = c.el.width, H = c.el.height, horizon = state.file.simulation.horizon, k = c.k;
+  const pad = { left: PAD.left * k, right: PAD.right * k, top: PAD.top * k, bottom: PAD.bottom * k };
+  // The legend goes on a second row where it does not fit beside the title (large text).
+  const g = c.layer.getContext('2d');
+  g.font = `bold ${12 * k}px sans-serif`;
+  const title = g.measureText(c.spec.title).width;
+  g.font = `${12 * k}px sans-serif`;
+  const legend = c.spec.series.reduce((w, [, label]) => w + g.measureText(label).width + 34 * k, 0);
+  const twoRows = pad.left + title + 40 * k + legend > W - pad.right;
+  if (twoRows) pad.top += 16 * k;
   return {
-    X: (t) => PAD.left + (W - PAD.left - PAD.right) * t / horizon,
-    Y: (v) => H - PAD.bottom - (H - PAD.top - PAD.bottom) * (v - c.lo) / (c.hi - c.lo),
-    W, H, horizon,
+    X: (t) => pad.left + (W - pad.left - pad.right) * t / horizon,
+    Y: (v) => H - pad.bottom - (H - pad.top - pad.bottom) * (v - c.lo) / (c.hi - c.lo),
+    W, H, horizon, k, pad, twoRows,
   };
 }
 
@@ -50,26 +70,29 @@ function drawAxes(c, spec, f) {
   const g = c.layer.getContext('2d');
   g.clearRect(0, 0, f.W, f.H);
   g.fillStyle = '#fff'; g.fillRect(0, 0, f.W, f.H);
-  g.font = '11px sans-serif'; g.lineWidth = 1;
+  const { k, pad } = f;
+  g.font = `${11 * k}px sans-serif`; g.lineWidth = 1;
   const ys = ticks(c.lo, c.hi, 5), ystep = niceStep(c.hi - c.lo, 5);
   const xs = ticks(0, f.horizon, 8), xstep = niceStep(f.horizon, 8);
   g.strokeStyle = '#eee'; g.fillStyle = '#555';
-  for (const v of ys) { const y = f.Y(v); g.beginPath(); g.moveTo(PAD.left, y); g.lineTo(f.W - PAD.right, y); g.stroke(); g.fillText(tickLabel(v, ystep), 2, y + 4); }
-  for (const t of xs) { const x = f.X(t); g.beginPath(); g.moveTo(x, PAD.top); g.lineTo(x, f.H - PAD.bottom); g.stroke(); g.fillText(tickLabel(t, xstep), x - 6, f.H - PAD.bottom + 13); }
-  g.strokeStyle = '#999'; g.beginPath(); g.moveTo(PAD.left, PAD.top); g.lineTo(PAD.left, f.H - PAD.bottom); g.lineTo(f.W - PAD.right, f.H - PAD.bottom); g.stroke();
-  g.fillStyle = '#333'; g.fillText('t (s)', f.W - PAD.right - 24, f.H - 4);
-  g.font = 'bold 12px sans-serif'; g.fillText(spec.title, PAD.left, 14);
-  g.font = '12px sans-serif';
-  let lx = PAD.left + g.measureText(spec.title).width + 40;
-  for (const [, label, color] of spec.series) { g.fillStyle = color; g.fillRect(lx, 5, 12, 10); g.fillStyle = '#333'; g.fillText(label, lx + 16, 14); lx += g.measureText(label).width + 34; }
-  return { xTicks: xs.map((t) => tickLabel(t, xstep)), yTicks: ys.map((v) => tickLabel(v, ystep)) };
+  for (const v of ys) { const y = f.Y(v); g.beginPath(); g.moveTo(pad.left, y); g.lineTo(f.W - pad.right, y); g.stroke(); g.fillText(tickLabel(v, ystep), 2 * k, y + 4 * k); }
+  for (const t of xs) { const x = f.X(t); g.beginPath(); g.moveTo(x, pad.top); g.lineTo(x, f.H - pad.bottom); g.stroke(); g.fillText(tickLabel(t, xstep), x - 6 * k, f.H - pad.bottom + 13 * k); }
+  g.strokeStyle = '#999'; g.beginPath(); g.moveTo(pad.left, pad.top); g.lineTo(pad.left, f.H - pad.bottom); g.lineTo(f.W - pad.right, f.H - pad.bottom); g.stroke();
+  g.fillStyle = '#333'; g.fillText('t (s)', f.W - pad.right - 24 * k, f.H - 4 * k);
+  g.font = `bold ${12 * k}px sans-serif`; g.fillText(spec.title, pad.left, 14 * k);
+  g.font = `${12 * k}px sans-serif`;
+  let lx = f.twoRows ? pad.left : pad.left + g.measureText(spec.title).width + 40 * k;
+  const ly = f.twoRows ? 30 * k : 14 * k;
+  for (const [, label, color] of spec.series) { g.fillStyle = color; g.fillRect(lx, ly - 9 * k, 12 * k, 10 * k); g.fillStyle = '#333'; g.fillText(label, lx + 16 * k, ly); lx += g.measureText(label).width + 34 * k; }
+  return { xTicks: xs.map((t) => tickLabel(t, xstep)), yTicks: ys.map((v) => tickLabel(v, ystep)), textPx: 11 * k, legendEnd: lx - 34 * k };
 }
 
 // Rows [from, to) of each series; a long stretch is drawn every `stride` rows (a few per pixel).
 function drawSeries(c, spec, t, from, to, f) {
   const g = c.layer.getContext('2d'), N = state.width, F = state.fields;
   const stride = Math.max(1, Math.floor((to - from) / (4 * f.W)));
-  g.save(); g.beginPath(); g.rect(PAD.left, PAD.top - 2, f.W - PAD.left - PAD.right, f.H - PAD.top - PAD.bottom + 4); g.clip();
+  const { pad } = f;
+  g.save(); g.beginPath(); g.rect(pad.left, pad.top - 2, f.W - pad.left - pad.right, f.H - pad.top - pad.bottom + 4); g.clip();
   g.lineWidth = 1.5;
   for (const [col, , color] of spec.series) {
     const ix = F[col];
@@ -88,7 +111,9 @@ function drawChart(id) {
   const c = charts[id], spec = CHARTS[id];
   const t = traceOf(state.run), N = state.width, rows = t.length / N;
   const cols = spec.series.map(([col]) => state.fields[col]);
-  const fresh = c.epoch !== state.epoch;
+  const k = c.scale;
+  const fresh = c.epoch !== state.epoch || c.k !== k;
+  c.k = k;
   const [lo, hi] = range(t, cols, fresh ? 0 : Math.max(0, c.rows - 1), rows);
   if (fresh || lo < c.lo || hi > c.hi) {
     const [alo, ahi] = fresh ? [lo, hi] : [Math.min(lo, c.lo), Math.max(hi, c.hi)];
@@ -118,8 +143,8 @@ export function drawCharts() {
   if (conv != null) {
     const c = charts.errors, f = frameOf(c);
     c.ctx.strokeStyle = '#27ae60'; c.ctx.setLineDash([3, 3]);
-    c.ctx.beginPath(); c.ctx.moveTo(f.X(conv), PAD.top); c.ctx.lineTo(f.X(conv), f.H - PAD.bottom); c.ctx.stroke(); c.ctx.setLineDash([]);
-    c.ctx.fillStyle = '#27ae60'; c.ctx.font = '11px sans-serif'; c.ctx.fillText(`converged at ${conv.toFixed(2)} s`, f.X(conv) + 4, PAD.top + 12);
+    c.ctx.beginPath(); c.ctx.moveTo(f.X(conv), f.pad.top); c.ctx.lineTo(f.X(conv), f.H - f.pad.bottom); c.ctx.stroke(); c.ctx.setLineDash([]);
+    c.ctx.fillStyle = '#27ae60'; c.ctx.font = `${11 * f.k}px sans-serif`; c.ctx.fillText(`converged at ${conv.toFixed(2)} s`, f.X(conv) + 4 * f.k, f.pad.top + 12 * f.k);
     chartFigures.errors.mark = `converged at ${conv.toFixed(2)} s`;
   } else if (chartFigures.errors) {
     delete chartFigures.errors.mark;
