@@ -167,3 +167,31 @@ test('the charts\' text is 11 CSS pixels on a 390 px phone as on a laptop, their
     await page.close();
   }
 });
+
+test('390x844 on a touch screen: a swipe on the plane away from the robot scrolls the page; one on the robot drags it', async () => {
+  const page = await open({ width: 390, height: 844, touch: true });
+  const cdp = await page.context().newCDPSession(page);
+  const swipe = async (from, dy) => {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [from] });
+    for (let k = 1; k <= 10; k++) {
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: from.x, y: from.y + dy * k / 10 }] });
+    }
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  };
+  const box = await page.locator('#world').boundingBox();
+  const before = await page.evaluate(() => window.scrollY);
+  // The plane's centre, inside the circle: nothing to drag there.
+  await swipe({ x: box.x + box.width / 2, y: box.y + box.height / 2 }, -200);
+  await page.waitForFunction((y) => window.scrollY > y + 100, before);
+  const pose = (await page.evaluate(() => window.__waylay.toml())).match(/initial_pose = \[.*\]/)[0];
+  assert.equal(pose, 'initial_pose = [6.0, 2.0, 3.141592653589793]', 'the start did not move');
+  // A finger on the robot's start drags it, and the page stays.
+  const scrolled = await page.evaluate(() => window.scrollY);
+  const [sx, sy] = await page.evaluate(() => window.__waylay.startPx());
+  const now = await page.locator('#world').boundingBox();
+  await swipe({ x: now.x + sx, y: now.y + sy }, 40);
+  await page.waitForFunction(() => !/initial_pose = \[6\.0, 2\.0,/.test(window.__waylay.toml()));
+  assert.equal(await page.evaluate(() => window.scrollY), scrolled);
+  assert.deepEqual(page.problems, []);
+  await page.close();
+});

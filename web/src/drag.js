@@ -39,6 +39,9 @@ function apply(mode, wx, wy, light) {
 
 export function wireDrag(canvas) {
   let mode = null, pending = null, scheduled = false;
+  // A finger that lands on nothing draggable scrolls the page (the canvas takes every touch
+  // gesture itself, touch-action: none, so that drags of the robot are not taken for scrolls).
+  let swipe = null;
   const at = (e) => {
     const r = canvas.getBoundingClientRect();
     return toWorld((e.clientX - r.left) * canvas.width / r.width, (e.clientY - r.top) * canvas.height / r.height);
@@ -46,13 +49,17 @@ export function wireDrag(canvas) {
   canvas.addEventListener('pointerdown', (e) => {
     if (!state.file || !state.run) return;
     mode = pick(...at(e));
-    if (!mode) return;
+    if (!mode) {
+      if (e.pointerType === 'touch') { swipe = { id: e.pointerId, y: e.clientY }; canvas.setPointerCapture(e.pointerId); }
+      return;
+    }
     state.playing = false;
     canvas.setPointerCapture(e.pointerId);
     canvas.classList.add('dragging');
     e.preventDefault();
   });
   canvas.addEventListener('pointermove', (e) => {
+    if (swipe && e.pointerId === swipe.id) { window.scrollBy(0, swipe.y - e.clientY); swipe.y = e.clientY; return; }
     if (!mode || !state.file) return;
     pending = at(e);
     if (scheduled) return;
@@ -60,6 +67,7 @@ export function wireDrag(canvas) {
     requestAnimationFrame(() => { scheduled = false; if (mode && pending && state.file) apply(mode, ...pending, true); });
   });
   const end = (e) => {
+    if (swipe && e.pointerId === swipe.id) swipe = null;
     if (!mode) return;
     const m = mode;
     mode = null;
@@ -67,7 +75,7 @@ export function wireDrag(canvas) {
     if (state.file) apply(m, ...at(e), false);
   };
   canvas.addEventListener('pointerup', end);
-  canvas.addEventListener('pointercancel', () => { mode = null; canvas.classList.remove('dragging'); announce('scenario'); });
+  canvas.addEventListener('pointercancel', () => { mode = null; swipe = null; canvas.classList.remove('dragging'); announce('scenario'); });
   canvas.addEventListener('keydown', (e) => {
     if (!state.file) return;
     const p0 = state.file.robot.initial_pose;
