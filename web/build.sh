@@ -42,6 +42,9 @@ module waylay_wasm page
 module waylay_tuner tuner
 cargo run -q -p waylay-wasm --example specs > "$tmp/specs.json"
 cp scenarios/paper-circle.toml "$tmp/paper-circle.toml"
+# The robot that takes velocity commands, with its committed robust gains (README, "A robot that
+# takes velocity commands").
+cp docs/turtlebot3-burger/tuned-30hz.toml "$tmp/turtlebot3-burger.toml"
 for f in "$tmp"/*; do
   gzip -9 -k -n "$f"
   brotli -q 11 -k "$f"

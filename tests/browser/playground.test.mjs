@@ -398,3 +398,21 @@ test('the predicted interception point is drawn while it steers, not once the ro
   assert.equal(await drawn(9.9), false);
   await page.click('#paper');
 });
+
+test('the TurtleBot3 Burger opens with its tuned gains on velocity servos and runs as the command line runs it', async () => {
+  await page.click('#burger');
+  await page.waitForFunction(() => window.__waylay.state.name === 'turtlebot3-burger.toml');
+  const { readFile } = await import('node:fs/promises');
+  assert.equal(await toml(), await readFile(join(root, 'docs/turtlebot3-burger/tuned-30hz.toml'), 'utf8'));
+  assert.equal(await page.$eval('#plant', (s) => s.value), 'servo');
+  assert.equal(await page.$eval('#plant', (s) => s.selectedOptions[0].textContent), 'velocity servos (cmd_vel)');
+  const ours = await summary(page);
+  assert.deepEqual(ours, JSON.parse(cli(['simulate', 'docs/turtlebot3-burger/tuned-30hz.toml', '--json'])));
+  await page.waitForTimeout(100);
+  // A servo has no torques: the torque rows say so.
+  const rows = await page.$$eval('#metrics tbody tr', (rs) => rs.map((r) => [r.dataset.metric ?? r.cells[0].textContent, r.cells[1].textContent]));
+  const torque = rows.find(([name]) => /torque energy/.test(name));
+  assert.equal(torque[1], 'n/a', JSON.stringify(rows));
+  assert.deepEqual(page.problems, []);
+  await page.click('#paper');
+});

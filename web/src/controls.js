@@ -210,7 +210,8 @@ export function buildControls() {
   const drawable = Object.entries(s.references).filter(([, keys]) => keys.every((k) => k.default !== null));
   fillSelect('reference', drawable.map(([k]) => [k, k.replace(/_/g, '-')]));
   const model = s.plant.find((k) => k.name === 'model');
-  fillSelect('plant', model.choices.map((c) => [c, c === 'dynamic' ? 'dynamic (eq. 8)' : 'ideal kinematic']));
+  const plants = { dynamic: 'dynamic (eq. 8, torques)', kinematic: 'ideal kinematic', servo: 'velocity servos (cmd_vel)' };
+  fillSelect('plant', model.choices.map((c) => [c, plants[c] ?? c]));
   buildExplanations();
   $('controller').addEventListener('change', (e) => editKind((t) => set_controller(t, e.target.value)));
   $('strategy').addEventListener('change', (e) => editKind((t) => set_value(t, 'heading.strategy', JSON.stringify(e.target.value))));

@@ -3,7 +3,7 @@
 // one state object of state.js.
 import init, { Playground } from '../pkg/waylay_wasm.js';
 import { state, on, announce, clock } from './state.js';
-import { setScenario, restart, paperDefaults, toggleCompare, togglePlay, advance, finished } from './scenario.js';
+import { setScenario, restart, paperDefaults, burger, toggleCompare, togglePlay, advance, finished } from './scenario.js';
 import { buildControls, updateMetrics } from './controls.js';
 import { setupWorld, drawWorld, toPx, figure } from './world.js';
 import { setupCharts, drawCharts, chartFigures } from './charts.js';
@@ -140,6 +140,7 @@ function wire() {
   // After drags the path may have left the view: frame it and the start again.
   $('fit').addEventListener('click', () => { state.view.fitted = false; announce('scenario'); });
   $('paper').addEventListener('click', paperDefaults);
+  $('burger').addEventListener('click', () => burger().catch((e) => { state.error = `error: ${e.message}`; announce('scenario'); }));
   $('rate').addEventListener('input', (e) => setRate(Number(e.target.value)));
   $('slow-start').addEventListener('change', () => { dirty = true; });
   $('compare').addEventListener('click', toggleCompare);

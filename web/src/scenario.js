@@ -123,6 +123,16 @@ export function paperDefaults() {
   setScenario(state.paper, { name: 'paper-circle.toml', refit: true });
 }
 
+/** A TurtleBot3 Burger on velocity servos with its committed gains (fetched when first asked). */
+export async function burger() {
+  state.burger ??= await fetch(new URL('../pkg/turtlebot3-burger.toml', import.meta.url)).then((r) => {
+    if (!r.ok) throw new Error(`web/pkg/turtlebot3-burger.toml: ${r.status} (run web/build.sh)`);
+    return r.text();
+  });
+  state.comparing = false;
+  setScenario(state.burger, { name: 'turtlebot3-burger.toml', refit: true });
+}
+
 /** Turns Compare on (all runs from t = 0, playing) or off. */
 export function toggleCompare() {
   if (!state.file) return;
