@@ -416,3 +416,37 @@ test('the TurtleBot3 Burger opens with its tuned gains on velocity servos and ru
   assert.deepEqual(page.problems, []);
   await page.click('#paper');
 });
+
+test('the heading\'s own parameters have boxes: pure pursuit\'s lookahead, navigation\'s constant, the blend radius', async () => {
+  await page.click('#paper');
+  const boxes = () => page.$$eval('#heading-params input', (es) => es.map((e) => [e.dataset.heading, e.value]));
+  assert.deepEqual((await boxes()).map(([n]) => n).sort(), ['blend_radius', 'min_speed', 'nominal_speed']);
+  assert.deepEqual(Object.fromEntries(await boxes()), { min_speed: '0.1', nominal_speed: '', blend_radius: '0.05' });
+  await page.selectOption('#strategy', 'pure_pursuit');
+  const pp = Object.fromEntries(await boxes());
+  assert.equal(pp.lookahead, '0.6');
+  assert.equal(pp.horizon, '1.5');
+  const before = await summary(page);
+  await page.fill('[data-heading="lookahead"]', '1.2');
+  await page.press('[data-heading="lookahead"]', 'Enter');
+  await page.waitForFunction(() => /^lookahead = 1\.2$/m.test(window.__waylay.toml()));
+  const after = await summary(page);
+  assert.notEqual(after.itse_tracking, before.itse_tracking, 'a longer lookahead changes the run');
+  await page.selectOption('#strategy', 'proportional_navigation');
+  assert.equal(Object.fromEntries(await boxes()).navigation_constant, '3');
+  // A value outside the accepted range is refused in place, the scenario unchanged.
+  const text = await toml();
+  await page.fill('[data-heading="navigation_constant"]', '-1');
+  await page.press('[data-heading="navigation_constant"]', 'Enter');
+  await page.waitForFunction(() => document.querySelector('[data-heading="navigation_constant"]').getAttribute('aria-invalid') === 'true');
+  assert.equal(await toml(), text);
+  assert.match(await page.textContent('#error-text'), /heading\.navigation_constant: -1 is not accepted: expected a number in \[0, 20\]/);
+  // Switching away drops the keys only the old strategy accepts: the file stays valid.
+  await page.fill('[data-heading="navigation_constant"]', '5');
+  await page.press('[data-heading="navigation_constant"]', 'Enter');
+  await page.waitForFunction(() => /^navigation_constant = 5\.0$/m.test(window.__waylay.toml()));
+  await page.selectOption('#strategy', 'intercept');
+  assert.doesNotMatch(await toml(), /navigation_constant|lookahead/);
+  assert.equal(await page.evaluate(() => window.__waylay.state.error), null);
+  await page.click('#paper');
+});

@@ -1,7 +1,7 @@
 // The form controls, built from the specs wasm exports (the page holds no list of controllers,
 // gains, headings, trajectories or metrics of its own), kept equal to the scenario text, and
 // disabled while the text is bad. Also the metrics table and the explanations.
-import { set_controller, set_reference, set_value, remove_value } from '../pkg/waylay_wasm.js';
+import { set_controller, set_reference, set_value, get_value, remove_value } from '../pkg/waylay_wasm.js';
 import { state, on } from './state.js';
 import { edit, editKind, setKey } from './scenario.js';
 
@@ -79,6 +79,55 @@ function syncGains() {
   }
 }
 
+/** `text` with the heading `strategy`, without the keys only another strategy accepts (pure
+ * pursuit's lookahead after switching to another), which the file would then refuse. */
+function switchStrategy(text, strategy) {
+  let next = set_value(text, 'heading.strategy', JSON.stringify(strategy));
+  for (const s of state.specs.strategies.filter((s) => s.name !== strategy)) {
+    for (const name of s.exclusive ?? []) {
+      if (get_value(next, `heading.${name}`) !== undefined) next = remove_value(next, `heading.${name}`);
+    }
+  }
+  return next;
+}
+
+// The current heading's numeric parameters (lookahead, navigation constant, blend radius, ...),
+// as the scenario crate lists them for each strategy.
+function headingSpecs() {
+  const names = state.specs.strategies.find((s) => s.name === state.file.heading.strategy)?.params ?? [];
+  return state.specs.heading.filter((k) => k.kind === 'number' && names.includes(k.name));
+}
+
+function headingRow(spec) {
+  const label = `${spec.name.replace(/_/g, ' ')}${spec.unit ? ` (${spec.unit})` : ''}`;
+  const box = el('input', { type: 'number', step: 'any', min: spec.min ?? '', max: spec.max ?? '', placeholder: spec.default === null ? 'none' : '' });
+  box.dataset.heading = spec.name;
+  box.setAttribute('aria-label', label);
+  box.addEventListener('change', (ev) => {
+    const v = Number(ev.target.value), path = `heading.${spec.name}`;
+    if (ev.target.value === '') edit((t) => remove_value(t, path));
+    else setKey(path, Number.isFinite(v) ? tomlNumber(v) : JSON.stringify(ev.target.value));
+  });
+  return el('label', { className: 'param', title: `${spec.doc}; accepted: ${spec.accepted}` }, [el('span', { textContent: `${label} ` }), box]);
+}
+
+function syncHeading() {
+  const box = $('heading-params');
+  const specs = headingSpecs();
+  const key = `${state.file.heading.strategy}:${specs.map((s) => s.name).join(',')}`;
+  if (box.dataset.key !== key) {
+    box.dataset.key = key;
+    box.replaceChildren(...specs.map(headingRow));
+  }
+  for (const { name } of specs) {
+    const input = box.querySelector(`[data-heading="${name}"]`);
+    const refused = state.rejected === `heading.${name}`;
+    input.classList.toggle('rejected', refused);
+    input.setAttribute('aria-invalid', String(refused));
+    if (!refused && document.activeElement !== input) input.value = state.file.heading[name] ?? '';
+  }
+}
+
 function syncControls() {
   const broken = !state.file;
   for (const id of ['control', 'plant-set', 'compare-set']) $(id).disabled = broken;
@@ -102,6 +151,7 @@ function syncControls() {
   $('refspeed-out').value = key ? `${f.reference[key.name]} ${key.unit}` : 'n/a';
   $('refspeed').setAttribute('aria-valuetext', $('refspeed-out').value);
   syncGains();
+  syncHeading();
 }
 
 /** The metrics table: one column for the run, named by its heading's symbol, one per ghost while
@@ -214,7 +264,7 @@ export function buildControls() {
   fillSelect('plant', model.choices.map((c) => [c, plants[c] ?? c]));
   buildExplanations();
   $('controller').addEventListener('change', (e) => editKind((t) => set_controller(t, e.target.value)));
-  $('strategy').addEventListener('change', (e) => editKind((t) => set_value(t, 'heading.strategy', JSON.stringify(e.target.value))));
+  $('strategy').addEventListener('change', (e) => editKind((t) => switchStrategy(t, e.target.value)));
   $('reference').addEventListener('change', (e) => editKind((t) => set_reference(t, e.target.value), { refit: true }));
   $('refspeed').addEventListener('input', (e) => {
     const key = state.file && speedKey(state.file.reference.kind);

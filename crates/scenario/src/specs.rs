@@ -115,7 +115,8 @@ fn json(key: &Key, typical: Option<[f64; 2]>) -> KeyJson {
 }
 
 /// Every section's keys, the controllers' and the references' by kind, the strategies (name, symbol,
-/// two sentences) and the metrics of a run (name, unit, a sentence), as JSON.
+/// two sentences, the names of their numeric `[heading]` parameters and of those only they
+/// accept) and the metrics of a run (name, unit, a sentence), as JSON.
 pub fn specs_json() -> serde_json::Value {
     let keys = |ks: &[Key]| {
         serde_json::to_value(ks.iter().map(|k| json(k, None)).collect::<Vec<_>>()).unwrap_or_default()
@@ -136,7 +137,12 @@ pub fn specs_json() -> serde_json::Value {
         reference::KINDS.iter().map(|k| (k.to_string(), keys(reference::keys(k)))).collect();
     let strategies: Vec<serde_json::Value> = HeadingKind::ALL
         .iter()
-        .map(|h| serde_json::json!({ "name": h.name(), "symbol": h.symbol(), "doc": h.describe() }))
+        .map(|h| {
+            let params: Vec<&str> = h.specs().iter().map(|s| s.name).collect();
+            let only: Vec<&str> =
+                control::EXCLUSIVE.iter().filter(|(_, owner)| owner == h).map(|(name, _)| *name).collect();
+            serde_json::json!({ "name": h.name(), "symbol": h.symbol(), "doc": h.describe(), "params": params, "exclusive": only })
+        })
         .collect();
     // The metrics of a run, in the order of `Metric::ALL` (a playground's metric values).
     let measures: Vec<serde_json::Value> = Metric::ALL

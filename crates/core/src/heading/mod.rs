@@ -125,6 +125,17 @@ impl HeadingKind {
         }
     }
 
+    /// The specs of the strategy's numeric parameters (`[heading]` keys).
+    pub fn specs(self) -> &'static [crate::ParamSpec] {
+        match self {
+            Self::Reference => &[],
+            Self::LineOfSight => LineOfSight::<f64>::SPECS,
+            Self::Intercept => InterceptHeading::<f64>::SPECS,
+            Self::PurePursuit => PurePursuit::<f64>::SPECS,
+            Self::ProportionalNavigation => ProportionalNavigation::<f64>::SPECS,
+        }
+    }
+
     /// What the strategy steers towards, in two sentences (the playground shows them).
     pub const fn describe(self) -> &'static str {
         match self {
@@ -266,13 +277,7 @@ impl<T: Real> HeadingStrategy<T> {
 
     /// The specs of the strategy's parameters.
     pub fn specs(&self) -> &'static [crate::ParamSpec] {
-        match self {
-            Self::Reference => &[],
-            Self::LineOfSight(_) => LineOfSight::<T>::SPECS,
-            Self::Intercept(_) => InterceptHeading::<T>::SPECS,
-            Self::PurePursuit(_) => PurePursuit::<T>::SPECS,
-            Self::ProportionalNavigation(_) => ProportionalNavigation::<T>::SPECS,
-        }
+        self.kind().specs()
     }
 
     /// A short name: `reference`, `line_of_sight`, `intercept`, `pure_pursuit` or

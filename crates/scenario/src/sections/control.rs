@@ -104,6 +104,15 @@ impl HeadingParams {
     }
 }
 
+/// The `[heading]` keys only one strategy reads, with it: elsewhere a file that gives one is
+/// refused ("has no effect unless strategy = ..."), and the playground drops them when it
+/// switches the strategy.
+pub const EXCLUSIVE: &[(&str, HeadingKind)] = &[
+    ("lookahead", HeadingKind::PurePursuit),
+    ("horizon", HeadingKind::PurePursuit),
+    ("navigation_constant", HeadingKind::ProportionalNavigation),
+];
+
 /// What `[heading]` says.
 pub(crate) struct Heading {
     pub(crate) kind: HeadingKind,
@@ -142,14 +151,14 @@ pub(crate) fn read_heading(t: &Table<'_>) -> Result<Heading, InputError> {
     if kind == HeadingKind::PurePursuit {
         params.pure_pursuit.lookahead = t.num(&lookahead)?;
         params.pure_pursuit.horizon = t.num(&horizon)?;
-    } else {
-        t.forbid(&lookahead, "unless strategy = \"pure_pursuit\"")?;
-        t.forbid(&horizon, "unless strategy = \"pure_pursuit\"")?;
     }
     if kind == HeadingKind::ProportionalNavigation {
         params.navigation_constant = t.num(&n)?;
-    } else {
-        t.forbid(&n, "unless strategy = \"proportional_navigation\"")?;
+    }
+    for (name, owner) in EXCLUSIVE.iter().filter(|(_, owner)| *owner != kind) {
+        if let Some(k) = key(name) {
+            t.forbid(&k, &format!("unless strategy = \"{}\"", owner.name()))?;
+        }
     }
     if rate == RateSource::Heading
         && kind == HeadingKind::LineOfSight
