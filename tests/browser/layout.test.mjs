@@ -195,3 +195,18 @@ test('390x844 on a touch screen: a swipe on the plane away from the robot scroll
   assert.deepEqual(page.problems, []);
   await page.close();
 });
+
+test('the gains\' sliders and boxes line up, row under row, whatever their labels', async () => {
+  for (const width of [1366, 390]) {
+    const page = await open({ width, height: 900 });
+    for (const kind of ['sliding_mode', 'backstepping', 'kanayama']) {
+      await page.selectOption('#controller', kind);
+      const lefts = await page.$$eval('#gains .gain', (rows) => rows.map((r) => [r.children[1].getBoundingClientRect().left, r.children[2].getBoundingClientRect().left]));
+      assert.ok(lefts.length >= 2, kind);
+      for (const [slider, box] of lefts) {
+        assert.ok(Math.abs(slider - lefts[0][0]) < 1 && Math.abs(box - lefts[0][1]) < 1, `${kind} at ${width} px: ${JSON.stringify(lefts)}`);
+      }
+    }
+    await page.close();
+  }
+});
