@@ -53,22 +53,33 @@ function gainRow(spec) {
   return el('div', { className: 'gain', title: `${spec.doc}; accepted: ${spec.accepted}` }, [el('span', { textContent: label }), slider, box]);
 }
 
+/** The rows of `box` for `specs` of `owner` (a controller or heading kind), rebuilt only when
+ * they change. */
+function rows(box, owner, specs, row) {
+  const key = `${owner}:${specs.map((s) => s.name).join(',')}`;
+  if (box.dataset.key !== key) {
+    box.dataset.key = key;
+    box.replaceChildren(...specs.map(row));
+  }
+}
+
+/** Marks `input` when the scenario refused the value typed for `path`: it stays where it was
+ * typed, for the student to correct. Whether it was refused. */
+function markRefused(input, path) {
+  const refused = state.rejected === path;
+  input.classList.toggle('rejected', refused);
+  input.setAttribute('aria-invalid', String(refused));
+  return refused;
+}
+
 function syncGains() {
   const box = $('gains');
   const specs = gainSpecs();
-  const key = `${state.file.controller.kind}:${specs.map((s) => s.name).join(',')}`;
-  if (box.dataset.key !== key) {
-    box.dataset.key = key;
-    box.replaceChildren(...specs.map(gainRow));
-  }
+  rows(box, state.file.controller.kind, specs, gainRow);
   for (const { name } of specs) {
     const v = state.file.controller[name];
     const number = box.querySelector(`[data-gain-num="${name}"]`);
-    // A refused value stays where it was typed, marked, for the student to correct.
-    const refused = state.rejected === `controller.${name}`;
-    number.classList.toggle('rejected', refused);
-    number.setAttribute('aria-invalid', String(refused));
-    if (refused) continue;
+    if (markRefused(number, `controller.${name}`)) continue;
     // A tuned or typed gain past the slider's typical range widens it, so that the slider shows it.
     const slider = box.querySelector(`[data-gain="${name}"]`);
     const [lo, hi] = specs.find((sp) => sp.name === name).typical;
@@ -114,17 +125,10 @@ function headingRow(spec) {
 function syncHeading() {
   const box = $('heading-params');
   const specs = headingSpecs();
-  const key = `${state.file.heading.strategy}:${specs.map((s) => s.name).join(',')}`;
-  if (box.dataset.key !== key) {
-    box.dataset.key = key;
-    box.replaceChildren(...specs.map(headingRow));
-  }
+  rows(box, state.file.heading.strategy, specs, headingRow);
   for (const { name } of specs) {
     const input = box.querySelector(`[data-heading="${name}"]`);
-    const refused = state.rejected === `heading.${name}`;
-    input.classList.toggle('rejected', refused);
-    input.setAttribute('aria-invalid', String(refused));
-    if (!refused && document.activeElement !== input) input.value = state.file.heading[name] ?? '';
+    if (!markRefused(input, `heading.${name}`) && document.activeElement !== input) input.value = state.file.heading[name] ?? '';
   }
 }
 
