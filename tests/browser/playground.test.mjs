@@ -247,6 +247,12 @@ test('a blown-up run says it diverged, and a finished run that never converged s
   assert.ok(cells.includes('diverged'), cells.join(' | '));
   assert.ok(!cells.includes('not yet'), cells.join(' | '));
   assert.match(await page.textContent('#diverged'), /diverged/);
+  // The charts keep a readable scale and say what lies beyond it.
+  const charts = await page.evaluate(() => window.__waylay.figures());
+  for (const id of ['errors', 'signals']) {
+    assert.equal(charts[id].offScale, 'values beyond ±1e+6 are off the scale', id);
+    assert.ok(charts[id].yTicks.every((v) => Math.abs(Number(v)) <= 2e6), `${id}: ${charts[id].yTicks}`);
+  }
   // At its end the run is refused as the command line refuses the same file, in its words.
   await page.waitForFunction(() => !document.getElementById('error').hidden);
   assert.equal(await page.textContent('#error-text'),
@@ -259,6 +265,7 @@ test('a blown-up run says it diverged, and a finished run that never converged s
   await page.waitForTimeout(100);
   const after = await page.$$eval('#metrics tbody tr', (rows) => rows.map((r) => [r.cells[0].textContent, r.cells[1].textContent]));
   assert.equal(summary.convergence_tracking_s, null, 'the premise: theta_TR never converges here');
+  assert.equal((await page.evaluate(() => window.__waylay.figures())).errors.offScale, '', 'a run within bounds says nothing');
   assert.ok(after.some(([, v]) => v === 'never'), JSON.stringify(after));
   assert.ok(!after.some(([, v]) => v === 'not yet'), JSON.stringify(after));
   await page.click('#paper');

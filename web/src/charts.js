@@ -57,13 +57,23 @@ function frameOf(c) {
   };
 }
 
+/** The largest magnitude a chart scales to: beyond it (a run that blew up, 4e296 m) a value is
+ * off the scale, drawn clipped at the edge, and the chart says so. */
+const SCALE_LIMIT = 1e6;
+
+/** The range of the rows' values within the scale limit, and whether any lay beyond it. */
 function range(t, cols, from, to) {
   const N = state.width;
-  let lo = Infinity, hi = -Infinity;
+  let lo = Infinity, hi = -Infinity, beyond = false;
   for (let r = from; r < to; r++) {
-    for (const ix of cols) { const v = t[r * N + ix]; if (Number.isFinite(v)) { if (v < lo) lo = v; if (v > hi) hi = v; } }
+    for (const ix of cols) {
+      const v = t[r * N + ix];
+      if (!Number.isFinite(v) || Math.abs(v) > SCALE_LIMIT) { beyond ||= Math.abs(v) > SCALE_LIMIT; continue; }
+      if (v < lo) lo = v;
+      if (v > hi) hi = v;
+    }
   }
-  return [lo, hi];
+  return [lo, hi, beyond];
 }
 
 function drawAxes(c, spec, f) {
@@ -114,8 +124,10 @@ function drawChart(id) {
   const k = c.scale;
   const fresh = c.epoch !== state.epoch || c.k !== k;
   c.k = k;
-  const [lo, hi] = range(t, cols, fresh ? 0 : Math.max(0, c.rows - 1), rows);
-  if (fresh || lo < c.lo || hi > c.hi) {
+  const [lo, hi, beyond] = range(t, cols, fresh ? 0 : Math.max(0, c.rows - 1), rows);
+  if (fresh) c.beyond = false;
+  if (beyond && !c.beyond) { c.beyond = true; c.epoch = -1; }
+  if (c.epoch !== state.epoch || lo < c.lo || hi > c.hi) {
     const [alo, ahi] = fresh ? [lo, hi] : [Math.min(lo, c.lo), Math.max(hi, c.hi)];
     const base = Number.isFinite(alo) ? [alo, ahi] : [-1, 1];
     const span = Math.max(base[1] - base[0], 1e-6);
@@ -124,7 +136,13 @@ function drawChart(id) {
     const f = frameOf(c);
     const axes = drawAxes(c, spec, f);
     drawSeries(c, spec, t, 0, rows, f);
-    chartFigures[id] = { title: spec.title, legend: spec.series.map(([, label]) => label), series: spec.series.map(([col]) => col), ...axes };
+    const offScale = c.beyond ? `values beyond ±${SCALE_LIMIT.toExponential(0)} are off the scale` : '';
+    if (offScale) {
+      const g = c.layer.getContext('2d');
+      g.fillStyle = '#7a1b00'; g.font = `${11 * f.k}px sans-serif`;
+      g.fillText(offScale, f.pad.left + 6 * f.k, f.pad.top + 12 * f.k);
+    }
+    chartFigures[id] = { title: spec.title, legend: spec.series.map(([, label]) => label), series: spec.series.map(([col]) => col), ...axes, offScale };
   } else if (rows > c.rows) {
     drawSeries(c, spec, t, c.rows, rows, frameOf(c));
   }
