@@ -113,7 +113,7 @@ test('390x844 on a touch screen: tapping a metric row shows its meaning below th
 test('no label of the plane covers another, whatever the view: the axes\' names beside the ticks', async () => {
   const page = await open();
   const overlaps = async () => page.evaluate(() => {
-    const boxes = window.__waylay.figures().world.labels.map((l) => [l.x, l.y - 11, l.x + l.w, l.y]);
+    const boxes = window.__waylay.figures().world.labels.map((l) => [l.x, l.y - l.h, l.x + l.w, l.y]);
     const hit = [];
     boxes.forEach((a, i) => boxes.slice(i + 1).forEach((b, j) => {
       if (a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]) hit.push([i, i + 1 + j]);
@@ -148,6 +148,46 @@ test('390x844 with Compare on: the metrics table scrolls sideways and says so; a
   assert.ok(s2 <= c2 + 1, `${s2} <= ${c2}`);
   assert.equal(await laptop.isHidden('#metrics-cue'), true);
   await laptop.close();
+});
+
+test('the plane\'s legend is 12 CSS pixels on a 390 px phone as on a laptop, off the path, its labels apart', async () => {
+  for (const [width, height] of [[390, 844], [1366, 768]]) {
+    const page = await open({ width, height, touch: width < 500 });
+    await page.evaluate(() => window.__waylay.stepTo(1));
+    await page.waitForTimeout(200);
+    const shown = await page.evaluate(() => {
+      const c = document.getElementById('world');
+      return window.__waylay.figures().world.textPx * c.getBoundingClientRect().width / c.width;
+    });
+    assert.ok(Math.abs(shown - 12) < 0.5, `at ${width} px: ${shown} CSS px`);
+    // The legend sits in a corner the reference's path leaves free.
+    const [covered, topLeft] = await page.evaluate(() => {
+      const [x0, y0, x1, y1] = window.__waylay.figures().world.legendBox;
+      const path = window.__waylay.state.run.reference_path(2000);
+      const c = document.getElementById('world'), r = c.getBoundingClientRect(), k = c.width / r.width;
+      const inside = (bx0, by0, bx1, by1) => {
+        let n = 0;
+        for (let i = 0; i + 1 < path.length; i += 2) {
+          const [px, py] = window.__waylay.px(path[i], path[i + 1]).map((v) => v * k);
+          if (px >= bx0 && px <= bx1 && py >= by0 && py <= by1) n++;
+        }
+        return n;
+      };
+      // The same box where the legend used to be, in the top-left corner.
+      const s = Math.max(1, k), [l, t] = [36 * s, 18 * s];
+      return [inside(x0, y0, x1, y1), inside(l, t, l + x1 - x0, t + y1 - y0)];
+    });
+    // On a laptop it leaves the path free; on a phone, where every corner meets the circle, it
+    // covers no more of it than the top-left corner would.
+    if (width > 1000) assert.equal(covered, 0, `at ${width} px the legend covers ${covered} points of the path`);
+    assert.ok(covered <= topLeft, `at ${width} px: ${covered} points under the legend, ${topLeft} in the top-left corner`);
+    const labels = await page.evaluate(() => window.__waylay.figures().world.labels);
+    const boxes = labels.map((l) => [l.x, l.y - l.h, l.x + l.w, l.y]);
+    boxes.forEach((a, i) => boxes.slice(i + 1).forEach((b, j) => {
+      assert.ok(!(a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]), `at ${width} px: ${labels[i].text} over ${labels[i + 1 + j].text}`);
+    }));
+    await page.close();
+  }
 });
 
 test('the charts\' text is 11 CSS pixels on a 390 px phone as on a laptop, their legends inside', async () => {

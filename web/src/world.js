@@ -14,6 +14,9 @@ let canvas, ctx, back, trail;
 const drawn = { epoch: -1, view: '', main: 0, ghosts: [] };
 // While an export draws: the on-screen hint is left out of the file.
 let exporting = false;
+// How much larger than its canvas pixels the text is drawn: a canvas shown narrower than its
+// 640 pixels (a phone's column) keeps its text at the size it has on a laptop.
+let k = 1;
 
 /** What the last frame drew, for the tests and for anyone reading the page's figures. */
 export const figure = { legend: [], xTicks: [], yTicks: [], scale: '', hint: '', intercept: false, labels: [] };
@@ -23,6 +26,10 @@ export function setupWorld(el) {
   ctx = canvas.getContext('2d');
   back = new OffscreenCanvas(canvas.width, canvas.height);
   trail = new OffscreenCanvas(canvas.width, canvas.height);
+  new ResizeObserver(() => {
+    const shown = el.getBoundingClientRect().width;
+    k = shown > 0 ? Math.max(1, el.width / shown) : 1;
+  }).observe(el);
 }
 
 /** World (m) to canvas pixels. */
@@ -69,24 +76,24 @@ function drawBack() {
   g.strokeStyle = '#e6e6e6'; g.lineWidth = 1;
   for (const x of xs) { const [px] = toPx(x, 0); g.beginPath(); g.moveTo(px, 0); g.lineTo(px, H); g.stroke(); }
   for (const y of ys) { const [, py] = toPx(0, y); g.beginPath(); g.moveTo(0, py); g.lineTo(W, py); g.stroke(); }
-  g.fillStyle = '#666'; g.font = '11px sans-serif';
+  g.fillStyle = '#666'; g.font = `${11 * k}px sans-serif`;
   // Each label's box (left, baseline, width), for the tests: none may cover another.
   figure.labels = [];
-  const label = (text, x, y) => { g.fillText(text, x, y); figure.labels.push({ text, x, y, w: g.measureText(text).width }); };
-  const yLabel = [3 + Math.max(0, ...ys.map((y) => g.measureText(tickLabel(y, step)).width)) + 6, 12];
-  for (const x of xs) { const [px] = toPx(x, 0); label(tickLabel(x, step), px + 2, H - 4); }
-  for (const y of ys) { const [, py] = toPx(0, y); label(tickLabel(y, step), 3, py - 2); }
+  const label = (text, x, y) => { g.fillText(text, x, y); figure.labels.push({ text, x, y, w: g.measureText(text).width, h: 11 * k }); };
+  const yLabel = [3 * k + Math.max(0, ...ys.map((y) => g.measureText(tickLabel(y, step)).width)) + 6 * k, 12 * k];
+  for (const x of xs) { const [px] = toPx(x, 0); label(tickLabel(x, step), px + 2 * k, H - 4 * k); }
+  for (const y of ys) { const [, py] = toPx(0, y); label(tickLabel(y, step), 3 * k, py - 2 * k); }
   // The axes' names beside the tick labels' columns, not over a label.
-  label('x (m)', W - 36, H - 16); label('y (m)', ...yLabel);
+  label('x (m)', W - 36 * k, H - 16 * k); label('y (m)', ...yLabel);
   figure.xTicks = xs.map((x) => tickLabel(x, step));
   figure.yTicks = ys.map((y) => tickLabel(y, step));
   // A scale bar of one round length.
   const len = niceStep(wx1 - wx0, 5);
-  const [bx, by] = [W - 20 - len * state.view.scale, H - 30];
+  const [bx, by] = [W - 20 - len * state.view.scale, H - 30 * k];
   g.strokeStyle = '#333'; g.lineWidth = 2;
   g.beginPath(); g.moveTo(bx, by); g.lineTo(W - 20, by); g.stroke();
   figure.scale = `${tickLabel(len, len)} m`;
-  g.fillStyle = '#333'; g.fillText(figure.scale, bx, by - 4);
+  g.fillStyle = '#333'; g.fillText(figure.scale, bx, by - 4 * k);
   // The reference's path over the whole horizon, before any step.
   const path = referencePath();
   g.strokeStyle = TARGET + '55'; g.lineWidth = 1.5; g.setLineDash([6, 4]);
@@ -112,7 +119,7 @@ function extend(g, t, from, to, ix, iy, color, width, dash) {
 function drawTrails() {
   const g = trail.getContext('2d');
   const F = state.fields, N = state.width;
-  const key = `${state.view.cx},${state.view.cy},${state.view.scale}`;
+  const key = `${state.view.cx},${state.view.cy},${state.view.scale},${k}`;
   if (drawn.epoch !== state.epoch || drawn.view !== key) {
     g.clearRect(0, 0, trail.width, trail.height);
     drawn.epoch = state.epoch; drawn.view = key; drawn.main = 0; drawn.ghosts = state.ghosts.map(() => 0);
@@ -149,30 +156,56 @@ export function handleOf(p0) {
   return [p0[0] + HANDLE * Math.cos(p0[2]), p0[1] + HANDLE * Math.sin(p0[2])];
 }
 
+/** Where a legend of `w` x `h` pixels covers the least of the reference's path: the top-left
+ * corner, beside the y axis's labels, unless another corner holds fewer of the path's points. */
+function legendCorner(w, h) {
+  const path = referencePath();
+  const m = 36 * k, W = canvas.width, H = canvas.height;
+  const corners = [[m, 18 * k], [W - w - 10 * k, 18 * k], [m, H - h - 40 * k], [W - w - 10 * k, H - h - 40 * k]];
+  const covered = ([x0, y0]) => {
+    let n = 0;
+    for (let i = 0; i + 1 < path.length; i += 2) {
+      const [px, py] = toPx(path[i], path[i + 1]);
+      if (px >= x0 && px <= x0 + w && py >= y0 && py <= y0 + h) n++;
+    }
+    return n;
+  };
+  let best = corners[0], least = covered(best);
+  for (const c of corners.slice(1)) {
+    const n = covered(c);
+    if (n < least) { best = c; least = n; }
+  }
+  return best;
+}
+
 function legend(entries) {
-  ctx.font = '12px sans-serif';
-  const w = Math.max(...entries.map(([label]) => ctx.measureText(label).width)) + 34;
-  ctx.fillStyle = '#ffffffdd'; ctx.fillRect(36, 18, w, entries.length * 16 + 6);
+  ctx.font = `${12 * k}px sans-serif`;
+  const w = Math.max(...entries.map(([label]) => ctx.measureText(label).width)) + 34 * k;
+  const h = (entries.length * 16 + 6) * k;
+  const [left, top] = legendCorner(w, h);
+  figure.legendBox = [left, top, left + w, top + h];
+  ctx.fillStyle = '#ffffffdd'; ctx.fillRect(left, top, w, h);
   entries.forEach(([label, color, kind], i) => {
-    const y = 30 + i * 16;
+    const y = top + (12 + i * 16) * k;
     ctx.strokeStyle = color; ctx.fillStyle = color; ctx.lineWidth = 2;
-    const x = 36;
-    if (kind === 'ring') { ctx.beginPath(); ctx.arc(x + 14, y - 4, 5, 0, 2 * Math.PI); ctx.stroke(); }
-    else if (kind === 'dash') { ctx.setLineDash([4, 3]); ctx.beginPath(); ctx.moveTo(x + 6, y - 4); ctx.lineTo(x + 22, y - 4); ctx.stroke(); ctx.setLineDash([]); }
-    else ctx.fillRect(x + 7, y - 9, 14, 10);
-    ctx.fillStyle = '#222'; ctx.fillText(label, x + 26, y);
+    const x = left;
+    if (kind === 'ring') { ctx.beginPath(); ctx.arc(x + 14 * k, y - 4 * k, 5 * k, 0, 2 * Math.PI); ctx.stroke(); }
+    else if (kind === 'dash') { ctx.setLineDash([4, 3]); ctx.beginPath(); ctx.moveTo(x + 6 * k, y - 4 * k); ctx.lineTo(x + 22 * k, y - 4 * k); ctx.stroke(); ctx.setLineDash([]); }
+    else ctx.fillRect(x + 7 * k, y - 9 * k, 14 * k, 10 * k);
+    ctx.fillStyle = '#222'; ctx.fillText(label, x + 26 * k, y);
   });
+  figure.textPx = 12 * k;
   figure.legend = entries.map(([label]) => label);
 }
 
 function hint(text) {
   figure.hint = text;
   if (!text || exporting) return;
-  ctx.font = '13px sans-serif';
-  const w = ctx.measureText(text).width + 16;
-  const x = (canvas.width - w) / 2, y = canvas.height - 96;
-  ctx.fillStyle = '#222c'; ctx.fillRect(x, y, w, 24);
-  ctx.fillStyle = '#fff'; ctx.fillText(text, x + 8, y + 16);
+  ctx.font = `${13 * k}px sans-serif`;
+  const w = ctx.measureText(text).width + 16 * k;
+  const x = (canvas.width - w) / 2, y = canvas.height - 96 * k;
+  ctx.fillStyle = '#222c'; ctx.fillRect(x, y, w, 24 * k);
+  ctx.fillStyle = '#fff'; ctx.fillText(text, x + 8 * k, y + 16 * k);
 }
 
 function symbolOf(name) {
@@ -238,7 +271,7 @@ export function drawWorld() {
  * that lines and text keep their proportions.
  */
 export function worldPng(ratio) {
-  const real = { canvas, ctx, back, trail }, was = { ...drawn };
+  const real = { canvas, ctx, back, trail, k }, was = { ...drawn };
   const [W, H] = [canvas.width, canvas.height];
   const layer = () => {
     const c = new OffscreenCanvas(W * ratio, H * ratio);
@@ -251,9 +284,10 @@ export function worldPng(ratio) {
     ctx = out.getContext('2d');
     drawn.epoch = -1;
     exporting = true;
+    k = 1; // the file's text in proportion to its pixels, whatever the screen
     drawWorld();
   } finally {
-    ({ canvas, ctx, back, trail } = real);
+    ({ canvas, ctx, back, trail, k } = real);
     Object.assign(drawn, was);
     exporting = false;
     drawWorld();
