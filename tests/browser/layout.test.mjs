@@ -25,6 +25,18 @@ for (const [width, height] of [[1280, 900], [1366, 768], [1920, 1080]]) {
   });
 }
 
+
+/** Runs `check(page, width)` on a 390 px touch phone and on a 1366 px laptop, the run at `t` s. */
+async function onPhoneAndLaptop(t, check) {
+  for (const [width, height] of [[390, 844], [1366, 768]]) {
+    const page = await open({ width, height, touch: width < 500 });
+    await page.evaluate((t) => window.__waylay.stepTo(t), t);
+    await page.waitForTimeout(200);
+    await check(page, width);
+    await page.close();
+  }
+}
+
 test('390x844 on a touch screen: every button, box and slider is at least 44 px tall', async () => {
   const page = await open({ width: 390, height: 844, touch: true });
   const small = await page.evaluate(() => [...document.querySelectorAll('button, select, input[type=number], input[type=range]')]
@@ -150,11 +162,8 @@ test('390x844 with Compare on: the metrics table scrolls sideways and says so; a
   await laptop.close();
 });
 
-test('the plane\'s legend is 12 CSS pixels on a 390 px phone as on a laptop, off the path, its labels apart', async () => {
-  for (const [width, height] of [[390, 844], [1366, 768]]) {
-    const page = await open({ width, height, touch: width < 500 });
-    await page.evaluate(() => window.__waylay.stepTo(1));
-    await page.waitForTimeout(200);
+test('the plane\'s legend is 12 CSS pixels on a 390 px phone as on a laptop, off the path, its labels apart', () =>
+  onPhoneAndLaptop(1, async (page, width) => {
     const shown = await page.evaluate(() => {
       const c = document.getElementById('world');
       return window.__waylay.figures().world.textPx * c.getBoundingClientRect().width / c.width;
@@ -185,16 +194,11 @@ test('the plane\'s legend is 12 CSS pixels on a 390 px phone as on a laptop, off
     const boxes = labels.map((l) => [l.x, l.y - l.h, l.x + l.w, l.y]);
     boxes.forEach((a, i) => boxes.slice(i + 1).forEach((b, j) => {
       assert.ok(!(a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]), `at ${width} px: ${labels[i].text} over ${labels[i + 1 + j].text}`);
-    }));
-    await page.close();
-  }
-});
+  }));
+  }));
 
-test('the charts\' text is 11 CSS pixels on a 390 px phone as on a laptop, their legends inside', async () => {
-  for (const [width, height] of [[390, 844], [1366, 768]]) {
-    const page = await open({ width, height, touch: width < 500 });
-    await page.evaluate(() => window.__waylay.stepTo(2));
-    await page.waitForTimeout(200);
+test('the charts\' text is 11 CSS pixels on a 390 px phone as on a laptop, their legends inside', () =>
+  onPhoneAndLaptop(2, async (page, width) => {
     for (const id of ['errors', 'signals']) {
       const [shown, end, W] = await page.evaluate((id) => {
         const c = document.getElementById(id), f = window.__waylay.figures()[id];
@@ -204,9 +208,7 @@ test('the charts\' text is 11 CSS pixels on a 390 px phone as on a laptop, their
       // Its legend stays inside the chart (on a second row where the title leaves no room).
       assert.ok(end <= W, `${id} at ${width} px: legend ends at ${end} of ${W}`);
     }
-    await page.close();
-  }
-});
+  }));
 
 test('390x844 on a touch screen: a swipe on the plane away from the robot scrolls the page; one on the robot drags it', async () => {
   const page = await open({ width: 390, height: 844, touch: true });
