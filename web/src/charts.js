@@ -39,16 +39,25 @@ export function setupCharts(elements) {
   }
 }
 
+/** Whether the legend goes on a second row, where it does not fit beside the title (large
+ * text): measured once per text scale, not every frame. */
+function legendOnTwoRows(c, W, pad) {
+  const k = c.k;
+  if (c.rowsFor?.k !== k) {
+    const g = c.layer.getContext('2d');
+    g.font = `bold ${12 * k}px sans-serif`;
+    const title = g.measureText(c.spec.title).width;
+    g.font = `${12 * k}px sans-serif`;
+    const legend = c.spec.series.reduce((w, [, label]) => w + g.measureText(label).width + 34 * k, 0);
+    c.rowsFor = { k, two: pad.left + title + 40 * k + legend > W - pad.right };
+  }
+  return c.rowsFor.two;
+}
+
 function frameOf(c) {
   const W = c.el.width, H = c.el.height, horizon = state.file.simulation.horizon, k = c.k;
   const pad = { left: PAD.left * k, right: PAD.right * k, top: PAD.top * k, bottom: PAD.bottom * k };
-  // The legend goes on a second row where it does not fit beside the title (large text).
-  const g = c.layer.getContext('2d');
-  g.font = `bold ${12 * k}px sans-serif`;
-  const title = g.measureText(c.spec.title).width;
-  g.font = `${12 * k}px sans-serif`;
-  const legend = c.spec.series.reduce((w, [, label]) => w + g.measureText(label).width + 34 * k, 0);
-  const twoRows = pad.left + title + 40 * k + legend > W - pad.right;
+  const twoRows = legendOnTwoRows(c, W, pad);
   if (twoRows) pad.top += 16 * k;
   return {
     X: (t) => pad.left + (W - pad.left - pad.right) * t / horizon,

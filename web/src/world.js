@@ -158,7 +158,17 @@ export function handleOf(p0) {
 
 /** Where a legend of `w` x `h` pixels covers the least of the reference's path: the top-left
  * corner, beside the y axis's labels, unless another corner holds fewer of the path's points. */
+// The corner chosen for the view, the path and the legend's size it was chosen for: it changes
+// only with them, not every frame.
+let corner = { key: '', at: [0, 0] };
+
 function legendCorner(w, h) {
+  const key = `${drawn.view}|${state.epoch}|${canvas.width}|${w}|${h}`;
+  if (corner.key !== key) corner = { key, at: leastCovered(w, h) };
+  return corner.at;
+}
+
+function leastCovered(w, h) {
   const path = referencePath();
   const m = 36 * k, W = canvas.width, H = canvas.height;
   const corners = [[m, 18 * k], [W - w - 10 * k, 18 * k], [m, H - h - 40 * k], [W - w - 10 * k, H - h - 40 * k]];
