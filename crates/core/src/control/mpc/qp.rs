@@ -58,28 +58,28 @@ fn model(t: f64, v_d: f64, w_d: f64) -> (M3, G) {
     (a, [[-t, 0.0], [0.0, 0.0], [0.0, -t]])
 }
 
-/// `H` (`2n x 2n`) and `f` of the condensed cost for `n <= MAX_HORIZON` steps, in `O(n^2)`. With
-/// `M_p = A^p B` the predicted error `e_k+1` responds to `u_j` (`j <= k`) by `M_k-j`, so the
-/// block `(j1, j2)` of `H` for `j1 >= j2` is `sum_p=0..n-1-j1 M_p' Q M_p+j1-j2` (plus `R` on the
-/// diagonal) and `f_j = sum_p=0..n-1-j M_p' Q A^p+j+1 e_0`: a running sum per block diagonal.
-fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (Mat, [f64; M]) {
-    let n = n.min(MAX_HORIZON);
-    // M_p for p < n, and Q A^i e_0 for i = 1..n.
+/// `M_p = A^p B` for `p < n`: the predicted error `e_k+1` responds to `u_j` (`j <= k`) by
+/// `M_k-j`.
+fn responses(n: usize, (a, b): (M3, G)) -> [G; MAX_HORIZON] {
     let mut responses = [[[0.0; 2]; 3]; MAX_HORIZON];
-    let mut weighted = [[0.0; 3]; MAX_HORIZON];
-    let (mut mp, mut free) = (b, e0);
-    for (response, w) in responses.iter_mut().zip(&mut weighted).take(n) {
+    let mut mp = b;
+    for response in responses.iter_mut().take(n.min(MAX_HORIZON)) {
         *response = mp;
         mp = times(&a, &mp);
-        free = a.map(|row| dot(&row, &free));
-        *w = [q[0] * free[0], q[1] * free[1], q[2] * free[2]];
     }
+    responses
+}
+
+/// `H`: its block `(j1, j2)` for `j1 >= j2` is `sum_p=0..n-1-j1 M_p' Q M_p+j1-j2`, plus `R` on
+/// the diagonal, a running sum per block diagonal. It does not depend on the error, so one `H`
+/// serves every error (the feedback gain's three unit errors, every period of a circle).
+fn hessian(n: usize, responses: &[G; MAX_HORIZON], q: [f64; 3], r: [f64; 2]) -> Mat {
+    let n = n.min(MAX_HORIZON);
     // (M_p' Q M_s)[c1][c2].
     let block = |p: &G, s: &G, c1: usize, c2: usize| -> f64 {
         (0..3).map(|row| q.get(row).copied().unwrap_or(0.0) * entry(p, row, c1) * entry(s, row, c2)).sum()
     };
     let mut h = [[0.0; M]; M];
-    let mut f = [0.0; M];
     for d in 0..n {
         // Block diagonal d: j1 = j2 + d, summed from the last j1 (the shortest sum) back.
         let mut acc = [[0.0; 2]; 2];
@@ -101,6 +101,28 @@ fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (M
             }
         }
     }
+    for k in 0..n {
+        if let Some(row) = h.get_mut(2 * k) {
+            add(row, 2 * k, r[0]);
+        }
+        if let Some(row) = h.get_mut(2 * k + 1) {
+            add(row, 2 * k + 1, r[1]);
+        }
+    }
+    h
+}
+
+/// `f`: `f_j = sum_p=0..n-1-j M_p' Q A^p+j+1 e_0`.
+fn linear(n: usize, (a, _): (M3, G), responses: &[G; MAX_HORIZON], e0: [f64; 3], q: [f64; 3]) -> [f64; M] {
+    let n = n.min(MAX_HORIZON);
+    // Q A^i e_0 for i = 1..n.
+    let mut weighted = [[0.0; 3]; MAX_HORIZON];
+    let mut free = e0;
+    for w in weighted.iter_mut().take(n) {
+        free = a.map(|row| dot(&row, &free));
+        *w = [q[0] * free[0], q[1] * free[1], q[2] * free[2]];
+    }
+    let mut f = [0.0; M];
     for j in 0..n {
         for p in 0..n - j {
             if let (Some(mp), Some(w)) = (responses.get(p), weighted.get(p + j)) {
@@ -110,15 +132,7 @@ fn cost(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (M
             }
         }
     }
-    for k in 0..n {
-        if let Some(row) = h.get_mut(2 * k) {
-            add(row, 2 * k, r[0]);
-        }
-        if let Some(row) = h.get_mut(2 * k + 1) {
-            add(row, 2 * k + 1, r[1]);
-        }
-    }
-    (h, f)
+    f
 }
 
 fn entry(g: &G, row: usize, c: usize) -> f64 {
@@ -166,24 +180,18 @@ fn substitute(l: &Mat, f: &[f64; M], m: usize) -> Option<[f64; M]> {
     Some(z)
 }
 
-/// The minimiser of `z' H z + 2 f' z` with no constraint, `H z = -f`: the exact solution of a QP
-/// whose bounds are all infinite.
-fn unconstrained(h: &Mat, f: &[f64; M], m: usize) -> Option<[f64; M]> {
-    substitute(&cholesky(h, m)?, f, m)
-}
-
 /// Without bounds the QP's minimiser is linear in the error, `z = -H^-1 F e_0` (`f = F e_0`):
 /// its first input is the feedback `u_0 = K e_0`, `K` the first two rows of `-H^-1 F`, the same
 /// at every tick whose `v_d`, `w_d`, period, horizon and weights are the same (a circle's run
 /// computes it once). Its columns are the solutions for `e_0` = each unit error.
 fn feedback_gain(n: usize, model: (M3, G), q: [f64; 3], r: [f64; 2]) -> Option<[[f64; 3]; 2]> {
-    let (h, _) = cost(n, model, [0.0; 3], q, r);
+    let responses = responses(n, model);
+    let l = cholesky(&hessian(n, &responses, q, r), 2 * n)?;
     let mut k = [[0.0; 3]; 2];
     for i in 0..3 {
         let mut unit = [0.0; 3];
         *unit.get_mut(i)? = 1.0;
-        let (_, f) = cost(n, model, unit, q, r);
-        let z = unconstrained(&h, &f, 2 * n)?;
+        let z = substitute(&l, &linear(n, model, &responses, unit, q), 2 * n)?;
         for (c, row) in k.iter_mut().enumerate() {
             *row.get_mut(i)? = *z.get(c)?;
         }
@@ -201,13 +209,13 @@ pub(super) struct Factor {
 impl Factor {
     fn new(n: usize, model: (M3, G), q: [f64; 3], r: [f64; 2]) -> Option<Self> {
         let m = 2 * n;
-        let (h, _) = cost(n, model, [0.0; 3], q, r);
-        let l = cholesky(&h, m)?;
+        let responses = responses(n, model);
+        let l = cholesky(&hessian(n, &responses, q, r), m)?;
         let mut response = [[0.0; 3]; M];
         for i in 0..3 {
             let mut unit = [0.0; 3];
             *unit.get_mut(i)? = 1.0;
-            let z = substitute(&l, &cost(n, model, unit, q, r).1, m)?;
+            let z = substitute(&l, &linear(n, model, &responses, unit, q), m)?;
             for (row, zi) in response.iter_mut().zip(&z).take(m) {
                 *row.get_mut(i)? = *zi;
             }
@@ -345,6 +353,19 @@ mod tests {
     use proptest::prelude::*;
     use std::vec;
     use std::vec::Vec;
+
+    /// `H` (`2n x 2n`) and `f` of the condensed cost for `n <= MAX_HORIZON` steps, in `O(n^2)`
+    /// ([`hessian`] and [`linear`]).
+    fn cost(n: usize, model: (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (Mat, [f64; M]) {
+        let responses = responses(n, model);
+        (hessian(n, &responses, q, r), linear(n, model, &responses, e0, q))
+    }
+
+    /// The minimiser of `z' H z + 2 f' z` with no constraint, `H z = -f`: the exact solution of a QP
+    /// whose bounds are all infinite.
+    fn unconstrained(h: &Mat, f: &[f64; M], m: usize) -> Option<[f64; M]> {
+        substitute(&cholesky(h, m)?, f, m)
+    }
 
     /// `H` and `f` summed as their definition reads: every step `k`, every pair of inputs.
     fn naive(n: usize, (a, b): (M3, G), e0: [f64; 3], q: [f64; 3], r: [f64; 2]) -> (Vec<f64>, Vec<f64>) {
