@@ -48,6 +48,10 @@ test('a finished tune applies the polished gains, and Revert restores the ones b
   assert.notEqual(g1(tuned), g1(before));
   // The status's gains are the file's, to every digit.
   assert.ok(status.includes(`g1 = ${g1(tuned)}`), status);
+  // Its box shows six significant digits of them, and its tooltip every digit.
+  assert.ok(String(g1(tuned)).replace(/[.e].*/, '').length + 6 < String(g1(tuned)).length, `${g1(tuned)} has digits to round`);
+  assert.equal(await page.inputValue('[data-gain-num="g1"]'), String(Number(g1(tuned).toPrecision(6))));
+  assert.equal(await page.getAttribute('[data-gain-num="g1"]', 'title'), `g1 = ${g1(tuned)} in the file`);
   // What the gains changed besides the cost, from the two whole runs.
   const run = () => page.evaluate(() => JSON.parse(window.__waylay.runToEnd()));
   const p3 = (v) => v.toPrecision(3);

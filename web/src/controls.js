@@ -47,7 +47,7 @@ function gainRow(spec) {
     const v = Number(ev.target.value);
     if (ev.target.value !== '' && Number.isFinite(v)) setKey(`controller.${spec.name}`, tomlNumber(v));
   };
-  slider.addEventListener('input', () => { box.value = slider.value; });
+  slider.addEventListener('input', () => { box.value = readable(Number(slider.value)); });
   slider.addEventListener('change', commit);
   box.addEventListener('change', commit);
   return el('div', { className: 'gain', title: `${spec.doc}; accepted: ${spec.accepted}` }, [el('span', { textContent: label }), slider, box]);
@@ -86,8 +86,16 @@ function syncGains() {
     slider.min = Math.min(lo, v); slider.max = Math.max(hi, v);
     slider.setAttribute('aria-label', `${slider.getAttribute('aria-label').split(', slider')[0]}, slider from ${slider.min} to ${slider.max}`);
     slider.value = v;
-    number.value = String(v);
+    // What the student typed stays as typed; a value the page wrote (a tune, a slider, a file)
+    // shows six significant digits, and the box's tooltip and the file keep every digit.
+    if (Number(number.value) !== v) number.value = readable(v);
+    number.title = `${name} = ${v} in the file`;
   }
+}
+
+/** `v` to six significant digits, without trailing zeros: what a gain box shows. */
+function readable(v) {
+  return String(Number(v.toPrecision(6)));
 }
 
 /** `text` with the heading `strategy`, without the keys only another strategy accepts (pure
