@@ -11,6 +11,7 @@ import { wireDrag } from './drag.js';
 import { startTune, cancelTune, takeOffer, drawCost } from './tune.js';
 import { saveToml, saveCsv, saveJson, savePng, traceCsv, summaryJson } from './exports.js';
 import { decode, keepHash } from './hash.js';
+import { stepsFor, spent, played, reachedRate, resetPace } from './pace.js';
 
 const $ = (id) => document.getElementById(id);
 const MAX_FILE = 1 << 20; // the scenario reader's limit (bytes)
@@ -69,9 +70,15 @@ function playRate() {
   return slowed ? SLOW_START : state.rate;
 }
 
+// What the rate slider's output says: the rate asked, and the rate the runs reach when this
+// device cannot keep up with it.
 function showRate() {
   const r = playRate();
-  const text = r === state.rate ? rateText(r) : `${rateText(r)} for the first second, then ${rateText(state.rate)}`;
+  const reached = state.playing ? reachedRate(performance.now()) : null;
+  const runs = 1 + state.ghosts.length;
+  const asked = r === state.rate ? rateText(r) : `${rateText(r)} for the first second, then ${rateText(state.rate)}`;
+  const text = reached === null ? asked
+    : `${asked} asked; ${runs === 1 ? 'the run reaches' : `the ${runs} runs reach`} ${rateText(reached)} on this device`;
   if ($('rate-out').value !== text) $('rate-out').value = text;
   // A screen reader says the rate, not the slider's exponent.
   $('rate').setAttribute('aria-valuetext', text);
@@ -89,11 +96,14 @@ function frame(ts) {
   const elapsed = last === null ? 0 : Math.min((ts - last) / 1000, 0.1);
   last = ts;
   if (state.playing && state.run && state.file) {
-    const steps = state.carry + playRate() * elapsed / state.file.simulation.dt;
-    const n = Math.floor(steps);
-    state.carry = steps - n;
+    const n = stepsFor(playRate() * elapsed / state.file.simulation.dt, ts);
+    const t0 = performance.now();
     advance(n);
+    spent(n, performance.now() - t0);
+    played(clock(), ts);
     dirty = true;
+  } else {
+    resetPace();
   }
   if (dirty) {
     dirty = false;
@@ -204,6 +214,7 @@ function hooks() {
     targetPx: () => api.px(...state.run.target_pose(0)),
     figures: () => ({ world: { ...figure }, ...JSON.parse(JSON.stringify(chartFigures)) }),
     playRate,
+    clock,
     csv: traceCsv,
     summaryJson,
   });

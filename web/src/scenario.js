@@ -32,7 +32,6 @@ export function setScenario(text, { name = state.name, refit = false, light = fa
   state.toml = text;
   state.name = name;
   state.playing = false;
-  state.carry = 0;
   try {
     if (!light || !state.file) state.file = JSON.parse(scenario_json(text, name));
     state.run = new Playground(text, name);

@@ -17,7 +17,6 @@ export const state = {
   comparing: false,
   playing: false,
   rate: 1, // simulated seconds per real second
-  carry: 0, // integration steps owed to the next frame
   epoch: 0, // counts rebuilt runs: the drawings start their incremental layers again
   view: { cx: 0, cy: 0, scale: 35, fitted: false }, // world (m) to canvas (px)
   tune: { worker: null, history: [], toml: null, status: '', offer: null },
