@@ -28,8 +28,34 @@ pub fn wrap_angle<T: Real>(a: T) -> T {
     } else if a < -T::PI && a > -three_pi {
         a + T::TAU
     } else {
-        a.remainder(T::TAU)
+        remainder_of_turns(a)
     }
+}
+
+/// The IEEE remainder of `a` by `TAU`, bit for bit, without libm's general `remainder` for the
+/// few turns a run's angles make (a circle's phase after minutes): `a - n TAU` for the integer
+/// `n` nearest `a / TAU`, with `TAU = HI + LO`, `HI = 6.28125` (8 bits) so that for `|n| <= 1024`
+/// both `n HI` and `n LO` are exact (`LO` has at most 41 significant bits in f64 and 12 in f32),
+/// `a - n HI` is exact (Sterbenz: the two are within a factor 1.5), and so is the last
+/// difference, whose exact value, the remainder, is a float. A misrounded `n` gives a value of
+/// magnitude at least `PI`, which is not taken: libm's `remainder` answers then, and beyond
+/// 1,024 turns.
+#[inline]
+fn remainder_of_turns<T: Real>(a: T) -> T {
+    let q = a / T::TAU;
+    if q.abs() <= T::lit(1024.0) {
+        let n = (q + T::HALF).floor();
+        let hi = T::lit(6.28125);
+        let r = (a - n * hi) - n * (T::TAU - hi);
+        if r == T::ZERO {
+            // The remainder's zero has the sign of `a`; the difference above is +0.
+            return a * T::ZERO;
+        }
+        if r > -T::PI && r < T::PI {
+            return r;
+        }
+    }
+    a.remainder(T::TAU)
 }
 
 #[cfg(test)]
@@ -47,6 +73,34 @@ mod tests {
         // The shortcut within one turn gives the remainder's bits.
         for a in [3.2f64, 5.0, 9.42, -3.2, -7.7, 9.4247] {
             assert_eq!(wrap_angle(a), libm::remainder(a, 2.0 * PI), "{a}");
+        }
+    }
+
+    #[test]
+    fn half_turns_and_the_last_fast_turn_are_the_remainders() {
+        let tau = 2.0 * PI;
+        for n in [3.0f64, 5.0, -3.0, 2047.0, 2049.0, 6433.0] {
+            let a = n * PI;
+            assert_eq!(wrap_angle(a).to_bits(), libm::remainder(a, tau).to_bits(), "{a}");
+            let b = n as f32 * core::f32::consts::PI;
+            assert_eq!(
+                wrap_angle(b).to_bits(),
+                libm::remainderf(b, 2.0 * core::f32::consts::PI).to_bits(),
+                "{b}"
+            );
+        }
+        for a in [1024.0 * tau, 1024.5 * tau, -1024.0 * tau, 1025.0 * tau] {
+            assert_eq!(wrap_angle(a).to_bits(), libm::remainder(a, tau).to_bits(), "{a}");
+        }
+    }
+
+    proptest::proptest! {
+        /// The turns a run makes wrap to libm's remainder, bit for bit, in f64 and f32.
+        #[test]
+        fn wrapping_is_the_ieee_remainder(a in -1e4f64..1e4, b in -1e4f32..1e4) {
+            proptest::prop_assert_eq!(wrap_angle(a).to_bits(), libm::remainder(a, 2.0 * PI).to_bits());
+            let tau = 2.0 * core::f32::consts::PI;
+            proptest::prop_assert_eq!(wrap_angle(b).to_bits(), libm::remainderf(b, tau).to_bits());
         }
     }
 }
