@@ -158,6 +158,10 @@ impl<T: Real> Latency<T> {
 
     /// Sends `command` and returns the one that arrives now, `ticks` ticks old.
     fn pass(&mut self, command: Velocity<T>) -> Velocity<T> {
+        // Without latency the command arrives as sent, and the ring is never read.
+        if self.ticks == 0 {
+            return command;
+        }
         let n = self.ring.len();
         if let Some(slot) = self.ring.get_mut(self.next) {
             *slot = command;

@@ -260,6 +260,7 @@ impl<T: Real> Simulation<T> {
     }
 
     /// The target as the robot senses it at this tick, when it does not know it exactly.
+    #[inline]
     fn sensed_target(&mut self, period: T) -> Option<TargetState<T>> {
         let sensing = self.scenario.target_sensing?;
         let truth = self.run.reference().sample(self.run.time_now());
