@@ -8,7 +8,8 @@ gives each optimizer's median and worst over them. A benchmark, not a test (minu
     target/python-venv/bin/pip install scipy pyswarms cma optuna
     target/python-venv/bin/python crates/python/bench/peers.py [BUDGET ...]
 
-BUDGET defaults to 2000; `2000 10000` runs both. SEEDS=10 in the environment runs seeds 1-10.
+BUDGET defaults to 2000; `2000 10000` runs both. SEEDS=10 in the environment runs seeds 1-10;
+ONLY=TEXT only the optimizers whose name contains TEXT.
 """
 
 import math
@@ -68,10 +69,48 @@ def waylay_tuner(values):
     return run
 
 
+def waylay_polished(values, polish, size):
+    """waylay's whole tune: the optimizer (`size` members) by ask/tell for as many generations
+    as leave at least `polish` evaluations, then `result()`'s Nelder-Mead polish (`[tune]
+    polish`) with the rest, counted from its report."""
+
+    def run(f, seed):
+        section = "evolution" if values.get("tune.optimizer") == "differential_evolution" else "swarm"
+        generations = (f.budget - polish - size) // size
+        s = PAPER.with_values(
+            {
+                f"tune.{section}.max_stall_iterations": 100000,
+                f"tune.{section}.max_iterations": generations,
+                "tune.polish": "nelder_mead",
+                "tune.polish_evaluations": f.budget - size * (1 + generations),
+                **values,
+            }
+        )
+        opt = s.optimizer(seed=seed)
+        while not opt.done:
+            opt.tell(f.many(opt.ask()))
+        result = opt.result()
+        f.used += result.report["polish"]["evaluations"]
+        f.best = min(f.best, result.best_cost)
+        raise Spent
+
+    return run
+
+
 def scipy_de(f, seed):
     from scipy.optimize import differential_evolution
 
     differential_evolution(f.one, BOUNDS, seed=seed, polish=False, tol=0, maxiter=10**9)
+
+
+def scipy_de_polished(f, seed):
+    """SciPy's evolution as above for as many generations as leave 200 evaluations, then its own
+    polish (`polish=True`: L-BFGS-B from the best member) until the budget."""
+    from scipy.optimize import differential_evolution
+
+    generations = (f.budget - 200 - 30) // 30
+    differential_evolution(f.one, BOUNDS, seed=seed, polish=True, tol=0, maxiter=generations)
+    raise Spent
 
 
 def dual_annealing(f, seed):
@@ -137,7 +176,13 @@ PEERS = [
         waylay_tuner(DE),
     ),
     ("waylay DE, uniform start", waylay_tuner({**DE, "tune.evolution.initial": "uniform"})),
+    (
+        "waylay's tune: that DE for all but 200 evaluations, then its Nelder-Mead polish (polish = nelder_mead)",
+        waylay_polished(DE, 200, 30),
+    ),
+    ("waylay's tune: the swarm, then its Nelder-Mead polish", waylay_polished({}, 200, 20)),
     ("SciPy differential_evolution (defaults, Latin hypercube, immediate updating; no polish, tol = 0)", scipy_de),
+    ("SciPy differential_evolution, then its L-BFGS-B polish (polish=True) in the last 200", scipy_de_polished),
     ("SciPy dual_annealing (defaults)", dual_annealing),
     ("pyswarms GlobalBestPSO (20 particles, c1 = 0.5, c2 = 0.3, w = 0.9)", pyswarms_pso),
     ("CMA-ES, IPOP (cma: sigma0 = 0.3 of the range, 9 restarts, population x2)", cma_ipop),
@@ -155,7 +200,10 @@ def main():
     warnings.filterwarnings("ignore")
     print("| optimizer | " + " | ".join(f"{b:,} evaluations: median (worst)" for b in budgets) + " |")
     print("| --- |" + " --- |" * len(budgets))
+    only = __import__("os").environ.get("ONLY")
     for name, run in PEERS:
+        if only and only not in name:
+            continue
         cells = []
         for budget in budgets:
             results = []
