@@ -513,7 +513,11 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(300))]
 
         /// The plan is OSQP's, at the 1e-5 tolerance the MPC ran OSQP at and polished (an exact
-        /// solve on the active set OSQP found), within 1e-5 of the plan's size.
+        /// solve on the active set OSQP found): within the bounds, no costlier than OSQP's, and
+        /// its first move, the command the MPC applies, within 1e-5 of the plan's size. The
+        /// inputs late in a long horizon barely move the cost (a case at 28 steps: the last
+        /// inputs 5.6e-5 apart for costs 1e-12 apart, ours the lower), so they are held to the
+        /// cost, not to OSQP's digits.
         #[test]
         fn bounded_plans_are_the_ones_osqp_finds((n, t, [v_d, w_d], e0, limits, prev) in tick()) {
             let (q, r) = ([10.0, 10.0, 1.0], [0.1, 0.1]);
@@ -533,9 +537,18 @@ mod tests {
             // cases); the optimality conditions are the dual module's test.
             prop_assume!(polished);
             let scale = theirs.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
-            for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+            for (i, (a, b)) in ours.iter().zip(&theirs).take(2).enumerate() {
                 prop_assert!((a - b).abs() <= 1e-5 * scale, "u{i}: {a} against OSQP's {b}");
             }
+            for row in rows {
+                let value = row.sign * (ours[row.i] - row.minus.map_or(0.0, |j| ours[j]));
+                prop_assert!(value >= row.bound - 1e-9 * (1.0 + row.bound.abs()), "{row:?}: {value}");
+            }
+            let j = |z: &[f64]| -> f64 {
+                (0..m).map(|i| z[i] * ((0..m).map(|k| h[i][k] * z[k]).sum::<f64>() + 2.0 * f[i])).sum()
+            };
+            let (mine, osqps) = (j(&ours), j(&theirs));
+            prop_assert!(mine <= osqps + 1e-9 * (1.0 + osqps.abs()), "cost {mine} against OSQP's {osqps}");
         }
     }
 }
