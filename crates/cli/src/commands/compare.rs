@@ -12,7 +12,7 @@ use crate::say;
 use crate::settings::load;
 use serde::Serialize;
 use std::path::Path;
-use waylay_core::sim::{run_work, time_reduction, RunSummary, Scenario};
+use waylay_core::sim::{run_work, table4, RunSummary, Scenario};
 use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::ScenarioFile;
 
@@ -42,8 +42,8 @@ pub struct Comparison {
     pub reductions: Vec<Reduction>,
 }
 
-/// One configuration's run and trace.
-struct Config {
+/// One controller and heading's run and trace.
+struct PairRun {
     controller: ControllerKind,
     heading: HeadingKind,
     summary: RunSummary,
@@ -82,7 +82,7 @@ fn run_one(
     h: HeadingKind,
     tune: bool,
     quiet: bool,
-) -> CliResult<Config> {
+) -> CliResult<PairRun> {
     let mut scenario = pair_scenario(file, c, h);
     if tune {
         // Each controller over its own parameters: the file's tune.params for its own kind.
@@ -91,7 +91,7 @@ fn run_one(
         scenario = tune_once(file, &scenario, &obj, &bar)?.scenario;
     }
     let (result, trace) = run_traced(&scenario, file.trace_decimation)?;
-    Ok(Config {
+    Ok(PairRun {
         controller: c,
         heading: h,
         summary: RunSummary::new(&file.title(), &scenario, &result.metrics),
@@ -99,29 +99,22 @@ fn run_one(
     })
 }
 
-fn reductions(configs: &[Config]) -> Vec<Reduction> {
-    let find =
-        |c: ControllerKind, h: HeadingKind| configs.iter().find(|r| r.controller == c && r.heading == h);
-    let mut out = Vec::new();
-    for c in ControllerKind::ALL {
-        for versus in [HeadingKind::Reference, HeadingKind::LineOfSight] {
-            if let (Some(ours), Some(theirs)) = (find(c, HeadingKind::Intercept), find(c, versus)) {
-                out.push(Reduction {
-                    controller: c.name().into(),
-                    versus: versus.symbol().into(),
-                    tracking_pct: time_reduction(
-                        ours.summary.convergence_tracking_s,
-                        theirs.summary.convergence_tracking_s,
-                    ),
-                    control_pct: time_reduction(
-                        ours.summary.convergence_control_s,
-                        theirs.summary.convergence_control_s,
-                    ),
-                });
-            }
-        }
-    }
-    out
+/// Table 4 for each controller that ran theta_TVR and a classical heading.
+fn reductions(runs: &[PairRun]) -> Vec<Reduction> {
+    let summary_of = |c: ControllerKind, h: HeadingKind| {
+        runs.iter().find(|r| r.controller == c && r.heading == h).map(|r| &r.summary)
+    };
+    ControllerKind::ALL
+        .into_iter()
+        .flat_map(|c| {
+            table4(|h| summary_of(c, h)).into_iter().map(move |r| Reduction {
+                controller: c.name().into(),
+                versus: r.versus.symbol().into(),
+                tracking_pct: r.tracking_pct,
+                control_pct: r.control_pct,
+            })
+        })
+        .collect()
 }
 
 fn print_comparison(c: &Comparison, robot: bool) -> CliResult<()> {
@@ -169,7 +162,7 @@ fn selected<K: Copy + PartialEq>(all: &[K], chosen: &[K]) -> Vec<K> {
 
 /// Runs (and tunes) every selected pair; while tuning, a line per pair on standard error with
 /// the time left, unless `--quiet` asks for silence away from a terminal.
-fn run_all(file: &ScenarioFile, args: &CompareArgs) -> CliResult<Vec<Config>> {
+fn run_all(file: &ScenarioFile, args: &CompareArgs) -> CliResult<Vec<PairRun>> {
     use std::io::IsTerminal;
     let pairs: Vec<(ControllerKind, HeadingKind)> = selected(&ControllerKind::ALL, &args.controllers)
         .into_iter()

@@ -5,7 +5,7 @@ use super::paper::{paper_reduction, PaperRow};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use waylay_core::closed_loop::PlantKind;
-use waylay_core::sim::{time_reduction, RunSummary};
+use waylay_core::sim::{table4, RunSummary};
 use waylay_core::{ControllerKind, HeadingKind};
 
 /// A configuration of the reproduction.
@@ -121,36 +121,25 @@ impl Results {
     }
 }
 
-/// Table 4: theta_TVR's time reduction against each classical heading.
+/// Table 4: theta_TVR's time reduction against each classical heading, for each plant and
+/// controller, with our gains and with the paper's.
 pub fn reductions(configs: &[ConfigResult]) -> Vec<ReductionRow> {
-    let find =
-        |plant, controller, heading| configs.iter().find(|r| r.key == Config { plant, controller, heading });
     let mut out = Vec::new();
     for plant in PLANTS {
         for c in CONTROLLERS {
-            for versus in [HeadingKind::Reference, HeadingKind::LineOfSight] {
-                let (Some(o), Some(t)) = (find(plant, c, HeadingKind::Intercept), find(plant, c, versus))
-                else {
-                    continue;
-                };
+            let find = |heading| configs.iter().find(|r| r.key == Config { plant, controller: c, heading });
+            let ours = table4(|h| find(h).map(|r| &r.with_our_gains));
+            let papers = table4(|h| find(h).map(|r| &r.with_paper_gains));
+            for (o, p) in ours.into_iter().zip(papers) {
                 out.push(ReductionRow {
-                    key: Config { plant, controller: c, heading: versus },
+                    key: Config { plant, controller: c, heading: o.versus },
                     plant: plant.name().into(),
                     controller: c.name().into(),
-                    versus: versus.symbol().into(),
-                    paper_pct: paper_reduction(c, versus),
-                    control_pct: time_reduction(
-                        o.with_our_gains.convergence_control_s,
-                        t.with_our_gains.convergence_control_s,
-                    ),
-                    tracking_pct: time_reduction(
-                        o.with_our_gains.convergence_tracking_s,
-                        t.with_our_gains.convergence_tracking_s,
-                    ),
-                    control_pct_paper_gains: time_reduction(
-                        o.with_paper_gains.convergence_control_s,
-                        t.with_paper_gains.convergence_control_s,
-                    ),
+                    versus: o.versus.symbol().into(),
+                    paper_pct: paper_reduction(c, o.versus),
+                    control_pct: o.control_pct,
+                    tracking_pct: o.tracking_pct,
+                    control_pct_paper_gains: p.control_pct,
                 });
             }
         }

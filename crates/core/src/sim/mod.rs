@@ -18,6 +18,7 @@ mod scenario;
 mod sensors;
 mod spline;
 mod summary;
+mod table4;
 mod trace;
 mod work;
 
@@ -33,5 +34,6 @@ pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
 pub use sensors::{TargetEstimate, TargetSensing};
 pub use spline::SplinePath;
 pub use summary::{trace_row, Gains, LimitShares, RunSummary, TRACE_COLUMNS};
+pub use table4::{table4, Reduction, CLASSICAL};
 pub use trace::Trace;
 pub use work::{run_work, QP_SOLVE_STEPS};
