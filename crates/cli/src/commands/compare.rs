@@ -3,15 +3,14 @@
 
 use crate::error::CliResult;
 use crate::export::csv::TraceTable;
-use crate::export::figures::{run_figures, Format, Run};
+use crate::export::figures::{run_figures, Run};
 use crate::export::json;
 use crate::export::table::{markdown, num, robot_matters, robot_table, summary_table};
-use crate::output::OutDir;
+use crate::invocation::Invocation;
 use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
-use crate::settings::load;
 use serde::Serialize;
-use std::path::Path;
+use std::path::PathBuf;
 use waylay_core::sim::{run_work, table4, RunSummary, Scenario};
 use waylay_core::{ControllerKind, HeadingKind};
 use waylay_scenario::ScenarioFile;
@@ -138,21 +137,41 @@ fn print_comparison(c: &Comparison, robot: bool) -> CliResult<()> {
     crate::output::say(&markdown(&["controller", "versus", "tracking error (%)", "control error (%)"], &rows))
 }
 
-/// Options of the command.
-#[derive(Clone, Debug, Default)]
+/// `waylay compare`'s own arguments.
+#[derive(clap::Args, Clone, Debug, Default)]
 pub struct CompareArgs {
-    /// Tune each configuration first.
+    /// The scenario file (TOML).
+    pub file: PathBuf,
+    /// Tune each configuration first (with the `[tune]` section).
+    #[arg(long)]
     pub tune: bool,
-    /// The controllers compared (all when empty).
-    pub controllers: Vec<ControllerKind>,
-    /// The headings compared (all when empty).
-    pub headings: Vec<HeadingKind>,
-    /// Print JSON.
+    /// Write compare.json and overlaid figures here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the comparison as JSON.
+    #[arg(long)]
     pub json: bool,
     /// No progress bars.
+    #[arg(long)]
     pub quiet: bool,
-    /// How figures are written.
-    pub format: Format,
+    /// Only these controllers, comma-separated (default: all).
+    #[arg(long, value_delimiter = ',', value_parser = controller_kind)]
+    pub controllers: Vec<ControllerKind>,
+    /// Only these headings, comma-separated (default: all).
+    #[arg(long, value_delimiter = ',', value_parser = heading_kind)]
+    pub headings: Vec<HeadingKind>,
+}
+
+/// A controller's name as in scenario files (`--controllers`).
+fn controller_kind(name: &str) -> Result<ControllerKind, String> {
+    ControllerKind::from_name(name)
+        .ok_or_else(|| format!("{name:?} is not accepted: expected {}", ControllerKind::NAMES.join(", ")))
+}
+
+/// A heading's name as in scenario files (`--headings`).
+fn heading_kind(name: &str) -> Result<HeadingKind, String> {
+    HeadingKind::from_name(name)
+        .ok_or_else(|| format!("{name:?} is not accepted: expected {}", HeadingKind::NAMES.join(", ")))
 }
 
 /// `chosen`, or every kind when it is empty, in the order of `all`.
@@ -191,14 +210,11 @@ fn run_all(file: &ScenarioFile, args: &CompareArgs) -> CliResult<Vec<PairRun>> {
 }
 
 /// The command.
-pub fn run(path: &Path, out: Option<&Path>, args: CompareArgs) -> CliResult<()> {
-    let file = load(path)?;
-    if let Some(out) = out {
-        OutDir::refuse_inside(out, path, "the scenario")?;
-    }
-    let dir = out.map(OutDir::prepare).transpose()?;
-    let configs = run_all(&file, &args)?;
-    let CompareArgs { tune, json: json_out, format, .. } = args;
+pub fn run(inv: &Invocation, args: &CompareArgs) -> CliResult<()> {
+    let file = inv.load(&args.file)?;
+    let dir = inv.output(args.out.as_deref(), [(args.file.as_path(), "the scenario")])?.prepare()?;
+    let configs = run_all(&file, args)?;
+    let (tune, json_out, format) = (args.tune, args.json, inv.format());
     let comparison = Comparison {
         scenario: file.title(),
         tuned: tune,

@@ -4,12 +4,12 @@
 use crate::error::{CliError, CliResult};
 use crate::export::figures::{landscape_figure, Format, LandscapeMarks};
 use crate::export::json;
+use crate::invocation::Invocation;
 use crate::output::{write_atomic, OutDir};
 use crate::runner::progress_bar;
 use crate::say;
-use crate::settings::load;
 use serde::Serialize;
-use std::path::Path;
+use std::path::PathBuf;
 use waylay_core::tune::{landscape, GainObjective, IterationInfo, Landscape, Swarm};
 use waylay_scenario::ScenarioFile;
 
@@ -54,9 +54,27 @@ fn swarm_path(file: &ScenarioFile, objective: &GainObjective) -> CliResult<(Vec<
     Ok((path, swarm.best_cost()))
 }
 
+/// `waylay landscape`'s own arguments.
+#[derive(clap::Args, Debug)]
+pub struct LandscapeArgs {
+    /// The scenario file (TOML); its `[tune]` section names the two parameters.
+    pub file: PathBuf,
+    /// Grid points along each parameter, NxM (each 2 to 1000).
+    #[arg(long, default_value = "100x100", value_parser = parse_grid)]
+    pub grid: (usize, usize),
+    /// Where to write landscape.svg, landscape.csv and landscape.json.
+    #[arg(long, default_value = "landscape")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
 /// The command.
-pub fn run(path: &Path, (nx, ny): (usize, usize), out: &Path, quiet: bool, format: Format) -> CliResult<()> {
-    let file = load(path)?;
+pub fn run(inv: &Invocation, args: &LandscapeArgs) -> CliResult<()> {
+    let (path, (nx, ny), out, quiet, format) =
+        (args.file.as_path(), args.grid, args.out.as_path(), args.quiet, inv.format());
+    let file = inv.load(path)?;
     let objective = file.objective(&file.scenario)?;
     let names: Vec<String> = objective.params().iter().map(|p| p.name.clone()).collect();
     let [a, b] = names.as_slice() else {
@@ -73,8 +91,7 @@ pub fn run(path: &Path, (nx, ny): (usize, usize), out: &Path, quiet: bool, forma
     };
     let (evaluations, per_evaluation) = crate::work::tuning(&file, &objective);
     crate::work::check("this landscape", evaluations + (nx * ny) as f64, "evaluations", per_evaluation)?;
-    OutDir::refuse_inside(out, path, "the scenario")?;
-    let dir = OutDir::prepare(out)?;
+    let dir = inv.folder(out, [(path, "the scenario")])?.prepare()?;
     let bar = progress_bar(1, quiet, "landscape");
     let (path_points, swarm_best_cost) = swarm_path(&file, &objective)?;
     let l = landscape(&objective, &objective.bounds(), &[0.0, 0.0], nx, ny);

@@ -3,17 +3,26 @@
 use crate::error::{CliError, CliResult};
 use crate::export::csv::TraceTable;
 use crate::export::figures::{run_figure_names, run_figures, Format, Run};
-use crate::output::{is_intact_output, rerecord, OutDir};
+use crate::invocation::Invocation;
+use crate::output::{is_intact_output, rerecord};
 use crate::say;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// The command: figures next to the trace, or in the folder `out`.
-pub fn run(trace: &Path, out: Option<&Path>, format: Format) -> CliResult<()> {
+/// `waylay plot`'s own arguments.
+#[derive(clap::Args, Debug)]
+pub struct PlotArgs {
+    /// A trace.csv written by `simulate --out`.
+    pub trace: PathBuf,
+    /// Where to write the figures (default: beside the trace).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The command: figures next to the trace, or in the folder `--out`.
+pub fn run(inv: &Invocation, args: &PlotArgs) -> CliResult<()> {
+    let (trace, format) = (args.trace.as_path(), inv.format());
     let table = TraceTable::read(trace)?;
-    if let Some(out) = out {
-        OutDir::refuse_inside(out, trace, "the trace")?;
-    }
-    let dir = out.map(OutDir::prepare).transpose()?;
+    let dir = inv.output(args.out.as_deref(), [(trace, "the trace")])?.prepare()?;
     let title = trace.file_stem().map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
     let run = Run { label: title.clone(), table: &table, convergence: None };
     let (into, shown) = match &dir {

@@ -4,11 +4,11 @@ use crate::error::CliResult;
 use crate::export::csv::{write_trace, TraceTable};
 use crate::export::figures::{run_figures, Format, Run};
 use crate::export::{json, mcap, table};
+use crate::invocation::Invocation;
 use crate::output::OutDir;
 use crate::runner::{run_traced, run_watched};
 use crate::say;
-use crate::settings::load;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use waylay_core::sim::{RunSummary, Trace};
 use waylay_scenario::ScenarioFile;
 
@@ -31,26 +31,35 @@ fn write_run(
     Ok(written)
 }
 
-/// The command; `mcap_out` records the run there as ROS 2 messages.
-pub fn run(
-    path: &Path,
-    out: Option<&Path>,
-    mcap_out: Option<&Path>,
-    json_out: bool,
-    format: Format,
-) -> CliResult<()> {
-    let file = load(path)?;
+/// `waylay simulate`'s own arguments.
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// The scenario file (TOML).
+    pub file: PathBuf,
+    /// Write trace.csv, summary.json and the figures (SVG) here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Record the run here as an MCAP file of ROS 2 messages (/odom, /cmd_vel, /target/odom,
+    /// /tf, /reference, /interception) for Foxglove or ros2 bag.
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
+    /// Print the summary as JSON (stable keys) instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The command; `--mcap` records the run there as ROS 2 messages.
+pub fn run(inv: &Invocation, args: &SimulateArgs) -> CliResult<()> {
+    let (path, mcap_out, json_out, format) =
+        (args.file.as_path(), args.mcap.as_deref(), args.json, inv.format());
+    let file = inv.load(path)?;
     crate::work::check("this run", 1.0, "run", waylay_core::sim::run_work(&file.scenario))?;
-    if let Some(out) = out {
-        OutDir::refuse_inside(out, path, "the scenario")?;
-        if let Some(m) = mcap_out {
-            OutDir::refuse_inside(out, m, "--mcap")?;
-        }
-    }
+    let inputs = [(path, "the scenario")].into_iter().chain(mcap_out.map(|m| (m, "--mcap")));
+    let output = inv.output(args.out.as_deref(), inputs)?;
     if let Some(m) = mcap_out {
         mcap::check(m, path)?;
     }
-    let dir = out.map(OutDir::prepare).transpose()?;
+    let dir = output.prepare()?;
     let mut recording = mcap_out.map(|m| mcap::recorder(&file.scenario, m)).transpose()?;
     let (result, trace) = match &mut recording {
         Some(r) => run_watched(&file.scenario, file.trace_decimation, r)?,

@@ -5,12 +5,12 @@ use crate::error::{CliError, CliResult};
 use crate::export::figures::{box_figure, start_map_figure, Format};
 use crate::export::table::{applicable, markdown, num, robot_matters, significant};
 use crate::export::{json, runs};
+use crate::invocation::Invocation;
 use crate::output::OutDir;
 use crate::runner::progress_bar;
 use crate::say;
-use crate::settings::load;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use waylay_core::sim::Scenario;
 use waylay_core::sweep::{
     head_to_head, run_cases, summarize, Dimension, Distribution, GroupSummary, HeadToHead, Loss, RunRow,
@@ -378,27 +378,55 @@ pub fn sweep_of(file: &ScenarioFile) -> CliResult<SweepSettings> {
     })
 }
 
-/// The command: the whole campaign, or with `shard` one part of it, written to `out` for
+/// `waylay sweep`'s own arguments.
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// The scenario file with a `[sweep]` section.
+    pub file: PathBuf,
+    /// Write runs.csv, summary.json, box plots and start maps here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Run only part K of N (0 <= K < N) of the campaign's cases and write its runs.csv and
+    /// shard.json to --out, for `waylay merge` to join (a Slurm array, a Kubernetes indexed job).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+}
+
+/// `waylay merge`'s own arguments.
+#[derive(clap::Args, Debug)]
+pub struct MergeArgs {
+    /// The scenario file the parts were run from.
+    pub file: PathBuf,
+    /// The parts' folders.
+    #[arg(required = true)]
+    pub parts: Vec<PathBuf>,
+    /// Write runs.csv, summary.json, box plots and start maps here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The command: the whole campaign, or with `--shard` one part of it, written to `--out` for
 /// `merge` (which then writes what the whole campaign would have).
-pub fn run(
-    path: &Path,
-    out: Option<&Path>,
-    json_out: bool,
-    quiet: bool,
-    format: Format,
-    shard: Option<Shard>,
-) -> CliResult<()> {
-    let file = load(path)?;
+pub fn run(inv: &Invocation, args: &SweepArgs) -> CliResult<()> {
+    let (path, json_out, quiet, format, shard) =
+        (args.file.as_path(), args.json, args.quiet, inv.format(), args.shard);
+    let file = inv.load(path)?;
     let sweep = sweep_of(&file)?;
-    if shard.is_some() && out.is_none() {
+    if shard.is_some() && args.out.is_none() {
         return Err(CliError::Input(
             "--shard needs --out: the part's runs.csv is what `waylay merge` joins".into(),
         ));
     }
-    if let Some(out) = out {
-        OutDir::refuse_inside(out, path, "the scenario")?;
-    }
-    let dir = out.map(OutDir::prepare).transpose()?;
+    let dir = inv.output(args.out.as_deref(), [(path, "the scenario")])?.prepare()?;
     let all = sweep.spec.cases(sweep.references.len());
     let range = shard.map_or(0..all.len(), |s| s.range(all.len()));
     let cases = all.get(range.clone()).unwrap_or_default();
@@ -508,21 +536,13 @@ const MAX_PART_BYTES: u64 = 1 << 30;
 
 /// `waylay merge FILE PART...`: the parts that `sweep FILE --shard K/N --out PART` wrote, all N
 /// of one campaign, joined into what `sweep FILE` prints and writes.
-pub fn merge(
-    path: &Path,
-    parts: &[std::path::PathBuf],
-    out: Option<&Path>,
-    json_out: bool,
-    format: Format,
-) -> CliResult<()> {
-    let file = load(path)?;
+pub fn merge(inv: &Invocation, args: &MergeArgs) -> CliResult<()> {
+    let (path, parts, json_out, format) =
+        (args.file.as_path(), args.parts.as_slice(), args.json, inv.format());
+    let file = inv.load(path)?;
     let sweep = sweep_of(&file)?;
-    if let Some(out) = out {
-        OutDir::refuse_inside(out, path, "the scenario")?;
-        for p in parts {
-            OutDir::refuse_inside(out, p, "a part")?;
-        }
-    }
+    let inputs = [(path, "the scenario")].into_iter().chain(parts.iter().map(|p| (p.as_path(), "a part")));
+    let output = inv.output(args.out.as_deref(), inputs)?;
     let fingerprint = campaign_fingerprint(&file, &sweep);
     let mut read: Vec<(Shard, [usize; 2], &Path)> = Vec::new();
     for p in parts {
@@ -558,7 +578,7 @@ pub fn merge(
         let text = crate::output::read_bounded(&csv_path, MAX_PART_BYTES, "part's runs")?;
         rows.extend(part_rows(&file, &sweep, *shard, &csv_path.display().to_string(), &text)?);
     }
-    let dir = out.map(OutDir::prepare).transpose()?;
+    let dir = output.prepare()?;
     report(&file, &sweep, all, &rows, dir, json_out, format)
 }
 

@@ -3,35 +3,41 @@
 
 use crate::error::{CliError, CliResult};
 use crate::export::{figures, json};
+use crate::invocation::Invocation;
 use crate::output::{check_replaceable, read_bounded, write_atomic, write_new, OutDir};
 use crate::runner::{
     fingerprint, progress_bar, tune_scenario, Checkpoint, Counters, Start, TuneReport, CHECKPOINT_FORMAT,
     MAX_CHECKPOINT_BYTES,
 };
 use crate::say;
-use crate::settings::load;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use waylay_core::tune::{GainObjective, StopReason, Swarm};
 use waylay_scenario::{edit, load_str, ScenarioFile};
 
-/// Options of the command.
-#[derive(Clone, Debug, Default)]
+/// `waylay tune`'s own arguments.
+#[derive(clap::Args, Clone, Debug, Default)]
 pub struct TuneArgs {
-    /// Output folder.
+    /// The scenario file (TOML).
+    pub file: PathBuf,
+    /// Write result.json, convergence.svg and tuned.toml (the scenario with the tuned gains) here.
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Seed overriding `tune.seed`.
+    /// Seed of the swarm (overrides tune.seed).
+    #[arg(long)]
     pub seed: Option<u64>,
-    /// Save the state here after every iteration and on Ctrl-C.
+    /// Save the swarm here after every iteration (and on Ctrl-C).
+    #[arg(long)]
     pub checkpoint: Option<PathBuf>,
-    /// Resume from this checkpoint.
+    /// Resume a tuning from its checkpoint; it ends exactly as the uninterrupted run.
+    #[arg(long)]
     pub resume: Option<PathBuf>,
     /// No progress bar.
+    #[arg(long)]
     pub quiet: bool,
     /// Print the result as JSON.
+    #[arg(long)]
     pub json: bool,
-    /// How figures are written.
-    pub format: figures::Format,
 }
 
 /// Prints the result of a tuning.
@@ -162,8 +168,9 @@ fn is_checkpoint(text: &str) -> bool {
 }
 
 /// The command.
-pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
-    let file = load(path)?;
+pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
+    let path = args.file.as_path();
+    let file = inv.load(path)?;
     let mut objective = file.objective(&file.scenario)?;
     let (evaluations, per_evaluation) = crate::work::tuning(&file, &objective);
     crate::work::check("this tune", evaluations, "evaluations", per_evaluation)?;
@@ -171,20 +178,17 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
         Some(p) => Start::Resume(Box::new(read_checkpoint(p, &file, &objective, args.seed)?)),
         None => Start::Seed(args.seed.unwrap_or(file.tune.seed)),
     };
-    if let Some(out) = &args.out {
-        OutDir::refuse_inside(out, path, "the scenario")?;
-        for (what, p) in [("--checkpoint", &args.checkpoint), ("--resume", &args.resume)] {
-            if let Some(p) = p {
-                OutDir::refuse_inside(out, p, what)?;
-            }
-        }
-    }
+    let kept = [(&args.checkpoint, "--checkpoint"), (&args.resume, "--resume")];
+    let inputs = [(path, "the scenario")]
+        .into_iter()
+        .chain(kept.into_iter().filter_map(|(p, what)| Some((p.as_deref()?, what))));
+    let output = inv.output(args.out.as_deref(), inputs)?;
     if let Some(p) = &args.checkpoint {
         check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, |head| {
             std::str::from_utf8(head).is_ok_and(is_checkpoint)
         })?;
     }
-    let dir = args.out.as_deref().map(OutDir::prepare).transpose()?;
+    let dir = output.prepare()?;
     let cancel = crate::interrupt::cancel_flag();
     objective.set_cancel(Arc::clone(&cancel));
     let saver = Saver { fingerprint: fingerprint(&file, &objective), seed: start.seed() };
@@ -214,7 +218,7 @@ pub fn run(path: &Path, args: &TuneArgs) -> CliResult<()> {
         print_report(report)?;
     }
     match dir {
-        Some(dir) => write_outputs(dir, &file, report, args),
+        Some(dir) => write_outputs(dir, &file, report, args, inv.format()),
         None => Ok(()),
     }
 }
@@ -300,16 +304,24 @@ pub fn tuned_toml(file: &ScenarioFile, report: &TuneReport) -> CliResult<String>
     Ok(out)
 }
 
-fn write_outputs(dir: OutDir, file: &ScenarioFile, report: &TuneReport, args: &TuneArgs) -> CliResult<()> {
+/// Writes the result, the convergence figure and the tuned scenario into `dir`, and names them
+/// unless the result went to standard output as JSON.
+fn write_outputs(
+    dir: OutDir,
+    file: &ScenarioFile,
+    report: &TuneReport,
+    args: &TuneArgs,
+    format: figures::Format,
+) -> CliResult<()> {
     json::write(&dir.path("result.json"), report)?;
     let title = format!("{}: PSO, {} with {}", report.scenario, report.controller, report.strategy);
     let history = [("best".to_string(), report.best_history.clone())];
-    figures::cost_figure(&dir.path("convergence.svg"), args.format, &title, &history)?;
+    figures::cost_figure(&dir.path("convergence.svg"), format, &title, &history)?;
     write_atomic(&dir.path("tuned.toml"), tuned_toml(file, report)?.as_bytes())?;
     let target = dir.target().to_path_buf();
     dir.commit()?;
     if !args.json {
-        for f in ["result.json".to_string(), args.format.file("convergence.svg"), "tuned.toml".to_string()] {
+        for f in ["result.json".to_string(), format.file("convergence.svg"), "tuned.toml".to_string()] {
             say!("wrote {}", target.join(f).display());
         }
     }

@@ -14,14 +14,15 @@ pub mod results;
 use crate::error::{CliError, CliResult};
 use crate::export::csv::TraceTable;
 use crate::export::json;
-use crate::output::{write_atomic, OutDir};
+use crate::invocation::Invocation;
+use crate::output::write_atomic;
 use crate::runner::{progress_bar, run_traced, tune_once};
 use crate::say;
 use figures::{write_figures, Traces};
 use paper::{conventions, paper_row};
 use results::{reductions, Config, ConfigResult, Results, TuneOutcome, CONTROLLERS, PLANTS};
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::PathBuf;
 use waylay_core::sim::{relative_difference, RunSummary, Scenario};
 use waylay_core::{Controller, HeadingKind};
 use waylay_scenario::{load_str, ScenarioFile};
@@ -85,10 +86,26 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
     Ok((result, TraceTable::from_trace(&trace)))
 }
 
-/// The command.
-pub fn run(out: &Path, quick: bool, quiet: bool) -> CliResult<()> {
+/// `waylay reproduce`'s own arguments.
+#[derive(clap::Args, Debug)]
+pub struct ReproduceArgs {
+    /// Where to write REPORT.md, results.json and figures/ (a new folder, or an earlier output).
+    #[arg(long, default_value = "reproduction")]
+    pub out: PathBuf,
+    /// A smaller swarm and a 4 s horizon (for tests).
+    #[arg(long)]
+    pub quick: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The command. It reads no scenario file, and its report links SVG figures: `--set` and
+/// `--png` do not apply.
+pub fn run(inv: &Invocation, args: &ReproduceArgs) -> CliResult<()> {
+    let (out, quick, quiet) = (args.out.as_path(), args.quick, args.quiet);
     let file = base_file(quick)?;
-    let dir = OutDir::prepare(out)?;
+    let dir = inv.folder(out, [])?.prepare()?;
     std::fs::create_dir_all(dir.path("figures")).map_err(|e| CliError::io(out, e))?;
     let mut configs = Vec::new();
     let mut traces: Traces = BTreeMap::new();
