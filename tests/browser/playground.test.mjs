@@ -112,6 +112,14 @@ test('changing the strategy and a gain changes the run; gain boxes keep every di
   assert.equal(await toml(), paperText());
 });
 
+test('a gain box shows the file\'s gain rounded to six digits, and a gain of 0 as 0', async () => {
+  await setToml(page, paperText().replace('g2 = 32.7398', 'g2 = 0.0').replace(/^g1 = .*$/m, 'g1 = 13.174123456789'), 'gains.toml');
+  assert.equal(await page.inputValue('[data-gain-num="g2"]'), '0');
+  assert.equal(await page.inputValue('[data-gain-num="g1"]'), '13.1741');
+  assert.equal(await page.getAttribute('[data-gain-num="g1"]', 'title'), 'g1 = 13.174123456789 in the file');
+  await page.click('#paper');
+});
+
 test('dragging the robot shows it under the pointer while dragging, drops it there, and keeps the view', async () => {
   await page.click('#paper');
   await page.evaluate(() => window.scrollTo(0, 0));

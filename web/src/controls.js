@@ -88,7 +88,7 @@ function syncGains() {
     slider.value = v;
     // What the student typed stays as typed; a value the page wrote (a tune, a slider, a file)
     // shows six significant digits, and the box's tooltip and the file keep every digit.
-    if (Number(number.value) !== v) number.value = readable(v);
+    if (number.value === '' || Number(number.value) !== v) number.value = readable(v);
     number.title = `${name} = ${v} in the file`;
   }
 }
