@@ -248,13 +248,17 @@ impl GainObjective {
     }
 
     /// Runs one case with the parameters `x`; every [`WATCH_EVERY`] steps `stop` sees the
-    /// simulation and may end the run ([`Case::Stopped`]).
+    /// simulation and may end the run ([`Case::Stopped`]). A cancelled evaluation starts no
+    /// case, and a running one ends within [`WATCH_EVERY`] steps.
     pub(super) fn run_case(
         &self,
         scenario: &Scenario<f64>,
         x: &[f64],
         mut stop: impl FnMut(&Simulation<f64>) -> bool,
     ) -> Case {
+        if self.cancelled() {
+            return Case::Failed;
+        }
         let s = self.apply(scenario, x);
         let horizon = s.horizon;
         let Ok(mut sim) = Simulation::new(s) else { return Case::Failed };
@@ -267,7 +271,7 @@ impl GainObjective {
             }
             steps = steps.wrapping_add(1);
             if steps.is_multiple_of(WATCH_EVERY) {
-                if steps.is_multiple_of(4096) && self.cancelled() {
+                if self.cancelled() {
                     return Case::Failed;
                 }
                 if stop(&sim) {
@@ -348,7 +352,7 @@ impl GainObjective {
 }
 
 /// How often (integration steps) a run is looked at: whether its evaluation is proven above its
-/// bound, whether it was cancelled (every 4096).
+/// bound, and whether it was cancelled (a relaxed atomic load: nothing next to the steps).
 pub(super) const WATCH_EVERY: u32 = 256;
 
 /// What a case's run came to.
