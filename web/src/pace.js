@@ -14,7 +14,7 @@ const MEASURABLE_MS = 1;
 // The span (ms) over which the reached rate is averaged, and how long a limited frame keeps it shown.
 const SPAN_MS = 1000;
 
-const pace = { msPerStep: 0, carry: 0, limitedAt: -Infinity, history: [] };
+const pace = { msPerStep: 0, carry: 0, limitedAt: -Infinity, history: [], probe: FIRST_STEPS, pending: [0, 0] };
 
 /** Forgets the carry and the rate history (a new scenario, a replay); the cost per step stays. */
 export function resetPace() {
@@ -25,7 +25,9 @@ export function resetPace() {
 /** The steps to take now, for `wanted` more steps of the play rate (fractional; the fraction is
  * carried to the next frame unless the budget cut the frame short). */
 export function stepsFor(wanted, now) {
-  const affordable = pace.msPerStep > 0 ? FRAME_BUDGET_MS / pace.msPerStep : FIRST_STEPS;
+  // Until the cost is known, each frame may take twice the steps of the last: a fast device
+  // reaches the play rate within a few frames.
+  const affordable = pace.msPerStep > 0 ? FRAME_BUDGET_MS / pace.msPerStep : pace.probe;
   const steps = pace.carry + wanted;
   if (steps <= affordable) {
     const n = Math.floor(steps);
@@ -37,10 +39,18 @@ export function stepsFor(wanted, now) {
   return Math.max(1, Math.floor(affordable));
 }
 
-/** Records that `n` steps took `ms`, for the cost per step (a moving average). */
+/** Records that `n` steps took `ms`, for the cost per step (a moving average over spans of at
+ * least MEASURABLE_MS: calls too short to time are added up until they are not). */
 export function spent(n, ms) {
-  if (n <= 0 || ms < MEASURABLE_MS) return;
-  const perStep = ms / n;
+  if (n <= 0) return;
+  pace.probe = Math.max(pace.probe, 2 * n);
+  const [steps, total] = [pace.pending[0] + n, pace.pending[1] + ms];
+  if (total < MEASURABLE_MS) {
+    pace.pending = [steps, total];
+    return;
+  }
+  pace.pending = [0, 0];
+  const perStep = total / steps;
   pace.msPerStep = pace.msPerStep > 0 ? 0.7 * pace.msPerStep + 0.3 * perStep : perStep;
 }
 
