@@ -51,13 +51,18 @@ class Counted:
         return self.many([x])[0]
 
 
+def section_of(values):
+    """The `[tune]` subsection of the optimizer that `values` choose."""
+    return "evolution" if values.get("tune.optimizer") == "differential_evolution" else "swarm"
+
+
 def waylay_tuner(values):
     """A waylay optimizer by ask/tell, on the scenario with `values`, until the budget; the
     stall stop is lifted (SciPy's `tol = 0`), and a swarm that ends early is restarted with the
     next seed, so that every optimizer spends the whole budget."""
 
     def run(f, seed):
-        section = "evolution" if values.get("tune.optimizer") == "differential_evolution" else "swarm"
+        section = section_of(values)
         s = PAPER.with_values({f"tune.{section}.max_stall_iterations": 100000, **values})
         restart = 0
         while True:
@@ -75,7 +80,7 @@ def waylay_polished(values, polish, size):
     polish`) with the rest, counted from its report."""
 
     def run(f, seed):
-        section = "evolution" if values.get("tune.optimizer") == "differential_evolution" else "swarm"
+        section = section_of(values)
         generations = (f.budget - polish - size) // size
         s = PAPER.with_values(
             {

@@ -178,11 +178,12 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
         Some(p) => Start::Resume(Box::new(read_checkpoint(p, &file, &objective, args.seed)?)),
         None => Start::Seed(args.seed.unwrap_or(file.tune.seed)),
     };
-    let kept = [(&args.checkpoint, "--checkpoint"), (&args.resume, "--resume")];
-    let inputs = [(path, "the scenario")]
-        .into_iter()
-        .chain(kept.into_iter().filter_map(|(p, what)| Some((p.as_deref()?, what))));
-    let output = inv.output(args.out.as_deref(), inputs)?;
+    let inputs = [
+        Some((path, "the scenario")),
+        args.checkpoint.as_deref().map(|p| (p, "--checkpoint")),
+        args.resume.as_deref().map(|p| (p, "--resume")),
+    ];
+    let output = inv.output(args.out.as_deref(), inputs.into_iter().flatten())?;
     if let Some(p) = &args.checkpoint {
         check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, |head| {
             std::str::from_utf8(head).is_ok_and(is_checkpoint)
