@@ -11,8 +11,9 @@ version=$(sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' crates/wasm/Cargo.toml)
 installed=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
 if [ "$installed" != "$version" ]; then
   echo "installing wasm-bindgen-cli $version (found: ${installed:-none})" >&2
-  # Without --locked: with it, resolution fails against this machine's registry.
-  cargo install wasm-bindgen-cli --version "$version"
+  # Without --locked: with it, resolution fails against this machine's registry. Without its
+  # default TLS (rustls and ring, a C build): only the test runner downloads, and it is not used.
+  cargo install wasm-bindgen-cli --version "$version" --no-default-features
 fi
 missing=()
 command -v wasm-opt >/dev/null 2>&1 || missing+=(binaryen)
@@ -30,8 +31,16 @@ trap 'rm -rf "$tmp"' EXIT
 # wasm-opt runs before wasm-bindgen: Debian's binaryen (108) predates the externref table that
 # wasm-bindgen adds, and mis-handles it afterwards. The features come from the module's
 # target_features section; the names and debug sections go.
+# The dependencies' panic locations name their files from the crate's own folder
+# (`toml_edit-0.25.21/src/…`) instead of this machine's registry path: the module is then the same
+# size wherever CARGO_HOME is, and 2 KB smaller.
+registry_prefixes=()
+for dir in "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/; do
+  registry_prefixes+=("--remap-path-prefix=$dir=")
+done
 module() {
-  cargo build --profile wasm-release -p waylay-wasm --target wasm32-unknown-unknown \
+  CARGO_ENCODED_RUSTFLAGS=$(IFS=$'\x1f'; echo "${registry_prefixes[*]}") \
+    cargo build --profile wasm-release -p waylay-wasm --target wasm32-unknown-unknown \
     --no-default-features --features "$2"
   wasm-opt --flatten --rereloop --merge-similar-functions -Oz -Oz -Oz --converge --strip-debug --strip-producers \
     target/wasm32-unknown-unknown/wasm-release/waylay_wasm.wasm -o "$tmp/$1.wasm"
