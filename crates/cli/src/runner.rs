@@ -320,16 +320,16 @@ fn polish_stage(
 fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjective) -> TuneReport {
     TuneReport {
         scenario: file.title(),
-        controller: scenario.controller.name().into(),
-        strategy: scenario.strategy.name().into(),
+        controller: scenario.closed_loop.controller.name().into(),
+        strategy: scenario.closed_loop.strategy.name().into(),
         cost_metric: file.tune.cost.describe(),
         aggregate: file.tune.aggregate.name().into(),
         scenarios: objective.scenarios().len(),
         optimizer: file.tune.swarm.optimizer.name().into(),
         plant: PlantUsed {
-            model: scenario.plant_kind.name().into(),
-            torque_limit_nm: scenario.limits.torque,
-            wheel_speed_limit_radps: scenario.limits.wheel_speed,
+            model: scenario.closed_loop.plant_kind.name().into(),
+            torque_limit_nm: scenario.closed_loop.limits.torque,
+            wheel_speed_limit_radps: scenario.closed_loop.limits.wheel_speed,
             estimator: scenario.estimator.is_some(),
         },
         params: Vec::new(),

@@ -4,6 +4,7 @@
 //! the QP: `cargo bench -p waylay-core --bench mpc`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
+use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{Reference, Scenario, Simulation};
 use waylay_core::trajectory::AnalyticTrajectory;
 use waylay_core::{
@@ -32,14 +33,20 @@ fn solve(c: &mut Criterion) {
 }
 
 fn run(c: &mut Criterion) {
-    let s: Scenario<f64> =
-        Scenario { strategy: HeadingStrategy::Reference, controller: Controller::mpc(), ..Scenario::paper() };
+    let s: Scenario<f64> = Scenario {
+        closed_loop: LoopConfig {
+            strategy: HeadingStrategy::Reference,
+            controller: Controller::mpc(),
+            ..LoopConfig::paper()
+        },
+        ..Scenario::paper()
+    };
     c.bench_function("paper circle, 10 s, MPC at 50 Hz", |b| {
         b.iter(|| black_box(Simulation::new(s.clone()).unwrap().run(&mut ()).unwrap().metrics))
     });
     let mut bounded = s.clone();
-    bounded.limits.torque = Some(1.0);
-    bounded.limits.wheel_speed = Some(70.0);
+    bounded.closed_loop.limits.torque = Some(1.0);
+    bounded.closed_loop.limits.wheel_speed = Some(70.0);
     if let Reference::Analytic(AnalyticTrajectory::Circle(circle)) = &mut bounded.reference {
         circle.speed = 1.0;
     }

@@ -1,6 +1,7 @@
 //! The paper's six configurations with its published gains (Tables 3 and 6), on the dynamic
 //! plant and on the ideal kinematic plant: `cargo run --release -p waylay-core --example paper_six`.
 
+use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{PlantKind, Scenario, Simulation};
 use waylay_core::{Controller, ControllerKind, HeadingKind, HeadingStrategy};
 
@@ -20,9 +21,12 @@ fn main() {
             for kind in [ControllerKind::SlidingMode, ControllerKind::Backstepping] {
                 let (ctrl, c) = (kind.name(), Controller::paper_tuned(kind, heading));
                 let s = Scenario {
-                    strategy: *strategy,
-                    controller: c,
-                    plant_kind: plant,
+                    closed_loop: LoopConfig {
+                        strategy: *strategy,
+                        controller: c,
+                        plant_kind: plant,
+                        ..LoopConfig::paper()
+                    },
                     ..Scenario::<f64>::paper()
                 };
                 match Simulation::new(s).unwrap().run(&mut ()) {

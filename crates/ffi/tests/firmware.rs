@@ -24,24 +24,24 @@ fn none_as_zero(v: Option<f64>) -> f64 {
 
 /// `scenario.h`: the scenario as C constants, for the firmware's loop.
 fn scenario_header(s: &Scenario<f64>) -> String {
-    assert_eq!(s.plant_kind, PlantKind::Servo, "the firmware drives velocity servos");
+    assert_eq!(s.closed_loop.plant_kind, PlantKind::Servo, "the firmware drives velocity servos");
     let Reference::Analytic(AnalyticTrajectory::Circle(c)) = &s.reference else {
         panic!("a circle reference")
     };
     // The ABI's own enums give the values the header writes.
-    let heading = match s.strategy.kind() {
+    let heading = match s.closed_loop.strategy.kind() {
         HeadingKind::Reference => WaylayHeading::Reference,
         HeadingKind::LineOfSight => WaylayHeading::LineOfSight,
         HeadingKind::Intercept => WaylayHeading::Intercept,
         other => panic!("{other:?}: not offered by the C ABI"),
     } as u32;
-    let controller = match s.controller.kind() {
+    let controller = match s.closed_loop.controller.kind() {
         ControllerKind::SlidingMode => WaylayControllerKind::SlidingMode,
         ControllerKind::Backstepping => WaylayControllerKind::Backstepping,
         ControllerKind::Kanayama => WaylayControllerKind::Kanayama,
         other => panic!("{other:?}: not offered by the C ABI"),
     } as u32;
-    let (m, l) = (&s.model, &s.limits);
+    let (m, l) = (&s.closed_loop.model, &s.closed_loop.limits);
     let f = |v: f64| format!("{v:?}f");
     let mut h =
         String::from("/* Written by crates/ffi/tests/firmware.rs from a scenario file. */\n#pragma once\n");
@@ -54,22 +54,28 @@ fn scenario_header(s: &Scenario<f64>) -> String {
     writeln!(h, "#define SCENARIO_LIMITS {{{}}}", list(&limits)).unwrap();
     let circle = [c.center_x, c.center_y, c.radius, c.speed, c.start_angle];
     writeln!(h, "#define SCENARIO_CIRCLE {{{}, {}}}", list(&circle), c.clockwise).unwrap();
-    let p = s.initial_pose;
+    let p = s.closed_loop.initial.pose;
     writeln!(h, "#define SCENARIO_START {{{}}}", list(&[p.x, p.y, p.theta])).unwrap();
     writeln!(h, "#define SCENARIO_HEADING {heading}u\n#define SCENARIO_CONTROLLER {controller}u").unwrap();
     let gains: Vec<String> = s
+        .closed_loop
         .controller
         .param_names()
         .iter()
-        .map(|n| format!("{{\"{n}\", {}}}", f(s.controller.param(n).unwrap())))
+        .map(|n| format!("{{\"{n}\", {}}}", f(s.closed_loop.controller.param(n).unwrap())))
         .collect();
     writeln!(h, "#define SCENARIO_GAINS {{{}}}", gains.join(", ")).unwrap();
-    writeln!(h, "#define SCENARIO_SERVO_TIME_CONSTANT {}", f(1.0 / s.velocity_loop.k_v)).unwrap();
-    writeln!(h, "#define SCENARIO_DT {}\n#define SCENARIO_CONTROL_EVERY {}", f(s.dt), s.control_every)
-        .unwrap();
+    writeln!(h, "#define SCENARIO_SERVO_TIME_CONSTANT {}", f(1.0 / s.closed_loop.velocity_loop.k_v)).unwrap();
+    writeln!(
+        h,
+        "#define SCENARIO_DT {}\n#define SCENARIO_CONTROL_EVERY {}",
+        f(s.closed_loop.dt),
+        s.closed_loop.control_every
+    )
+    .unwrap();
     writeln!(h, "#define SCENARIO_ENCODER_COUNTS {}u", s.encoder_counts.unwrap_or(4096)).unwrap();
     writeln!(h, "#define SCENARIO_STANDOFF_DELAY {}", f(s.standoff_delay())).unwrap();
-    writeln!(h, "#define SCENARIO_TICKS {}u", s.steps() / s.control_every as usize).unwrap();
+    writeln!(h, "#define SCENARIO_TICKS {}u", s.steps() / s.closed_loop.control_every as usize).unwrap();
     h
 }
 
@@ -171,7 +177,10 @@ fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
         f32::from_bits(u32::from_str_radix(hex, 16).unwrap())
     };
     let Reference::Analytic(AnalyticTrajectory::Circle(c)) = scenario.reference else { unreachable!() };
-    let end = waylay_core::trajectory::Trajectory::sample(&c, scenario.horizon - scenario.standoff_delay());
+    let end = waylay_core::trajectory::Trajectory::sample(
+        &c,
+        scenario.closed_loop.horizon - scenario.standoff_delay(),
+    );
     let distance = (f64::from(bits("x")) - end.pose.x).hypot(f64::from(bits("y")) - end.pose.y);
     assert!(distance < 0.05, "{distance} m from the stand-off point");
 }

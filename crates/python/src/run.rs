@@ -66,7 +66,7 @@ impl Run {
     pub fn of(py: Python<'_>, file: &ScenarioFile) -> PyResult<Self> {
         let s = &file.scenario;
         let sim = Simulation::new(s.clone()).map_err(|e| RunError::new_err(e.to_string()))?;
-        let samples = (s.horizon / s.dt) as usize / file.trace_decimation.max(1) + 2;
+        let samples = (s.closed_loop.horizon / s.closed_loop.dt) as usize / file.trace_decimation.max(1) + 2;
         let mut columns = Columns::new(file.trace_decimation, samples.min(1 << 20));
         let cancel = Arc::new(AtomicBool::new(false));
         let outcome = interruptible(py, &cancel, || sim.run_cancellable(&mut columns, &cancel))?;

@@ -172,7 +172,7 @@ impl Scenario {
     /// The horizon (s).
     #[getter]
     fn horizon(&self) -> f64 {
-        self.file.scenario.horizon
+        self.file.scenario.closed_loop.horizon
     }
 
     /// The tuned parameters of `[tune]`: `(name, min, max)` for each, in the order of a
@@ -180,7 +180,7 @@ impl Scenario {
     #[getter]
     fn parameters(&self) -> Vec<(String, f64, f64)> {
         self.file
-            .tuned_params(&self.file.scenario.controller)
+            .tuned_params(&self.file.scenario.closed_loop.controller)
             .into_iter()
             .map(|p| (p.name, p.min, p.max))
             .collect()
@@ -325,9 +325,9 @@ impl Scenario {
             "<waylay.Scenario {} ({}, {} with {}, {} s)>",
             quoted(&self.file.title()),
             self.file.file,
-            self.file.scenario.controller.name(),
-            self.file.scenario.strategy.name(),
-            self.file.scenario.horizon
+            self.file.scenario.closed_loop.controller.name(),
+            self.file.scenario.closed_loop.strategy.name(),
+            self.file.scenario.closed_loop.horizon
         )
     }
 }

@@ -25,7 +25,7 @@ const PATH_POSES: usize = 400;
 /// The reference's path over the scenario's horizon, as a recording draws it (401 poses).
 pub fn reference_path(s: &waylay_core::sim::Scenario<f64>) -> Vec<Pose<f64>> {
     use waylay_core::trajectory::Trajectory;
-    let step = s.horizon / PATH_POSES as f64;
+    let step = s.closed_loop.horizon / PATH_POSES as f64;
     (0..=PATH_POSES).map(|k| s.reference.sample(k as f64 * step).pose).collect()
 }
 

@@ -116,14 +116,14 @@ pub fn refusal(s: &Scenario<f64>, target_kind: TargetKind) -> Option<String> {
                 .into(),
         );
     }
-    let period = s.dt * f64::from(s.control_every.max(1));
+    let period = s.closed_loop.dt * f64::from(s.closed_loop.control_every.max(1));
     if 1.0 / period > MAX_RATE_HZ * (1.0 + 1e-9) {
         return Some(format!(
             "the control rate is {:.0} Hz (simulation.dt = {} s times simulation.control_every = {}); this node keeps \
              at most {MAX_RATE_HZ:.0} Hz: raise simulation.control_every",
             1.0 / period,
-            s.dt,
-            s.control_every
+            s.closed_loop.dt,
+            s.closed_loop.control_every
         ));
     }
     if target_kind == TargetKind::Pose && s.target_sensing.is_none() {
@@ -153,8 +153,12 @@ struct Chain {
 
 impl Chain {
     fn new(s: &Scenario<f64>) -> Self {
-        let config = s.loop_config();
-        Self { tracker: config.tracker(), period: s.dt * f64::from(s.control_every.max(1)), config }
+        let config = s.closed_loop;
+        Self {
+            tracker: config.tracker(),
+            period: s.closed_loop.dt * f64::from(s.closed_loop.control_every.max(1)),
+            config,
+        }
     }
 
     /// One tick: the command for the robot `r` and the target `t`, within the robot's limits,
@@ -257,7 +261,7 @@ pub fn run(s: &Scenario<f64>, o: &Options, stop: &AtomicBool) -> Result<Report, 
     if let Some(why) = refusal(s, o.target_kind) {
         return Err(why);
     }
-    if s.plant_kind == PlantKind::Dynamic {
+    if s.closed_loop.plant_kind == PlantKind::Dynamic {
         eprintln!(
             "note: the scenario's plant is dynamic; the robot is sent cmd_vel and runs its own wheel loop"
         );

@@ -189,9 +189,9 @@ fn run(cli: Cli) -> Result<(), (u8, String)> {
             eprintln!(
                 "waylay-ros drive: {} ({} with {}), {:.0} Hz, hearing {} and {}, publishing {}",
                 f.title(),
-                f.scenario.controller.name(),
-                f.scenario.strategy.name(),
-                1.0 / (f.scenario.dt * f64::from(f.scenario.control_every.max(1))),
+                f.scenario.closed_loop.controller.name(),
+                f.scenario.closed_loop.strategy.name(),
+                1.0 / (f.scenario.closed_loop.dt * f64::from(f.scenario.closed_loop.control_every.max(1))),
                 o.odom,
                 o.target,
                 o.cmd_vel

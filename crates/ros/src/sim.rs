@@ -178,7 +178,7 @@ fn drive_to_horizon(
 ) -> Result<(), String> {
     let failed = |e| format!("the run failed: {e}");
     let (epoch, start) = (crate::drive::now().as_secs(), Instant::now());
-    let period = s.dt * f64::from(s.control_every.max(1));
+    let period = s.closed_loop.dt * f64::from(s.closed_loop.control_every.max(1));
     let mut fresh = true;
     while !stop.load(Ordering::Relaxed) && !sim.is_finished() {
         if fresh {
@@ -191,7 +191,7 @@ fn drive_to_horizon(
         if let Some(seen) = sim.seen() {
             wire.publish(&seen, &s.reference.sample(t), stamp);
         }
-        for _ in 1..s.control_every.max(1) {
+        for _ in 1..s.closed_loop.control_every.max(1) {
             if sim.is_finished() {
                 break;
             }

@@ -75,7 +75,7 @@ pub fn filled(file: &str, text: &str) -> Result<String, InputError> {
         }
     }
     if loaded.tune.params.is_empty() {
-        let params: Vec<String> = default_params(&loaded.scenario.controller)
+        let params: Vec<String> = default_params(&loaded.scenario.closed_loop.controller)
             .iter()
             .map(|p| {
                 format!(

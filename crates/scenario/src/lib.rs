@@ -10,8 +10,8 @@
 //! ```
 //! let text = "[robot]\nmass = 5.0\n[controller]\nkind = \"backstepping\"\n";
 //! let f = waylay_scenario::load_str("my.toml", text).unwrap();
-//! assert_eq!(f.scenario.model.mass, 5.0);
-//! assert_eq!(f.scenario.controller.name(), "backstepping");
+//! assert_eq!(f.scenario.closed_loop.model.mass, 5.0);
+//! assert_eq!(f.scenario.closed_loop.controller.name(), "backstepping");
 //! let e = waylay_scenario::load_str("my.toml", "[robot]\nmass = -4.5\n").unwrap_err();
 //! assert_eq!(e.to_string(), "my.toml:2:8: robot.mass: -4.5 is not accepted: expected a finite number > 0 (kg)");
 //! ```
@@ -36,10 +36,10 @@ use reader::{Source, Table};
 use sections::{control, estimator, plant, reference, robot, run, sweep, tune};
 use std::io::Read;
 use std::path::Path;
-use waylay_core::closed_loop::PlantKind;
+use waylay_core::closed_loop::{LoopConfig, PlantKind};
 use waylay_core::sim::Scenario;
 use waylay_core::tune::{default_params, GainObjective, TunedParam};
-use waylay_core::{Controller, ControllerKind, HeadingKind, HeadingStrategy};
+use waylay_core::{Controller, ControllerKind, DynamicState, HeadingKind, HeadingStrategy};
 
 /// The longest scenario file read (bytes).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
@@ -95,8 +95,8 @@ impl ScenarioFile {
 
     /// The controller of `kind`: the file's own for its kind, that kind's defaults otherwise.
     pub fn controller(&self, kind: ControllerKind) -> Controller<f64> {
-        if self.scenario.controller.kind() == kind {
-            self.scenario.controller
+        if self.scenario.closed_loop.controller.kind() == kind {
+            self.scenario.closed_loop.controller
         } else {
             Controller::of_kind(kind)
         }
@@ -105,7 +105,7 @@ impl ScenarioFile {
     /// The parameters a tuning of `controller` tunes: the file's `tune.params` when they are for
     /// that controller's kind, the paper's defaults of that kind otherwise.
     pub fn tuned_params(&self, controller: &Controller<f64>) -> Vec<TunedParam> {
-        if controller.kind() == self.scenario.controller.kind() && !self.tune.params.is_empty() {
+        if controller.kind() == self.scenario.closed_loop.controller.kind() && !self.tune.params.is_empty() {
             self.tune.params.clone()
         } else {
             default_params(controller)
@@ -118,9 +118,13 @@ impl ScenarioFile {
     pub fn objective(&self, scenario: &Scenario<f64>) -> Result<GainObjective, InputError> {
         let t = &self.tune;
         let mut base = scenario.clone();
-        base.command_bound.get_or_insert(t.command_bound);
+        base.closed_loop.command_bound.get_or_insert(t.command_bound);
         let mut set = vec![base.clone()];
-        set.extend(t.starts.iter().map(|p| Scenario { initial_pose: *p, ..base.clone() }));
+        set.extend(t.starts.iter().map(|p| {
+            let mut start = base.clone();
+            start.closed_loop.initial.pose = *p;
+            start
+        }));
         if let Some(spec) = &t.robust {
             // Each start with every perturbed case, drawn once from the seed.
             let cases = spec.cases(1);
@@ -129,9 +133,13 @@ impl ScenarioFile {
                 set.extend(cases.iter().map(|c| waylay_core::sweep::apply(s, &[], c)));
             }
         }
-        let mut o =
-            GainObjective::new(set, self.tuned_params(&scenario.controller), t.cost.clone(), t.aggregate)
-                .map_err(|e| self.error("tune", e.to_string()))?;
+        let mut o = GainObjective::new(
+            set,
+            self.tuned_params(&scenario.closed_loop.controller),
+            t.cost.clone(),
+            t.aggregate,
+        )
+        .map_err(|e| self.error("tune", e.to_string()))?;
         o.penalty = t.penalty;
         o.cvar_fraction = t.cvar_fraction;
         Ok(o)
@@ -229,15 +237,13 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     let controller = control::read_controller(&root.section("controller")?)?;
     let thresholds = run::read_metrics(&root.section("metrics")?)?;
     let tune = tune::read(&root.section("tune")?, &controller, plant.kind)?;
-    let scenario = Scenario {
+    let closed_loop = LoopConfig {
         model: robot.model,
         plant: plant.params,
         plant_kind: plant.kind,
         velocity_loop: plant.velocity_loop,
         limits: robot.limits,
-        initial_pose: robot.initial_pose,
-        initial_velocity: robot.initial_velocity,
-        reference,
+        initial: DynamicState { pose: robot.initial_pose, velocity: robot.initial_velocity },
         strategy: heading.params.strategy(heading.kind),
         controller,
         rate_source: heading.rate,
@@ -245,14 +251,18 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
         horizon: sim.horizon,
         control_every: sim.control_every,
         latency_ticks: plant.latency_ticks,
+        command_bound: sim.command_bound,
+        thresholds,
+    };
+    let scenario = Scenario {
+        closed_loop,
+        reference,
         noise: plant.noise,
         encoder_counts: plant.encoder_counts,
         target_sensing: plant.target_sensing,
         standoff,
         estimator,
         disturbance: plant.disturbance,
-        command_bound: sim.command_bound,
-        thresholds,
     };
     let controller_of =
         |k: ControllerKind| if k == controller.kind() { controller } else { Controller::of_kind(k) };

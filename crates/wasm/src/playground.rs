@@ -124,7 +124,7 @@ impl Playground {
 
     /// The horizon (s).
     pub fn horizon(&self) -> f64 {
-        self.sim.scenario().horizon
+        self.sim.scenario().closed_loop.horizon
     }
 
     /// The summary so far, the JSON `waylay simulate --json` prints (equal to it at the horizon),
@@ -147,7 +147,7 @@ impl Playground {
     pub fn reference_path(&self, samples: u32) -> Vec<f64> {
         let n = samples.clamp(2, MAX_PATH_SAMPLES);
         let reference = &self.sim.scenario().reference;
-        let horizon = self.sim.scenario().horizon;
+        let horizon = self.sim.scenario().closed_loop.horizon;
         (0..n)
             .flat_map(|i| {
                 let s = reference.sample(horizon * f64::from(i) / f64::from(n - 1));

@@ -131,7 +131,7 @@ fn main() -> ! {
     );
     let mut state = config.initial;
     let (mut total, mut most) = (0u64, 0u32);
-    for k in 0..config.steps {
+    for k in 0..config.steps() {
         let t = config.dt * k as f32;
         let target = circle.sample(t);
         let start = SYST::get_current();
@@ -141,8 +141,8 @@ fn main() -> ! {
         most = most.max(counts);
         state = state.rk4_step(&config.plant, torques, config.dt);
     }
-    hprintln!("control_step systick_counts_total {} over {} steps, max {}", total, config.steps, most);
-    hprintln!("control_step instructions_mean {}", total * 40 / config.steps as u64);
+    hprintln!("control_step systick_counts_total {} over {} steps, max {}", total, config.steps(), most);
+    hprintln!("control_step instructions_mean {}", total * 40 / config.steps() as u64);
     let mut t2 = tracker;
     let target = circle.sample(0.0);
     let used = stack_used(16 * 1024, || {
@@ -182,7 +182,7 @@ fn from_the_timer(syst: &mut SYST, config: &LoopConfig<f32>) {
         params,
         wheel_angles: (0.0, 0.0),
         ticks: 0,
-        steps: config.steps as u32,
+        steps: config.steps() as u32,
         step_counts: (0, 0),
         work_counts: (0, 0),
     };

@@ -52,8 +52,8 @@ struct PairRun {
 /// The file's scenario with controller `c` and heading `h`.
 fn pair_scenario(file: &ScenarioFile, c: ControllerKind, h: HeadingKind) -> Scenario<f64> {
     let mut scenario = file.scenario.clone();
-    scenario.controller = file.controller(c);
-    scenario.strategy = file.strategy(h);
+    scenario.closed_loop.controller = file.controller(c);
+    scenario.closed_loop.strategy = file.strategy(h);
     scenario
 }
 

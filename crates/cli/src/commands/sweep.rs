@@ -11,7 +11,6 @@ use crate::runner::progress_bar;
 use crate::say;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use waylay_core::sim::Scenario;
 use waylay_core::sweep::{
     head_to_head, run_cases, summarize, Dimension, Distribution, GroupSummary, HeadToHead, Loss, RunRow,
     Shard,
@@ -326,7 +325,7 @@ fn write_all(
                 controller.name(),
                 strategy.symbol()
             );
-            start_map_figure(&dir.path(&name), format, &title, &pts, file.scenario.horizon)?;
+            start_map_figure(&dir.path(&name), format, &title, &pts, file.scenario.closed_loop.horizon)?;
             written.push(format.file(&name));
         }
     }
@@ -446,11 +445,9 @@ fn check_work(file: &ScenarioFile, sweep: &SweepSettings, cases: usize) -> CliRe
         .configs
         .iter()
         .map(|(strategy, controller)| {
-            waylay_core::sim::run_work(&Scenario {
-                strategy: *strategy,
-                controller: *controller,
-                ..file.scenario.clone()
-            })
+            let mut s = file.scenario.clone();
+            (s.closed_loop.strategy, s.closed_loop.controller) = (*strategy, *controller);
+            waylay_core::sim::run_work(&s)
         })
         .sum();
     crate::work::check("this campaign", cases as f64, "cases", per_case)

@@ -150,7 +150,7 @@ fn read_row(
         case: *case,
         controller,
         strategy,
-        start: apply(&file.scenario, &sweep.references, case).initial_pose,
+        start: apply(&file.scenario, &sweep.references, case).closed_loop.initial.pose,
         itse: number(at)?,
         convergence: number(at + 1)?,
         energy: number(at + 2)?,

@@ -69,10 +69,10 @@ pub fn significant(v: Option<f64>) -> String {
 /// Whether a run of `s` has a robot whose own limits or loop are worth a table of their own:
 /// one with limits, or a servo (the paper's robot has none).
 pub fn robot_matters(s: &waylay_core::sim::Scenario<f64>) -> bool {
-    let l = &s.limits;
+    let l = &s.closed_loop.limits;
     let m = &l.motion;
     let any = [l.torque, l.wheel_speed, m.v, m.w, m.accel, m.alpha].iter().any(Option::is_some);
-    any || s.plant_kind == waylay_core::sim::PlantKind::Servo
+    any || s.closed_loop.plant_kind == waylay_core::sim::PlantKind::Servo
 }
 
 /// What the robot itself did in each run: its true peaks (not its commands) and the share of

@@ -51,15 +51,15 @@ pub fn run(file: &ScenarioFile, quick: bool, mut done: impl FnMut()) -> CliResul
     for kind in ControllerKind::ALL {
         for heading in HEADINGS {
             let mut s = f.scenario.clone();
-            s.controller = Controller::of_kind(kind);
-            s.strategy = f.strategy(heading);
+            s.closed_loop.controller = Controller::of_kind(kind);
+            s.closed_loop.strategy = f.strategy(heading);
             let obj = f.objective(&s).map_err(|e| CliError::Run(e.to_string()))?;
             let tuned = tune_once(&f, &s, &obj, &hidden)?;
             let (run, _) = run_traced(&tuned.scenario, f.trace_decimation)?;
             rows.push(AnchorRow {
                 controller: kind.name().into(),
                 heading: heading.symbol().into(),
-                gains: super::results::gains_of(&tuned.scenario.controller),
+                gains: super::results::gains_of(&tuned.scenario.closed_loop.controller),
                 evaluations: tuned.report.evaluations,
                 run: RunSummary::new(&f.title(), &tuned.scenario, &run.metrics),
             });

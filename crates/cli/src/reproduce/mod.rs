@@ -38,7 +38,7 @@ fn base_file(quick: bool) -> CliResult<ScenarioFile> {
     // The paper ran MATLAB's particleswarm, whose default has no local polish (HybridFcn).
     f.tune.polish = None;
     if quick {
-        f.scenario.horizon = 4.0;
+        f.scenario.closed_loop.horizon = 4.0;
         f.tune.swarm.swarm_size = Some(8);
         f.tune.swarm.max_iterations = Some(10);
     }
@@ -51,9 +51,9 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
     let paper = paper_row(kind, heading)
         .ok_or_else(|| CliError::run(format!("the paper has no {} with {}", kind.name(), heading.name())))?;
     let mut at_paper: Scenario<f64> = file.scenario.clone();
-    at_paper.plant_kind = plant;
-    at_paper.controller = Controller::paper_tuned(kind, heading);
-    at_paper.strategy = file.strategy(heading);
+    at_paper.closed_loop.plant_kind = plant;
+    at_paper.closed_loop.controller = Controller::paper_tuned(kind, heading);
+    at_paper.closed_loop.strategy = file.strategy(heading);
     let obj = file.objective(&at_paper)?;
     let hidden = indicatif::ProgressBar::hidden();
     let tuned = tune_once(file, &at_paper, &obj, &hidden)?;
@@ -68,7 +68,7 @@ fn reproduce_one(file: &ScenarioFile, key: Config) -> CliResult<(ConfigResult, T
         heading: heading.symbol().into(),
         paper,
         tuned: TuneOutcome {
-            gains: results::gains_of(&tuned.scenario.controller).into_iter().collect(),
+            gains: results::gains_of(&tuned.scenario.closed_loop.controller).into_iter().collect(),
             best_cost: tuned.report.best_cost,
             iterations: tuned.report.iterations,
             evaluations: tuned.report.evaluations,
@@ -129,7 +129,7 @@ pub fn run(inv: &Invocation, args: &ReproduceArgs) -> CliResult<()> {
     let results = Results {
         command: format!("waylay reproduce{} --out {}", if quick { " --quick" } else { "" }, out.display()),
         quick,
-        horizon_s: file.scenario.horizon,
+        horizon_s: file.scenario.closed_loop.horizon,
         swarm_size: file.tune.swarm.swarm_size_for(2),
         seed: file.tune.seed,
         conventions: conventions(&file),

@@ -51,7 +51,7 @@ pub fn conventions(f: &ScenarioFile) -> Vec<String> {
     vec![
         "Errata of docs/CONVENTIONS.md applied (eq. 1 S(q), eq. 4, eq. 8 with v', eq. 20 B_0sigma and sigma*, sat, eq. 15's second branch, eq. 27 circle of radius 4 m).".into(),
         "Dynamic controller: computed torque on eq. 8 with a first-order velocity loop, K_v = K_w = 50 1/s (convention 1); the kinematic plant is ideal (v = v_c, w = w_c).".into(),
-        format!("Integration: RK4, dt = {} s, horizon {} s; commands and torques held over each step (convention 2).", f.scenario.dt, f.scenario.horizon),
+        format!("Integration: RK4, dt = {} s, horizon {} s; commands and torques held over each step (convention 2).", f.scenario.closed_loop.dt, f.scenario.closed_loop.horizon),
         "Eq. 15 uses v_i = max(|v|, 0.1 m/s); asin argument outside [-1, 1] falls back to the line of sight; a target faster along the bearing gives the constant-bearing course (convention 3).".into(),
         "theta_TVR blends to theta_r within 0.05 m of the target; theta_TR has no blend (convention 4).".into(),
         "Controllers are fed the reference's w_d, as the paper.".into(),

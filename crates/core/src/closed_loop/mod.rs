@@ -68,8 +68,8 @@ pub struct LoopConfig<T> {
     pub rate_source: RateSource,
     /// Integration step (s).
     pub dt: T,
-    /// Number of integration steps.
-    pub steps: usize,
+    /// Horizon (s): the run takes [`LoopConfig::steps`] integration steps, `round(horizon / dt)`.
+    pub horizon: T,
     /// The controller runs every this many steps (0 counts as 1).
     pub control_every: u32,
     /// Control ticks between a command and the robot acting on it, at most
@@ -84,8 +84,10 @@ pub struct LoopConfig<T> {
 
 impl<T: Real> LoopConfig<T> {
     /// The paper's run: Table 1 robot from `(6, 2, pi)` at rest, interception heading, FOSMC with
-    /// Table 3's gains, dynamic plant with `K = 50`, RK4 at 1 ms for 10,000 steps.
+    /// Table 3's gains, dynamic plant with `K = 50`, RK4 at 1 ms for 10 s (the numbers of
+    /// [`crate::paper`]).
     pub fn paper() -> Self {
+        let [x, y, theta] = crate::paper::INITIAL_POSE;
         Self {
             model: RobotParams::paper(),
             plant: RobotParams::paper(),
@@ -93,18 +95,29 @@ impl<T: Real> LoopConfig<T> {
             velocity_loop: VelocityLoop::default(),
             limits: Limits::default(),
             initial: DynamicState {
-                pose: Pose::new(T::lit(6.0), T::TWO, T::PI),
+                pose: Pose::new(T::lit(x), T::lit(y), T::lit(theta)),
                 velocity: Velocity::default(),
             },
             strategy: HeadingStrategy::intercept(),
             controller: Controller::sliding_mode(),
             rate_source: RateSource::Reference,
-            dt: T::lit(1e-3),
-            steps: 10_000,
+            dt: T::lit(crate::paper::STEP_S),
+            horizon: T::lit(crate::paper::HORIZON_S),
             control_every: 1,
             latency_ticks: 0,
             command_bound: None,
             thresholds: Thresholds::default(),
+        }
+    }
+
+    /// The number of integration steps, `round(horizon / dt)`; 0 where that is not a number
+    /// from 0 to [`MAX_STEPS`].
+    pub fn steps(&self) -> usize {
+        let n = libm::round((self.horizon / self.dt).to_f64());
+        if (0.0..=MAX_STEPS).contains(&n) {
+            n as usize
+        } else {
+            0
         }
     }
 
@@ -138,6 +151,9 @@ impl<T: Real> LoopConfig<T> {
         (sent, flags.with(LimitFlags::WHEEL_SPEED, was_scaled))
     }
 }
+
+/// The most integration steps one run may take (10^8 steps: a trace of that would be gigabytes).
+pub const MAX_STEPS: f64 = 1e8;
 
 /// The longest command latency (control ticks).
 pub const MAX_LATENCY_TICKS: u32 = 8;
@@ -180,6 +196,8 @@ pub struct ClosedLoop<T: Real, R> {
     tracker: Tracker<T>,
     state: DynamicState<T>,
     step: usize,
+    /// [`LoopConfig::steps`], worked out once.
+    steps: usize,
     held: Tick<T>,
     commanded: Torques<T>,
     applied: Torques<T>,
@@ -210,6 +228,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             reference,
             tracker,
             step: 0,
+            steps: config.steps(),
             held: Tick::default(),
             commanded: Torques::default(),
             applied: Torques::default(),
@@ -251,7 +270,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     /// Whether the next sample is a control tick (noise is drawn only for those).
     pub fn next_is_control_tick(&self) -> bool {
         let every = (self.config.control_every as usize).max(1);
-        self.step.is_multiple_of(every) && self.step < self.config.steps
+        self.step.is_multiple_of(every) && self.step < self.steps
     }
     /// The metrics so far.
     pub fn metrics(&self) -> Metrics<T> {
@@ -447,11 +466,8 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             self.loop_velocity = self.state.velocity;
         }
         // At the horizon nothing is integrated: the record shows the last control held.
-        let driven = if k < self.config.steps {
-            self.drive(tick_now, period, disturbance)
-        } else {
-            LimitFlags::default()
-        };
+        let driven =
+            if k < self.steps { self.drive(tick_now, period, disturbance) } else { LimitFlags::default() };
         if !self.applied.is_finite() {
             return Err(fail("torque"));
         }
@@ -490,7 +506,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         self.has_record = true;
         self.metrics.add(&self.record);
         observer.observe(&self.record);
-        if k >= self.config.steps {
+        if k >= self.steps {
             self.finished = true;
             return Ok(false);
         }

@@ -50,7 +50,7 @@ impl<T: Real> Simulation<T> {
     /// Checks the scenario and sets up the run at `t = 0`.
     pub fn new(scenario: Scenario<T>) -> Result<Self, ScenarioError> {
         scenario.check()?;
-        let config = scenario.loop_config();
+        let config = scenario.closed_loop;
         let noise_seed = scenario.noise.map_or(0, |n| n.seed);
         let dist_seed = match scenario.disturbance {
             Disturbance::Random { seed, .. } => seed,
@@ -84,7 +84,7 @@ impl<T: Real> Simulation<T> {
     }
     /// The number of integration steps of the whole run.
     pub fn total_steps(&self) -> usize {
-        self.run.config().steps
+        self.run.config().steps()
     }
     /// The latest sample, if any.
     pub fn last_record(&self) -> Option<&StepRecord<T>> {
@@ -131,8 +131,9 @@ impl<T: Real> Simulation<T> {
         let [sp, sh] = spec.initial_std;
         let floor = |std: T| std.sq().max(T::lit(1e-12));
         let (vp, vh, vv, vr) = (floor(sp), floor(sh), T::lit(1e-6), floor(spec.radius_scale_std));
-        let initial = DynamicState { pose: s.initial_pose, velocity: s.initial_velocity };
-        DynamicEkf::new(initial, [vp, vp, vh, vv, vv, vr], s.model, noise)
+        let initial =
+            DynamicState { pose: s.closed_loop.initial.pose, velocity: s.closed_loop.initial.velocity };
+        DynamicEkf::new(initial, [vp, vp, vh, vv, vv, vr], s.closed_loop.model, noise)
     }
 
     /// What the controller sees at this control tick through the filter: the commanded torques
@@ -144,8 +145,9 @@ impl<T: Real> Simulation<T> {
         counted: Option<WheelSpeeds<T>>,
     ) -> Option<Measurement<T>> {
         let truth = *self.run.state();
-        let plant = self.scenario.plant;
-        let period = self.scenario.dt * T::lit(f64::from(self.scenario.control_every.max(1)));
+        let plant = self.scenario.closed_loop.plant;
+        let period =
+            self.scenario.closed_loop.dt * T::lit(f64::from(self.scenario.closed_loop.control_every.max(1)));
         let torques = self.run.commanded_torques();
         let f = self.filter.as_mut()?;
         if f.ticks > 0 {
@@ -216,7 +218,7 @@ impl<T: Real> Simulation<T> {
             let turned =
                 WheelSpeeds { right: mean(before.right, after.right), left: mean(before.left, after.left) };
             if let Some(e) = &mut self.encoders {
-                e.advance(turned, self.scenario.dt);
+                e.advance(turned, self.scenario.closed_loop.dt);
             }
         }
         Ok(going)
@@ -224,7 +226,7 @@ impl<T: Real> Simulation<T> {
 
     /// The plant's wheel speeds now (rad/s).
     fn wheels(&self) -> WheelSpeeds<T> {
-        let p = &self.scenario.plant;
+        let p = &self.scenario.closed_loop.plant;
         self.run.state().velocity.to_wheels(p.half_track, p.wheel_radius)
     }
 
@@ -232,7 +234,7 @@ impl<T: Real> Simulation<T> {
     /// the filter when there is one; the encoders' velocity; the sensed target.
     fn measure(&mut self) -> Option<Measurement<T>> {
         let s = &self.scenario;
-        let period = s.dt * T::lit(f64::from(s.control_every.max(1)));
+        let period = s.closed_loop.dt * T::lit(f64::from(s.closed_loop.control_every.max(1)));
         let pose = self.run.state().pose;
         let noisy = s.noise.map(|n| {
             Pose::new(
@@ -247,7 +249,7 @@ impl<T: Real> Simulation<T> {
             Some(_) => self.filtered(noisy, counted),
             None if noisy.is_none() && counted.is_none() => None,
             None => {
-                let m = &self.scenario.model;
+                let m = &self.scenario.closed_loop.model;
                 let velocity = counted.map(|w| w.to_body(m.half_track, m.wheel_radius));
                 Some(Measurement { pose: noisy.unwrap_or(pose), velocity, target: None })
             }
@@ -318,7 +320,7 @@ impl<T: Real> Simulation<T> {
     fn overflow_in(&self, metrics: &Metrics<T>) -> Option<SimError> {
         let quantity = metrics.first_non_finite()?;
         let config = self.run.config();
-        let time = (config.dt.to_f64()) * config.steps as f64;
+        let time = (config.dt.to_f64()) * config.steps() as f64;
         Some(SimError::NonFinite { time, quantity })
     }
 

@@ -5,7 +5,7 @@
 //! ```
 //! use waylay_core::sim::{Scenario, Simulation};
 //! let mut scenario = Scenario::<f64>::paper();
-//! scenario.horizon = 2.0;
+//! scenario.closed_loop.horizon = 2.0;
 //! let result = Simulation::new(scenario).unwrap().run(&mut ()).unwrap();
 //! assert!(result.metrics.tracking.itse.is_finite());
 //! ```
@@ -22,6 +22,7 @@ mod table4;
 mod trace;
 mod work;
 
+pub use crate::closed_loop::MAX_STEPS;
 pub use crate::closed_loop::{
     relative_difference, time_reduction, CommandBound, ErrorIntegrals, LimitCounts, Limits, Metrics,
     MetricsAccumulator, Observer, PlantKind, RealPeaks, SimError, StepRecord, Thresholds,
@@ -30,7 +31,7 @@ pub use engine::{RunResult, Simulation};
 pub use error::ScenarioError;
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
-pub use scenario::{Disturbance, Estimator, Noise, Scenario, MAX_STEPS};
+pub use scenario::{Disturbance, Estimator, Noise, Scenario};
 pub use sensors::{TargetEstimate, TargetSensing};
 pub use spline::SplinePath;
 pub use summary::{trace_row, Gains, LimitShares, RunSummary, TRACE_COLUMNS};

@@ -1,11 +1,9 @@
 //! A scenario: robot, plant, reference, strategy, controller and simulation settings.
 
 use super::{Reference, ScenarioError, TargetSensing};
-use crate::closed_loop::{CommandBound, Limits, PlantKind, Thresholds};
+use crate::closed_loop::{LoopConfig, PlantKind, MAX_STEPS};
 use crate::trajectory::{AnalyticTrajectory, Circle};
-use crate::{
-    Controller, HeadingStrategy, Parameters, Pose, RateSource, Real, RobotParams, Velocity, VelocityLoop,
-};
+use crate::{HeadingStrategy, Parameters, Real};
 
 /// Seeded Gaussian measurement noise on the pose the controller sees.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,40 +63,15 @@ pub enum Disturbance<T> {
     },
 }
 
-/// Everything one closed-loop run needs.
+/// Everything one run of the simulator needs: the closed loop (robot, plant, limits, start,
+/// heading, controller, step and horizon) and what the simulator adds to it (the reference, the
+/// sensors' noise, a state filter, disturbances).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario<T> {
-    /// The controller's model of the robot (Table 1 by default).
-    pub model: RobotParams<T>,
-    /// The plant's parameters (equal to `model` unless there is a mismatch).
-    pub plant: RobotParams<T>,
-    /// Which plant.
-    pub plant_kind: PlantKind,
-    /// Velocity-loop gains of the dynamic controller.
-    pub velocity_loop: VelocityLoop<T>,
-    /// Actuator limits.
-    pub limits: Limits<T>,
-    /// Initial pose of the robot (the paper: `(6, 2, pi)`).
-    pub initial_pose: Pose<T>,
-    /// Initial body velocity (the paper: rest).
-    pub initial_velocity: Velocity<T>,
+    /// The closed loop this scenario runs ([`crate::closed_loop::ClosedLoop`]), from its start.
+    pub closed_loop: LoopConfig<T>,
     /// The reference trajectory.
     pub reference: Reference<T>,
-    /// The desired-heading strategy.
-    pub strategy: HeadingStrategy<T>,
-    /// The kinematic controller.
-    pub controller: Controller<T>,
-    /// Which rate the controller is fed as `w_d`.
-    pub rate_source: RateSource,
-    /// Integration step (s). Default 1 ms.
-    pub dt: T,
-    /// Horizon (s). Default 10 s.
-    pub horizon: T,
-    /// The controller runs every this many integration steps (>= 1).
-    pub control_every: u32,
-    /// Control ticks between a command and the robot acting on it (0 to
-    /// [`crate::closed_loop::MAX_LATENCY_TICKS`]).
-    pub latency_ticks: u32,
     /// Measurement noise (of the pose fixes, when there is an estimator).
     pub noise: Option<Noise<T>>,
     /// Wheel encoders of this many counts per revolution: the velocity the controller sees
@@ -113,87 +86,55 @@ pub struct Scenario<T> {
     pub estimator: Option<Estimator<T>>,
     /// Disturbance torque.
     pub disturbance: Disturbance<T>,
-    /// Command bound (a failed run beyond it).
-    pub command_bound: Option<CommandBound<T>>,
-    /// Metric thresholds.
-    pub thresholds: Thresholds<T>,
 }
 
-/// The most integration steps one run may take (10^8 steps: a trace of that would be gigabytes).
-pub const MAX_STEPS: f64 = 1e8;
-
 impl<T: Real> Scenario<T> {
-    /// The paper's scenario: Table 1 robot from `(6, 2, pi)` at rest, the circle of eq. 27,
-    /// interception heading, sliding mode with Table 3's gains, dynamic plant with `K = 50`,
-    /// RK4 at 1 ms for 10 s.
+    /// The paper's scenario: its closed loop ([`LoopConfig::paper`]: Table 1 robot from
+    /// `(6, 2, pi)` at rest, interception heading, sliding mode with Table 3's gains, dynamic
+    /// plant with `K = 50`, RK4 at 1 ms for 10 s) on the circle of eq. 27, without noise.
     pub fn paper() -> Self {
         Self {
-            model: RobotParams::paper(),
-            plant: RobotParams::paper(),
-            plant_kind: PlantKind::Dynamic,
-            velocity_loop: VelocityLoop::default(),
-            limits: Limits::default(),
-            initial_pose: Pose::new(
-                T::lit(crate::paper::INITIAL_POSE[0]),
-                T::lit(crate::paper::INITIAL_POSE[1]),
-                T::PI,
-            ),
-            initial_velocity: Velocity::default(),
+            closed_loop: LoopConfig::paper(),
             reference: Reference::Analytic(AnalyticTrajectory::Circle(Circle::paper())),
-            strategy: HeadingStrategy::intercept(),
-            controller: Controller::sliding_mode(),
-            rate_source: RateSource::Reference,
-            dt: T::lit(crate::paper::STEP_S),
-            horizon: T::lit(crate::paper::HORIZON_S),
-            control_every: 1,
-            latency_ticks: 0,
             noise: None,
             encoder_counts: None,
             target_sensing: None,
             standoff: [T::ZERO; 2],
             estimator: None,
             disturbance: Disturbance::None,
-            command_bound: None,
-            thresholds: Thresholds::default(),
         }
     }
 
-    /// The closed loop this scenario runs ([`crate::closed_loop::ClosedLoop`]), from its start.
-    pub fn loop_config(&self) -> crate::closed_loop::LoopConfig<T> {
-        crate::closed_loop::LoopConfig {
-            model: self.model,
-            plant: self.plant,
-            plant_kind: self.plant_kind,
-            velocity_loop: self.velocity_loop,
-            limits: self.limits,
-            initial: crate::DynamicState { pose: self.initial_pose, velocity: self.initial_velocity },
-            strategy: self.strategy,
-            controller: self.controller,
-            rate_source: self.rate_source,
-            dt: self.dt,
-            steps: self.steps(),
-            control_every: self.control_every,
-            latency_ticks: self.latency_ticks,
-            command_bound: self.command_bound,
-            thresholds: self.thresholds,
-        }
-    }
-
-    /// The number of integration steps, `round(horizon / dt)`.
+    /// The number of integration steps, `round(horizon / dt)` ([`LoopConfig::steps`]).
     pub fn steps(&self) -> usize {
-        let n = (self.horizon / self.dt).to_f64().round();
-        if (0.0..=MAX_STEPS).contains(&n) {
-            n as usize
-        } else {
-            0
-        }
+        self.closed_loop.steps()
     }
 
     /// Checks every value; the error names the struct field (`model.mass`, `dt`,
     /// `controller.g1`), the value and what is accepted.
     pub fn check(&self) -> Result<(), ScenarioError> {
-        let dt = self.dt.to_f64();
-        let horizon = self.horizon.to_f64();
+        self.check_time()?;
+        self.check_robots()?;
+        self.check_start_and_laws()?;
+        self.check_sensing()?;
+        let c = &self.closed_loop;
+        if let Some(b) = &c.command_bound {
+            positive("command_bound.v", b.v, "m/s")?;
+            positive("command_bound.w", b.w, "rad/s")?;
+        }
+        self.check_robot_side()?;
+        positive("thresholds.position", c.thresholds.position, "m")?;
+        positive("thresholds.heading", c.thresholds.heading, "rad")?;
+        positive("thresholds.reach_radius", c.thresholds.reach_radius, "m")?;
+        self.reference.check()?;
+        self.check_standoff()?;
+        self.check_reachable()
+    }
+
+    /// The step, the horizon and the control period.
+    fn check_time(&self) -> Result<(), ScenarioError> {
+        let dt = self.closed_loop.dt.to_f64();
+        let horizon = self.closed_loop.horizon.to_f64();
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(ScenarioError::new("dt", dt, "a finite time step > 0 s"));
         }
@@ -210,10 +151,15 @@ impl<T: Real> Scenario<T> {
                 format!("at most {MAX_STEPS:e} steps of dt = {dt} s (here {:.3e})", horizon / dt),
             ));
         }
-        if self.control_every == 0 {
+        if self.closed_loop.control_every == 0 {
             return Err(ScenarioError::new("control_every", 0, "an integer >= 1"));
         }
-        for (prefix, p) in [("model", &self.model), ("plant", &self.plant)] {
+        Ok(())
+    }
+
+    /// The controller's model and the plant: each parameter of Table 1.
+    fn check_robots(&self) -> Result<(), ScenarioError> {
+        for (prefix, p) in [("model", &self.closed_loop.model), ("plant", &self.closed_loop.plant)] {
             if let Err(field) = p.check() {
                 let value = match field {
                     "half_track" => p.half_track,
@@ -233,95 +179,74 @@ impl<T: Real> Scenario<T> {
                 return Err(ScenarioError::new(format!("{prefix}.{field}"), value, accepted));
             }
         }
-        let pos = |field: &str, x: T, unit: &str| -> Result<(), ScenarioError> {
-            if x.is_finite() && x > T::ZERO {
-                Ok(())
-            } else {
-                Err(ScenarioError::new(field, x, format!("finite and > 0 ({unit})")))
-            }
-        };
-        pos("velocity_loop.k_v", self.velocity_loop.k_v, "1/s")?;
-        pos("velocity_loop.k_w", self.velocity_loop.k_w, "1/s")?;
-        if let Some(t) = self.limits.torque {
-            pos("limits.torque", t, "N m")?;
+        Ok(())
+    }
+
+    /// The velocity loop, the torque and wheel-speed limits, the start, the controller and the
+    /// heading.
+    fn check_start_and_laws(&self) -> Result<(), ScenarioError> {
+        let c = &self.closed_loop;
+        positive("velocity_loop.k_v", c.velocity_loop.k_v, "1/s")?;
+        positive("velocity_loop.k_w", c.velocity_loop.k_w, "1/s")?;
+        if let Some(t) = c.limits.torque {
+            positive("limits.torque", t, "N m")?;
         }
-        if let Some(w) = self.limits.wheel_speed {
-            pos("limits.wheel_speed", w, "rad/s")?;
+        if let Some(w) = c.limits.wheel_speed {
+            positive("limits.wheel_speed", w, "rad/s")?;
         }
-        let p = &self.initial_pose;
+        let (p, v) = (&c.initial.pose, &c.initial.velocity);
         if !p.is_finite() {
-            return Err(ScenarioError::new(
-                "initial_pose",
-                super::error::listed(&[p.x.to_f64(), p.y.to_f64(), p.theta.to_f64()]),
-                "finite numbers",
-            ));
+            let value = super::error::listed(&[p.x.to_f64(), p.y.to_f64(), p.theta.to_f64()]);
+            return Err(ScenarioError::new("initial_pose", value, "finite numbers"));
         }
-        if !self.initial_velocity.is_finite() {
-            return Err(ScenarioError::new(
-                "initial_velocity",
-                super::error::listed(&[self.initial_velocity.v.to_f64(), self.initial_velocity.w.to_f64()]),
-                "finite",
-            ));
+        if !v.is_finite() {
+            let value = super::error::listed(&[v.v.to_f64(), v.w.to_f64()]);
+            return Err(ScenarioError::new("initial_velocity", value, "finite"));
         }
-        self.controller.check().map_err(|e| match e {
+        c.controller.check().map_err(|e| match e {
             crate::ParamError::OutOfRange { name, value, accepted } => {
                 ScenarioError::new(format!("controller.{name}"), value, format!("{accepted}"))
             }
             other => ScenarioError::new("controller", other, "valid parameters"),
         })?;
-        if let HeadingStrategy::Intercept(h) = &self.strategy {
-            pos("strategy.min_speed", h.min_speed, "m/s")?;
+        if let HeadingStrategy::Intercept(h) = &c.strategy {
+            positive("strategy.min_speed", h.min_speed, "m/s")?;
             if let Some(v) = h.nominal_speed {
-                pos("strategy.nominal_speed", v, "m/s")?;
+                positive("strategy.nominal_speed", v, "m/s")?;
             }
         }
+        Ok(())
+    }
+
+    /// What the simulator adds: the noise, the state filter and the disturbance.
+    fn check_sensing(&self) -> Result<(), ScenarioError> {
+        let ok = |x: T| x.is_finite() && x >= T::ZERO;
         if let Some(n) = &self.noise {
             for (f, x) in [("noise.position", n.position), ("noise.heading", n.heading)] {
-                if !(x.is_finite() && x >= T::ZERO) {
+                if !ok(x) {
                     return Err(ScenarioError::new(f, x, "finite and >= 0"));
                 }
             }
         }
         if let Some(e) = &self.estimator {
-            let ok = |x: T| x.is_finite() && x >= T::ZERO;
-            if !(ok(e.wheel_speed_std)
-                && ok(e.torque_std)
-                && ok(e.torque_fraction)
-                && ok(e.radius_scale_std)
-                && e.initial_std.iter().all(|s| ok(*s))
-                && e.fix_every >= 1)
-            {
+            let stds = [e.wheel_speed_std, e.torque_std, e.torque_fraction, e.radius_scale_std];
+            if !(stds.iter().chain(&e.initial_std).all(|s| ok(*s)) && e.fix_every >= 1) {
                 return Err(ScenarioError::new(
                     "estimator",
-                    super::error::listed(&[e.wheel_speed_std, e.torque_std, e.torque_fraction, e.radius_scale_std].map(Real::to_f64)),
+                    super::error::listed(&stds.map(Real::to_f64)),
                     "finite standard deviations >= 0 and fix_every >= 1 (wheel_speed_std, torque_std, torque_fraction, radius_scale_std)",
                 ));
             }
         }
         match self.disturbance {
             Disturbance::Constant { right, left } if !(right.is_finite() && left.is_finite()) => {
-                return Err(ScenarioError::new(
-                    "disturbance.right",
-                    format!("({right}, {left})"),
-                    "finite (N m)",
-                ));
+                Err(ScenarioError::new("disturbance.right", format!("({right}, {left})"), "finite (N m)"))
             }
-            Disturbance::Random { std, .. } if !(std.is_finite() && std >= T::ZERO) => {
-                return Err(ScenarioError::new("disturbance.std", std, "finite and >= 0 (N m)"));
+            Disturbance::Random { std, .. } if !ok(std) => {
+                Err(ScenarioError::new("disturbance.std", std, "finite and >= 0 (N m)"))
             }
-            _ => {}
+            _ => Ok(()),
         }
-        if let Some(b) = &self.command_bound {
-            pos("command_bound.v", b.v, "m/s")?;
-            pos("command_bound.w", b.w, "rad/s")?;
-        }
-        self.check_robot_side(&pos)?;
-        pos("thresholds.position", self.thresholds.position, "m")?;
-        pos("thresholds.heading", self.thresholds.heading, "rad")?;
-        pos("thresholds.reach_radius", self.thresholds.reach_radius, "m")?;
-        self.reference.check()?;
-        self.check_standoff()?;
-        self.check_reachable()
     }
 
     /// A robot whose speed limits are below the reference's own speed or turn rate can never
@@ -329,7 +254,7 @@ impl<T: Real> Scenario<T> {
     /// horizon, 200 times).
     fn check_reachable(&self) -> Result<(), ScenarioError> {
         use crate::trajectory::Trajectory;
-        let m = &self.limits.motion;
+        let m = &self.closed_loop.limits.motion;
         if m.v.is_none() && m.w.is_none() {
             return Ok(());
         }
@@ -340,7 +265,7 @@ impl<T: Real> Scenario<T> {
         };
         let (mut v, mut w) = ((T::ZERO, T::ZERO), (T::ZERO, T::ZERO));
         for k in 0..=200u32 {
-            let t = self.horizon * T::lit(f64::from(k) / 200.0);
+            let t = self.closed_loop.horizon * T::lit(f64::from(k) / 200.0);
             let s = path.sample(t);
             if s.v.abs() > v.0 {
                 v = (s.v.abs(), t);
@@ -367,11 +292,8 @@ impl<T: Real> Scenario<T> {
     /// The plant's loop, limits, latency and sensors. A dynamic plant's velocity loop runs at
     /// every integration step: `v_k+1 = v_k + K dt (v_c - v_k)` is deadbeat at `K dt = 1`,
     /// overshoots beyond and diverges from `K dt = 2`.
-    fn check_robot_side(
-        &self,
-        pos: &impl Fn(&str, T, &str) -> Result<(), ScenarioError>,
-    ) -> Result<(), ScenarioError> {
-        let m = &self.limits.motion;
+    fn check_robot_side(&self) -> Result<(), ScenarioError> {
+        let m = &self.closed_loop.limits.motion;
         let tau = self.target_sensing.map(|s| s.filter_time_constant);
         for (f, x, unit) in [
             ("limits.motion.v", m.v, "m/s"),
@@ -381,26 +303,27 @@ impl<T: Real> Scenario<T> {
             ("target_sensing.filter_time_constant", tau, "s"),
         ] {
             if let Some(x) = x {
-                pos(f, x, unit)?;
+                positive(f, x, unit)?;
             }
         }
         // A servo's K is 1 / its time constant, which the step must resolve: the same bound.
-        if self.plant_kind != PlantKind::Kinematic {
-            for (f, k) in
-                [("velocity_loop.k_v", self.velocity_loop.k_v), ("velocity_loop.k_w", self.velocity_loop.k_w)]
-            {
-                if k * self.dt > T::ONE {
+        if self.closed_loop.plant_kind != PlantKind::Kinematic {
+            for (f, k) in [
+                ("velocity_loop.k_v", self.closed_loop.velocity_loop.k_v),
+                ("velocity_loop.k_w", self.closed_loop.velocity_loop.k_w),
+            ] {
+                if k * self.closed_loop.dt > T::ONE {
                     let accepted = format!(
                         "K dt <= 1 (dt = {} s): the plant's velocity loop runs at every step",
-                        self.dt
+                        self.closed_loop.dt
                     );
                     return Err(ScenarioError::new(f, k, accepted));
                 }
             }
         }
-        if self.latency_ticks > crate::closed_loop::MAX_LATENCY_TICKS {
+        if self.closed_loop.latency_ticks > crate::closed_loop::MAX_LATENCY_TICKS {
             let accepted = format!("0 to {} control ticks", crate::closed_loop::MAX_LATENCY_TICKS);
-            return Err(ScenarioError::new("latency_ticks", self.latency_ticks, accepted));
+            return Err(ScenarioError::new("latency_ticks", self.closed_loop.latency_ticks, accepted));
         }
         if self.encoder_counts == Some(0) {
             return Err(ScenarioError::new("encoder_counts", 0, "at least 1 count per revolution"));
@@ -451,5 +374,14 @@ impl<T: Real> Scenario<T> {
             Some(v) if v != T::ZERO => self.standoff[0] / v.abs(),
             _ => T::ZERO,
         }
+    }
+}
+
+/// `x` finite and > 0, or the error for `field` naming its unit.
+fn positive<T: Real>(field: &str, x: T, unit: &str) -> Result<(), ScenarioError> {
+    if x.is_finite() && x > T::ZERO {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(field, x, format!("finite and > 0 ({unit})")))
     }
 }

@@ -184,7 +184,7 @@ impl LimitShares {
 impl RunSummary {
     /// The summary of metrics `m` of a run of `scenario`.
     pub fn new(title: &str, scenario: &Scenario<f64>, m: &Metrics<f64>) -> Self {
-        let c = &scenario.controller;
+        let c = &scenario.closed_loop.controller;
         let mut gains = Gains::default();
         for n in c.param_names() {
             if let Some(v) = c.param(n) {
@@ -194,8 +194,8 @@ impl RunSummary {
         Self {
             scenario: title.to_string(),
             controller: c.name().into(),
-            strategy: scenario.strategy.name().into(),
-            plant: scenario.plant_kind.name().into(),
+            strategy: scenario.closed_loop.strategy.name().into(),
+            plant: scenario.closed_loop.plant_kind.name().into(),
             gains,
             itse_tracking: m.tracking.itse,
             itse_control: m.control.itse,

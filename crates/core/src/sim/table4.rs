@@ -28,7 +28,8 @@ pub struct Reduction {
 /// use waylay_core::sim::{table4, time_reduction, RunSummary, Scenario, Simulation};
 /// use waylay_core::{HeadingKind, HeadingStrategy};
 /// let summary = |strategy: HeadingStrategy<f64>| {
-///     let s = Scenario { strategy, ..Scenario::paper() };
+///     let mut s = Scenario::paper();
+///     s.closed_loop.strategy = strategy;
 ///     let r = Simulation::new(s.clone()).unwrap().run(&mut ()).unwrap();
 ///     RunSummary::new("paper", &s, &r.metrics)
 /// };

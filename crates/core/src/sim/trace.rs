@@ -9,7 +9,7 @@ use std::vec::Vec;
 /// ```
 /// use waylay_core::sim::{Scenario, Simulation, Trace};
 /// let mut s = Scenario::<f64>::paper();
-/// s.horizon = 1.0;
+/// s.closed_loop.horizon = 1.0;
 /// let mut trace = Trace::new(10);
 /// Simulation::new(s).unwrap().run(&mut trace).unwrap();
 /// assert_eq!(trace.records.len(), 101); // 1000 steps / 10, plus t = 0

@@ -19,13 +19,14 @@ pub const QP_SOLVE_STEPS: f64 = 400.0;
 /// assert_eq!(run_work(&s), 10_000.0); // 10 s at 1 ms
 /// ```
 pub fn run_work(s: &Scenario<f64>) -> f64 {
-    let steps = (s.horizon / s.dt).ceil();
-    if s.controller.kind() != ControllerKind::Mpc {
+    let c = &s.closed_loop;
+    let steps = (c.horizon / c.dt).ceil();
+    if c.controller.kind() != ControllerKind::Mpc {
         return steps;
     }
-    let tick = s.dt * f64::from(s.control_every);
-    let period = s.controller.param("period").unwrap_or(tick).max(tick);
-    steps + QP_SOLVE_STEPS * (s.horizon / period).ceil()
+    let tick = c.dt * f64::from(c.control_every);
+    let period = c.controller.param("period").unwrap_or(tick).max(tick);
+    steps + QP_SOLVE_STEPS * (c.horizon / period).ceil()
 }
 
 #[cfg(test)]
@@ -36,10 +37,10 @@ mod tests {
     #[test]
     fn an_mpc_run_counts_its_solves() {
         let mut s = Scenario::<f64>::paper();
-        s.controller = Controller::Mpc(ModelPredictive::default());
+        s.closed_loop.controller = Controller::Mpc(ModelPredictive::default());
         // 10,000 steps and 500 solves at the default 20 ms period.
         assert_eq!(run_work(&s), 10_000.0 + 500.0 * QP_SOLVE_STEPS);
-        let _ = s.controller.set_param("period", 1e-4);
+        let _ = s.closed_loop.controller.set_param("period", 1e-4);
         // A period below the control tick solves once a tick.
         assert_eq!(run_work(&s), 10_000.0 + 10_000.0 * QP_SOLVE_STEPS);
     }

@@ -6,9 +6,9 @@
 //! use waylay_core::sim::Scenario;
 //! use waylay_core::sweep::{run_campaign, Dimension, Range, SweepSpec};
 //! let mut base = Scenario::<f64>::paper();
-//! base.horizon = 2.0;
+//! base.closed_loop.horizon = 2.0;
 //! let spec = SweepSpec { cases: 4, ..SweepSpec::default() }.with(Dimension::StartX, Range::new(4.0, 8.0));
-//! let configs = [(base.strategy, base.controller)];
+//! let configs = [(base.closed_loop.strategy, base.closed_loop.controller)];
 //! let rows = run_campaign(&spec, &base, &[], &configs);
 //! assert_eq!(rows.len(), 4);
 //! ```
@@ -283,31 +283,33 @@ pub fn apply(base: &Scenario<f64>, references: &[Reference<f64>], case: &Case) -
 /// Sets one dimension of `s` to `x` (the noise is set by [`apply`], both axes at once).
 fn apply_dimension(s: &mut Scenario<f64>, d: Dimension, x: f64) {
     match d {
-        Dimension::StartX => s.initial_pose.x = x,
-        Dimension::StartY => s.initial_pose.y = x,
-        Dimension::StartHeading => s.initial_pose.theta = x,
+        Dimension::StartX => s.closed_loop.initial.pose.x = x,
+        Dimension::StartY => s.closed_loop.initial.pose.y = x,
+        Dimension::StartHeading => s.closed_loop.initial.pose.theta = x,
         Dimension::SpeedRatio => {
             use crate::trajectory::Trajectory;
             let v_d = s.reference.sample(0.0).v.abs();
             if x > 0.0 && v_d > 0.0 {
-                s.limits.wheel_speed = Some(v_d / x / s.model.wheel_radius);
+                s.closed_loop.limits.wheel_speed = Some(v_d / x / s.closed_loop.model.wheel_radius);
             }
         }
         Dimension::MassScale => {
-            s.plant.mass = s.model.mass * x;
-            s.plant.platform_mass = s.model.platform_mass * x;
+            s.closed_loop.plant.mass = s.closed_loop.model.mass * x;
+            s.closed_loop.plant.platform_mass = s.closed_loop.model.platform_mass * x;
         }
-        Dimension::InertiaScale => s.plant.inertia = s.model.inertia * x,
-        Dimension::WheelRadiusScale => s.plant.wheel_radius = s.model.wheel_radius * x,
+        Dimension::InertiaScale => s.closed_loop.plant.inertia = s.closed_loop.model.inertia * x,
+        Dimension::WheelRadiusScale => {
+            s.closed_loop.plant.wheel_radius = s.closed_loop.model.wheel_radius * x
+        }
         Dimension::NoisePosition | Dimension::NoiseHeading => {}
-        Dimension::TorqueLimit => s.limits.torque = Some(x),
+        Dimension::TorqueLimit => s.closed_loop.limits.torque = Some(x),
         Dimension::ServoTimeConstantScale => {
-            s.velocity_loop.k_v /= x;
-            s.velocity_loop.k_w /= x;
+            s.closed_loop.velocity_loop.k_v /= x;
+            s.closed_loop.velocity_loop.k_w /= x;
         }
         Dimension::LatencyTicks => {
             let ticks = libm::round(x).clamp(0.0, f64::from(crate::closed_loop::MAX_LATENCY_TICKS));
-            s.latency_ticks = ticks as u32;
+            s.closed_loop.latency_ticks = ticks as u32;
         }
     }
 }
@@ -390,8 +392,9 @@ fn run_row(
     case: &Case,
     (strategy, controller): &(HeadingStrategy<f64>, Controller<f64>),
 ) -> RunRow {
-    let s = Scenario { strategy: *strategy, controller: *controller, ..scenario.clone() };
-    let start = s.initial_pose;
+    let mut s = scenario.clone();
+    (s.closed_loop.strategy, s.closed_loop.controller) = (*strategy, *controller);
+    let start = s.closed_loop.initial.pose;
     let outcome = Simulation::new(s)
         .map_err(|e| e.to_string())
         .and_then(|sim| sim.run(&mut ()).map_err(|e| e.to_string()));

@@ -39,7 +39,7 @@ impl Constraint {
 /// use waylay_core::sim::{Scenario, Simulation};
 /// use waylay_core::tune::{Constraint, Cost, Metric};
 /// let mut s = Scenario::<f64>::paper();
-/// s.horizon = 1.0;
+/// s.closed_loop.horizon = 1.0;
 /// let m = Simulation::new(s).unwrap().run(&mut ()).unwrap().metrics;
 /// let cost = Cost {
 ///     terms: vec![(Metric::ItseTracking, 1.0), (Metric::TorqueEnergy, 1e-5)],

@@ -36,8 +36,11 @@ impl GainObjective {
                 .scenarios()
                 .iter()
                 .map(|s| {
-                    let x: Vec<f64> =
-                        self.params().iter().map(|p| s.controller.param(&p.name).unwrap_or(p.min)).collect();
+                    let x: Vec<f64> = self
+                        .params()
+                        .iter()
+                        .map(|p| s.closed_loop.controller.param(&p.name).unwrap_or(p.min))
+                        .collect();
                     self.scenario_cost(s, &x).unwrap_or(self.penalty)
                 })
                 .collect();
@@ -67,7 +70,8 @@ impl GainObjective {
             let before = lower.clone();
             let outcomes = map_indices(batch, |i| {
                 let s = cases.get(i)?;
-                let case = self.run_case(s, x, |sim| self.proven_by(&before, i, sim, s.horizon, bound));
+                let case =
+                    self.run_case(s, x, |sim| self.proven_by(&before, i, sim, s.closed_loop.horizon, bound));
                 Some((i, case, self.count(case)))
             });
             let mut stopped = false;
@@ -75,7 +79,7 @@ impl GainObjective {
                 if case == Case::Stopped {
                     stopped = true;
                 } else if let Some(slot) = lower.get_mut(i) {
-                    let horizon = cases.get(i).map_or(0.0, |s| s.horizon);
+                    let horizon = cases.get(i).map_or(0.0, |s| s.closed_loop.horizon);
                     self.account(horizon, horizon);
                     *slot = cost;
                 }
@@ -84,7 +88,7 @@ impl GainObjective {
                 batches.get(k + 1..).unwrap_or_default().iter().flat_map(|b| b.iter().copied()).collect();
             if stopped || (!rest.is_empty() && self.aggregate_of(&mut lower.clone()) >= bound) {
                 for r in rest.iter().filter_map(|&r| cases.get(r)) {
-                    self.account(r.horizon, 0.0);
+                    self.account(r.closed_loop.horizon, 0.0);
                     self.count(Case::Stopped);
                 }
                 return Bounded::NotBelow;

@@ -96,7 +96,7 @@ pub fn default_params(controller: &crate::Controller<f64>) -> Vec<TunedParam> {
 /// use waylay_core::sim::Scenario;
 /// use waylay_core::tune::{Aggregate, GainObjective, Metric, Objective, TunedParam};
 /// let mut s = Scenario::<f64>::paper();
-/// s.horizon = 1.0;
+/// s.closed_loop.horizon = 1.0;
 /// let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
 /// let obj = GainObjective::new(vec![s], vec![p("g1"), p("g2")], Metric::ItseControl, Aggregate::Mean).unwrap();
 /// assert!(obj.cost(&[13.1741, 32.7398]).is_finite());
@@ -142,12 +142,12 @@ impl GainObjective {
         for (i, s) in scenarios.iter().enumerate() {
             s.check().map_err(|e| TuneError::new(format!("scenario {i}: {e}")))?;
             for p in &params {
-                if s.controller.param(&p.name).is_none() {
+                if s.closed_loop.controller.param(&p.name).is_none() {
                     return Err(TuneError::new(format!(
                         "tune.params: {} has no parameter `{}`; it has: {}",
-                        s.controller.name(),
+                        s.closed_loop.controller.name(),
                         p.name,
-                        s.controller.param_names().join(", ")
+                        s.closed_loop.controller.param_names().join(", ")
                     )));
                 }
             }
@@ -223,7 +223,7 @@ impl GainObjective {
         let mut s = scenario.clone();
         for (p, &v) in self.params.iter().zip(x) {
             // Existence was checked in `new`.
-            let _ = s.controller.set_param(&p.name, v);
+            let _ = s.closed_loop.controller.set_param(&p.name, v);
         }
         s
     }
@@ -260,7 +260,7 @@ impl GainObjective {
             return Case::Failed;
         }
         let s = self.apply(scenario, x);
-        let horizon = s.horizon;
+        let horizon = s.closed_loop.horizon;
         let Ok(mut sim) = Simulation::new(s) else { return Case::Failed };
         let mut steps = 0_u32;
         loop {
@@ -418,7 +418,7 @@ fn map_cases(cases: &[Scenario<f64>], f: impl Fn(usize, &Scenario<f64>) -> f64) 
 impl Objective for GainObjective {
     fn cost(&self, x: &[f64]) -> f64 {
         let mut costs = map_cases(&self.scenarios, |_, s| {
-            self.account(s.horizon, s.horizon);
+            self.account(s.closed_loop.horizon, s.closed_loop.horizon);
             self.count(self.run_case(s, x, |_| false))
         });
         self.aggregate_of(&mut costs)

@@ -3,6 +3,7 @@
 //! bounds, the crossover, and checkpoints of the other optimizer refused.
 
 use proptest::prelude::*;
+use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{CommandBound, Scenario};
 use waylay_core::tune::{
     Aggregate, Bounds, Evolution, GainObjective, Metric, Optimizer, Swarm, SwarmOptions, TunedParam,
@@ -51,8 +52,9 @@ fn rosenbrock_and_schwefel_optima_are_reached() {
 #[test]
 fn results_are_identical_whatever_the_thread_count() {
     let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
-    let mut s = Scenario { horizon: 1.0, ..Scenario::paper() };
-    s.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
+    let mut s =
+        Scenario { closed_loop: LoopConfig { horizon: 1.0, ..LoopConfig::paper() }, ..Scenario::paper() };
+    s.closed_loop.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
     let objective =
         GainObjective::new(vec![s], vec![p("g1"), p("g2")], Metric::ItseControl, Aggregate::Mean).unwrap();
     let options = SwarmOptions { max_iterations: Some(4), ..de(Evolution::default()) };

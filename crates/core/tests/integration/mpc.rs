@@ -2,7 +2,7 @@
 //! its bounds and rate bounds never exceeded, the same result for the same inputs, its own
 //! period, and the counted fallback.
 
-use waylay_core::closed_loop::StepRecord;
+use waylay_core::closed_loop::{LoopConfig, StepRecord};
 use waylay_core::sim::{Reference, Scenario, Simulation};
 use waylay_core::trajectory::{AnalyticTrajectory, Line};
 use waylay_core::{
@@ -12,8 +12,11 @@ use waylay_core::{
 fn mpc_on(reference: Reference<f64>) -> Scenario<f64> {
     Scenario {
         reference,
-        strategy: HeadingStrategy::Reference,
-        controller: Controller::mpc(),
+        closed_loop: LoopConfig {
+            strategy: HeadingStrategy::Reference,
+            controller: Controller::mpc(),
+            ..LoopConfig::paper()
+        },
         ..Scenario::paper()
     }
 }
@@ -38,7 +41,8 @@ fn bounds_and_rate_bounds_are_never_exceeded_and_the_command_changes_at_its_own_
     c.limits.w = Some(3.0);
     c.limits.accel = Some(8.0);
     c.limits.alpha = Some(20.0);
-    let s = Scenario { controller: Controller::Mpc(c), ..mpc_on(Scenario::paper().reference) };
+    let mut s = mpc_on(Scenario::paper().reference);
+    s.closed_loop.controller = Controller::Mpc(c);
     let mut commands = Vec::new();
     let mut seen = |r: &StepRecord<f64>| commands.push(r.command);
     Simulation::new(s).unwrap().run(&mut seen).unwrap();

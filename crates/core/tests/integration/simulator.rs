@@ -2,6 +2,7 @@
 //! paper's six runs, failures that say where, determinism.
 
 use core::f64::consts::PI;
+use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{
     CommandBound, Noise, PlantKind, ProfileKnot, Reference, Scenario, SimError, Simulation, SplinePath,
     Trace, VelocityProfile,
@@ -161,11 +162,20 @@ fn profile_with_constant_rates_is_a_circle() {
 fn ideal_kinematic_and_deadbeat_dynamic_plants_agree() {
     // K dt = 1 makes the held-acceleration velocity loop deadbeat: v reaches v_c in one step.
     let base = Scenario::<f64>::paper();
-    let kin = Simulation::new(Scenario { plant_kind: PlantKind::Kinematic, ..base.clone() })
-        .unwrap()
-        .run(&mut ())
-        .unwrap();
-    let fast = Scenario { velocity_loop: VelocityLoop { k_v: 1000.0, k_w: 1000.0 }, ..base };
+    let kin = Simulation::new(Scenario {
+        closed_loop: LoopConfig { plant_kind: PlantKind::Kinematic, ..base.closed_loop },
+        ..base.clone()
+    })
+    .unwrap()
+    .run(&mut ())
+    .unwrap();
+    let fast = Scenario {
+        closed_loop: LoopConfig {
+            velocity_loop: VelocityLoop { k_v: 1000.0, k_w: 1000.0 },
+            ..base.closed_loop
+        },
+        ..base
+    };
     let dyn_ = Simulation::new(fast).unwrap().run(&mut ()).unwrap();
     let (a, b) = (kin.metrics.tracking.itse, dyn_.metrics.tracking.itse);
     assert!((a - b).abs() < 0.02 * a, "ITSE kinematic {a} vs dynamic {b}");
@@ -180,8 +190,11 @@ fn paper_six() -> Vec<Scenario<f64>> {
     for (heading, s) in waylay_core::HeadingKind::PAPER.into_iter().zip(strategies) {
         for kind in [waylay_core::ControllerKind::SlidingMode, waylay_core::ControllerKind::Backstepping] {
             out.push(Scenario {
-                strategy: s,
-                controller: Controller::paper_tuned(kind, heading),
+                closed_loop: LoopConfig {
+                    strategy: s,
+                    controller: Controller::paper_tuned(kind, heading),
+                    ..LoopConfig::paper()
+                },
                 ..Scenario::paper()
             });
         }
@@ -224,7 +237,13 @@ fn noise_is_seeded() {
 
 #[test]
 fn command_bound_stops_the_run_with_time_and_quantity() {
-    let s = Scenario { command_bound: Some(CommandBound { v: 1.0, w: 100.0 }), ..Scenario::<f64>::paper() };
+    let s = Scenario {
+        closed_loop: LoopConfig {
+            command_bound: Some(CommandBound { v: 1.0, w: 100.0 }),
+            ..LoopConfig::paper()
+        },
+        ..Scenario::<f64>::paper()
+    };
     match Simulation::new(s).unwrap().run(&mut ()) {
         Err(SimError::CommandBound { time, quantity, value, bound }) => {
             assert_eq!((time, quantity, bound), (0.0, "v_c", 1.0));
@@ -253,7 +272,10 @@ fn non_finite_state_stops_with_time_and_quantity() {
 
 #[test]
 fn trace_records_every_quantity_and_decimates() {
-    let s = Scenario { horizon: 1.0, ..Scenario::<f64>::paper() };
+    let s = Scenario {
+        closed_loop: LoopConfig { horizon: 1.0, ..LoopConfig::paper() },
+        ..Scenario::<f64>::paper()
+    };
     let (result, trace): (_, Trace<f64>) = Simulation::new(s).unwrap().run_traced(7).unwrap();
     let n = trace.records.len();
     assert_eq!(n, 1000 / 7 + 1 + 1, "every 7th of 1001 samples and the last");

@@ -1,6 +1,7 @@
 //! Robustness campaigns (issue 9): the summary is the per-run results aggregated, and the rows do
 //! not depend on the number of threads.
 
+use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{Reference, Scenario};
 use waylay_core::sweep::{quantile, run_campaign, summarize, Dimension, Range, RunRow, SweepMode, SweepSpec};
 use waylay_core::trajectory::{AnalyticTrajectory, Line};
@@ -10,7 +11,10 @@ use waylay_core::{Controller, HeadingStrategy};
 type Campaign = (SweepSpec, Scenario<f64>, Vec<Reference<f64>>, Vec<(HeadingStrategy<f64>, Controller<f64>)>);
 
 fn small() -> Campaign {
-    let base = Scenario { horizon: 3.0, ..Scenario::<f64>::paper() };
+    let base = Scenario {
+        closed_loop: LoopConfig { horizon: 3.0, ..LoopConfig::paper() },
+        ..Scenario::<f64>::paper()
+    };
     let spec = SweepSpec { cases: 12, seed: 5, ..SweepSpec::default() }
         .with(Dimension::StartX, Range::new(-6.0, 6.0))
         .with(Dimension::StartY, Range::new(-6.0, 6.0))

@@ -2,6 +2,7 @@
 //! checkpoint and resume, stall, non-finite costs, and tuning gains on the paper's scenario.
 
 use proptest::prelude::*;
+use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{CommandBound, Scenario};
 use waylay_core::tune::{
     Aggregate, Bounds, GainObjective, Metric, Objective, StopReason, Swarm, SwarmOptions, TunedParam,
@@ -53,15 +54,18 @@ fn known_optima_are_reached() {
 }
 
 fn short_paper(strategy: HeadingStrategy<f64>) -> Scenario<f64> {
-    Scenario { horizon: 1.0, strategy, ..Scenario::paper() }
+    Scenario {
+        closed_loop: LoopConfig { horizon: 1.0, strategy, ..LoopConfig::paper() },
+        ..Scenario::paper()
+    }
 }
 
 fn gains(controller: Controller<f64>) -> GainObjective {
     let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 100.0 };
     let names: [&str; 2] = if controller.name() == "sliding_mode" { ["g1", "g2"] } else { ["a", "bd"] };
     let mut s = short_paper(HeadingStrategy::intercept());
-    s.controller = controller;
-    s.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
+    s.closed_loop.controller = controller;
+    s.closed_loop.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
     GainObjective::new(vec![s], names.iter().map(|n| p(n)).collect(), Metric::ItseControl, Aggregate::Mean)
         .unwrap()
 }
@@ -226,9 +230,12 @@ fn robust_from(
     let cases = starts
         .iter()
         .map(|&(x, y, theta)| {
-            let mut s = Scenario { horizon: 2.0, ..Scenario::paper() };
-            s.initial_pose = waylay_core::Pose { x, y, theta };
-            s.limits.torque = Some(40.0);
+            let mut s = Scenario {
+                closed_loop: LoopConfig { horizon: 2.0, ..LoopConfig::paper() },
+                ..Scenario::paper()
+            };
+            s.closed_loop.initial.pose = waylay_core::Pose { x, y, theta };
+            s.closed_loop.limits.torque = Some(40.0);
             s
         })
         .collect();

@@ -16,8 +16,12 @@ fn records(config: LoopConfig<f64>) -> Vec<StepRecord<f64>> {
 #[test]
 fn a_command_arrives_latency_ticks_late_and_the_robot_holds_its_start_until_then() {
     // The kinematic plant takes the command it holds as its velocity: at tick k, tick k-2's.
-    let config =
-        LoopConfig { plant_kind: PlantKind::Kinematic, latency_ticks: 2, steps: 200, ..LoopConfig::paper() };
+    let config = LoopConfig {
+        plant_kind: PlantKind::Kinematic,
+        latency_ticks: 2,
+        horizon: 0.2,
+        ..LoopConfig::paper()
+    };
     let seen = records(config);
     assert_eq!((seen[0].velocity, seen[1].velocity), (Velocity::default(), Velocity::default()));
     for k in 2..seen.len() - 1 {
@@ -33,7 +37,7 @@ fn the_servo_lags_at_every_step_between_ticks_of_a_slow_command() {
         plant_kind: PlantKind::Servo,
         velocity_loop: waylay_core::VelocityLoop { k_v: 20.0, k_w: 20.0 },
         control_every: 100,
-        steps: 300,
+        horizon: 0.3,
         ..LoopConfig::paper()
     };
     let seen = records(config);
@@ -55,7 +59,7 @@ proptest! {
         wheel in 5.0f64..80.0, v in 0.3f64..3.0, w in 0.3f64..3.0, accel in 0.5f64..20.0, alpha in 0.5f64..50.0,
         every in 1u32..60, latency in 0u32..4,
     ) {
-        let mut config = LoopConfig { plant_kind: plant, control_every: every, latency_ticks: latency, steps: 3000, ..LoopConfig::paper() };
+        let mut config = LoopConfig { plant_kind: plant, control_every: every, latency_ticks: latency, horizon: 3.0, ..LoopConfig::paper() };
         config.limits.wheel_speed = Some(wheel);
         config.limits.motion = CommandLimits { v: Some(v), w: Some(w), accel: Some(accel), alpha: Some(alpha) };
         if plant == PlantKind::Servo {
@@ -87,7 +91,7 @@ proptest! {
         every in 1u32..20,
         latency in 0u32..3,
     ) {
-        let config = LoopConfig { plant_kind: plant, control_every: every, latency_ticks: latency, steps: 600, ..LoopConfig::paper() };
+        let config = LoopConfig { plant_kind: plant, control_every: every, latency_ticks: latency, horizon: 0.6, ..LoopConfig::paper() };
         let own = records(config);
         let mut tracker = config.tracker();
         let mut run = ClosedLoop::new(config, Circle::paper());
