@@ -79,8 +79,8 @@ pub use heading::{
     ProportionalNavigation, PurePursuit, RateSource, TargetState, MAX_PREVIEW_SAMPLES,
 };
 pub use model::{
-    DynamicController, DynamicState, Odometry, Pose, RobotParams, TorqueCommand, Torques, Velocity,
-    VelocityLoop, WheelSpeeds,
+    DynamicController, DynamicState, Odometry, Pose, RobotField, RobotParams, TorqueCommand, Torques,
+    Velocity, VelocityLoop, WheelSpeeds,
 };
 pub use posture_error::PostureError;
 pub use real::Real;

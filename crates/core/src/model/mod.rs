@@ -13,4 +13,4 @@ pub use dynamic_controller::{DynamicController, TorqueCommand, VelocityLoop};
 pub use dynamics::{DynamicState, Torques};
 pub use kinematics::{Pose, Velocity, WheelSpeeds};
 pub use odometry::Odometry;
-pub use params::RobotParams;
+pub use params::{RobotField, RobotParams};

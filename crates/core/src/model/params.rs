@@ -59,31 +59,76 @@ impl<T: Real> RobotParams<T> {
     }
 
     /// Checks that every parameter is finite and physical (lengths, masses and inertias positive,
-    /// `I_w >= 0`, `0 < m_c <= m`); returns the name of the first offending field.
-    pub fn check(&self) -> Result<(), &'static str> {
+    /// `I_w >= 0`, `0 < m_c <= m`); returns the first offending field.
+    pub fn check(&self) -> Result<(), RobotField> {
         let pos = |x: T| x.is_finite() && x > T::ZERO;
-        if !pos(self.half_track) {
-            return Err("half_track");
+        let refused = [
+            (RobotField::HalfTrack, !pos(self.half_track)),
+            (RobotField::WheelRadius, !pos(self.wheel_radius)),
+            (RobotField::Mass, !pos(self.mass)),
+            (RobotField::PlatformMass, !pos(self.platform_mass) || self.platform_mass > self.mass),
+            (RobotField::Inertia, !pos(self.inertia)),
+            (RobotField::WheelInertia, !self.wheel_inertia.is_finite() || self.wheel_inertia < T::ZERO),
+            (RobotField::ComOffset, !self.com_offset.is_finite()),
+        ];
+        refused.into_iter().find(|(_, bad)| *bad).map_or(Ok(()), |(field, _)| Err(field))
+    }
+}
+
+/// A parameter of [`RobotParams`], as [`RobotParams::check`] names the first one it refuses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotField {
+    /// `L` (m).
+    HalfTrack,
+    /// `R` (m).
+    WheelRadius,
+    /// `m` (kg).
+    Mass,
+    /// `m_c` (kg).
+    PlatformMass,
+    /// `I` (kg m^2).
+    Inertia,
+    /// `I_w` (kg m^2).
+    WheelInertia,
+    /// `d` (m).
+    ComOffset,
+}
+
+impl RobotField {
+    /// The field's name in [`RobotParams`].
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::HalfTrack => "half_track",
+            Self::WheelRadius => "wheel_radius",
+            Self::Mass => "mass",
+            Self::PlatformMass => "platform_mass",
+            Self::Inertia => "inertia",
+            Self::WheelInertia => "wheel_inertia",
+            Self::ComOffset => "com_offset",
         }
-        if !pos(self.wheel_radius) {
-            return Err("wheel_radius");
+    }
+
+    /// What [`RobotParams::check`] accepts for it.
+    pub const fn accepted(self) -> &'static str {
+        match self {
+            Self::PlatformMass => "0 < platform_mass <= mass (kg)",
+            Self::WheelInertia => "finite and >= 0 (kg m^2)",
+            Self::ComOffset => "finite (m)",
+            _ => "finite and > 0",
         }
-        if !pos(self.mass) {
-            return Err("mass");
+    }
+
+    /// Its value in `p`.
+    pub fn of<T: Copy>(self, p: &RobotParams<T>) -> T {
+        match self {
+            Self::HalfTrack => p.half_track,
+            Self::WheelRadius => p.wheel_radius,
+            Self::Mass => p.mass,
+            Self::PlatformMass => p.platform_mass,
+            Self::Inertia => p.inertia,
+            Self::WheelInertia => p.wheel_inertia,
+            Self::ComOffset => p.com_offset,
         }
-        if !pos(self.platform_mass) || self.platform_mass > self.mass {
-            return Err("platform_mass");
-        }
-        if !pos(self.inertia) {
-            return Err("inertia");
-        }
-        if !self.wheel_inertia.is_finite() || self.wheel_inertia < T::ZERO {
-            return Err("wheel_inertia");
-        }
-        if !self.com_offset.is_finite() {
-            return Err("com_offset");
-        }
-        Ok(())
     }
 }
 

@@ -161,22 +161,8 @@ impl<T: Real> Scenario<T> {
     fn check_robots(&self) -> Result<(), ScenarioError> {
         for (prefix, p) in [("model", &self.closed_loop.model), ("plant", &self.closed_loop.plant)] {
             if let Err(field) = p.check() {
-                let value = match field {
-                    "half_track" => p.half_track,
-                    "wheel_radius" => p.wheel_radius,
-                    "mass" => p.mass,
-                    "platform_mass" => p.platform_mass,
-                    "inertia" => p.inertia,
-                    "wheel_inertia" => p.wheel_inertia,
-                    _ => p.com_offset,
-                };
-                let accepted = match field {
-                    "platform_mass" => "0 < platform_mass <= mass (kg)",
-                    "wheel_inertia" => "finite and >= 0 (kg m^2)",
-                    "com_offset" => "finite (m)",
-                    _ => "finite and > 0",
-                };
-                return Err(ScenarioError::new(format!("{prefix}.{field}"), value, accepted));
+                let name = format!("{prefix}.{}", field.name());
+                return Err(ScenarioError::new(name, field.of(p), field.accepted()));
             }
         }
         Ok(())
