@@ -228,51 +228,19 @@ pub fn load_str(file: &str, text: &str) -> Result<ScenarioFile, InputError> {
 
 fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputError> {
     let name = root.text(&sections::NAME)?;
-    let sim = run::read_simulation(&root.section("simulation")?)?;
-    let robot = robot::read(&root.section("robot")?)?;
-    let plant = plant::read(&root.section("plant")?, &robot.model, sim.dt)?;
-    let (reference, standoff) = reference::read(&root.section("reference")?, sim.horizon, sim.dt)?;
-    let estimator = estimator::read(&root.section("estimator")?)?;
-    let heading = control::read_heading(&root.section("heading")?)?;
-    let controller = control::read_controller(&root.section("controller")?)?;
-    let thresholds = run::read_metrics(&root.section("metrics")?)?;
-    let tune = tune::read(&root.section("tune")?, &controller, plant.kind)?;
-    let closed_loop = LoopConfig {
-        model: robot.model,
-        plant: plant.params,
-        plant_kind: plant.kind,
-        velocity_loop: plant.velocity_loop,
-        limits: robot.limits,
-        initial: DynamicState { pose: robot.initial_pose, velocity: robot.initial_velocity },
-        strategy: heading.params.strategy(heading.kind),
-        controller,
-        rate_source: heading.rate,
-        dt: sim.dt,
-        horizon: sim.horizon,
-        control_every: sim.control_every,
-        latency_ticks: plant.latency_ticks,
-        command_bound: sim.command_bound,
-        thresholds,
-    };
-    let scenario = Scenario {
-        closed_loop,
-        reference,
-        noise: plant.noise,
-        encoder_counts: plant.encoder_counts,
-        target_sensing: plant.target_sensing,
-        standoff,
-        estimator,
-        disturbance: plant.disturbance,
-    };
+    let run = RunSections::read(root)?;
+    let tune = tune::read(&root.section("tune")?, &run.controller, run.plant.kind)?;
+    let scenario = run.scenario();
     let controller_of =
-        |k: ControllerKind| if k == controller.kind() { controller } else { Controller::of_kind(k) };
+        |k: ControllerKind| if k == run.controller.kind() { run.controller } else { Controller::of_kind(k) };
+    let (horizon, dt) = (run.sim.horizon, run.sim.dt);
     let sweep = if root.has("sweep") {
-        Some(sweep::read(&root.section("sweep")?, &heading.params, &controller_of, sim.horizon, sim.dt)?)
+        Some(sweep::read(&root.section("sweep")?, &run.heading.params, &controller_of, horizon, dt)?)
     } else {
         None
     };
-    refuse_load_dimensions(src, plant.kind, tune.robust.as_ref(), "tune.robust")?;
-    refuse_load_dimensions(src, plant.kind, sweep.as_ref().map(|s| &s.spec), "sweep")?;
+    refuse_load_dimensions(src, run.plant.kind, tune.robust.as_ref(), "tune.robust")?;
+    refuse_load_dimensions(src, run.plant.kind, sweep.as_ref().map(|s| &s.spec), "sweep")?;
     let mut top = vec![sections::NAME];
     top.extend(sections::SECTIONS);
     root.finish(&top)?;
@@ -290,11 +258,74 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
         source: src.text.to_string(),
         name,
         scenario,
-        heading: heading.params,
-        trace_decimation: sim.trace_decimation,
+        heading: run.heading.params,
+        trace_decimation: run.sim.trace_decimation,
         tune,
         sweep,
     })
+}
+
+/// The sections that make one run, read in the file's order of sections.
+struct RunSections {
+    sim: run::Run,
+    robot: robot::Robot,
+    plant: plant::Plant,
+    reference: (waylay_core::sim::Reference<f64>, [f64; 2]),
+    estimator: Option<waylay_core::sim::Estimator<f64>>,
+    heading: control::Heading,
+    controller: Controller<f64>,
+    thresholds: waylay_core::closed_loop::Thresholds<f64>,
+}
+
+impl RunSections {
+    fn read(root: &Table<'_>) -> Result<Self, InputError> {
+        let sim = run::read_simulation(&root.section("simulation")?)?;
+        let robot = robot::read(&root.section("robot")?)?;
+        let plant = plant::read(&root.section("plant")?, &robot.model, sim.dt)?;
+        let reference = reference::read(&root.section("reference")?, sim.horizon, sim.dt)?;
+        Ok(Self {
+            estimator: estimator::read(&root.section("estimator")?)?,
+            heading: control::read_heading(&root.section("heading")?)?,
+            controller: control::read_controller(&root.section("controller")?)?,
+            thresholds: run::read_metrics(&root.section("metrics")?)?,
+            sim,
+            robot,
+            plant,
+            reference,
+        })
+    }
+
+    /// The simulator's scenario of these sections.
+    fn scenario(&self) -> Scenario<f64> {
+        let (robot, plant, sim, heading) = (&self.robot, &self.plant, &self.sim, &self.heading);
+        let closed_loop = LoopConfig {
+            model: robot.model,
+            plant: plant.params,
+            plant_kind: plant.kind,
+            velocity_loop: plant.velocity_loop,
+            limits: robot.limits,
+            initial: DynamicState { pose: robot.initial_pose, velocity: robot.initial_velocity },
+            strategy: heading.params.strategy(heading.kind),
+            controller: self.controller,
+            rate_source: heading.rate,
+            dt: sim.dt,
+            horizon: sim.horizon,
+            control_every: sim.control_every,
+            latency_ticks: plant.latency_ticks,
+            command_bound: sim.command_bound,
+            thresholds: self.thresholds,
+        };
+        Scenario {
+            closed_loop,
+            reference: self.reference.0.clone(),
+            noise: plant.noise,
+            encoder_counts: plant.encoder_counts,
+            target_sensing: plant.target_sensing,
+            standoff: self.reference.1,
+            estimator: self.estimator,
+            disturbance: plant.disturbance,
+        }
+    }
 }
 
 /// A servo plant's motion does not depend on its mass or inertia: varying them would vary
