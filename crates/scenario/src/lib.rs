@@ -229,18 +229,19 @@ pub fn load_str(file: &str, text: &str) -> Result<ScenarioFile, InputError> {
 fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputError> {
     let name = root.text(&sections::NAME)?;
     let run = RunSections::read(root)?;
-    let tune = tune::read(&root.section("tune")?, &run.controller, run.plant.kind)?;
-    let scenario = run.scenario();
+    let (controller, plant, heading) = (run.controller, run.plant.kind, run.heading.params);
+    let (horizon, dt, trace_decimation) = (run.sim.horizon, run.sim.dt, run.sim.trace_decimation);
+    let tune = tune::read(&root.section("tune")?, &controller, plant)?;
+    let scenario = run.into_scenario();
     let controller_of =
-        |k: ControllerKind| if k == run.controller.kind() { run.controller } else { Controller::of_kind(k) };
-    let (horizon, dt) = (run.sim.horizon, run.sim.dt);
+        |k: ControllerKind| if k == controller.kind() { controller } else { Controller::of_kind(k) };
     let sweep = if root.has("sweep") {
-        Some(sweep::read(&root.section("sweep")?, &run.heading.params, &controller_of, horizon, dt)?)
+        Some(sweep::read(&root.section("sweep")?, &heading, &controller_of, horizon, dt)?)
     } else {
         None
     };
-    refuse_load_dimensions(src, run.plant.kind, tune.robust.as_ref(), "tune.robust")?;
-    refuse_load_dimensions(src, run.plant.kind, sweep.as_ref().map(|s| &s.spec), "sweep")?;
+    refuse_load_dimensions(src, plant, tune.robust.as_ref(), "tune.robust")?;
+    refuse_load_dimensions(src, plant, sweep.as_ref().map(|s| &s.spec), "sweep")?;
     let mut top = vec![sections::NAME];
     top.extend(sections::SECTIONS);
     root.finish(&top)?;
@@ -258,8 +259,8 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
         source: src.text.to_string(),
         name,
         scenario,
-        heading: run.heading.params,
-        trace_decimation: run.sim.trace_decimation,
+        heading,
+        trace_decimation,
         tune,
         sweep,
     })
@@ -296,7 +297,7 @@ impl RunSections {
     }
 
     /// The simulator's scenario of these sections.
-    fn scenario(&self) -> Scenario<f64> {
+    fn into_scenario(self) -> Scenario<f64> {
         let (robot, plant, sim, heading) = (&self.robot, &self.plant, &self.sim, &self.heading);
         let closed_loop = LoopConfig {
             model: robot.model,
@@ -317,7 +318,7 @@ impl RunSections {
         };
         Scenario {
             closed_loop,
-            reference: self.reference.0.clone(),
+            reference: self.reference.0,
             noise: plant.noise,
             encoder_counts: plant.encoder_counts,
             target_sensing: plant.target_sensing,

@@ -62,16 +62,28 @@ impl<T: Real> RobotParams<T> {
     /// `I_w >= 0`, `0 < m_c <= m`); returns the first offending field.
     pub fn check(&self) -> Result<(), RobotField> {
         let pos = |x: T| x.is_finite() && x > T::ZERO;
-        let refused = [
-            (RobotField::HalfTrack, !pos(self.half_track)),
-            (RobotField::WheelRadius, !pos(self.wheel_radius)),
-            (RobotField::Mass, !pos(self.mass)),
-            (RobotField::PlatformMass, !pos(self.platform_mass) || self.platform_mass > self.mass),
-            (RobotField::Inertia, !pos(self.inertia)),
-            (RobotField::WheelInertia, !self.wheel_inertia.is_finite() || self.wheel_inertia < T::ZERO),
-            (RobotField::ComOffset, !self.com_offset.is_finite()),
-        ];
-        refused.into_iter().find(|(_, bad)| *bad).map_or(Ok(()), |(field, _)| Err(field))
+        if !pos(self.half_track) {
+            return Err(RobotField::HalfTrack);
+        }
+        if !pos(self.wheel_radius) {
+            return Err(RobotField::WheelRadius);
+        }
+        if !pos(self.mass) {
+            return Err(RobotField::Mass);
+        }
+        if !pos(self.platform_mass) || self.platform_mass > self.mass {
+            return Err(RobotField::PlatformMass);
+        }
+        if !pos(self.inertia) {
+            return Err(RobotField::Inertia);
+        }
+        if !self.wheel_inertia.is_finite() || self.wheel_inertia < T::ZERO {
+            return Err(RobotField::WheelInertia);
+        }
+        if !self.com_offset.is_finite() {
+            return Err(RobotField::ComOffset);
+        }
+        Ok(())
     }
 }
 

@@ -216,7 +216,8 @@ impl<T: Real> Scenario<T> {
         }
         if let Some(e) = &self.estimator {
             let stds = [e.wheel_speed_std, e.torque_std, e.torque_fraction, e.radius_scale_std];
-            if !(stds.iter().chain(&e.initial_std).all(|s| ok(*s)) && e.fix_every >= 1) {
+            let all_ok = |xs: &[T]| xs.iter().all(|x| ok(*x));
+            if !(all_ok(&stds) && all_ok(&e.initial_std) && e.fix_every >= 1) {
                 return Err(ScenarioError::new(
                     "estimator",
                     super::error::listed(&stds.map(Real::to_f64)),
