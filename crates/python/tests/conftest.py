@@ -16,8 +16,10 @@ def root():
 
 @pytest.fixture(scope="session")
 def cli():
-    """The command line, as `cargo test` builds it."""
-    subprocess.run(["cargo", "build", "-q", "-p", "waylay-cli"], cwd=ROOT, check=True)
+    """The command line, as `cargo test` builds it: after the test command this is fresh at once,
+    where `cargo build -p waylay-cli` would resolve other features and rebuild half the
+    workspace (3.8 min of the suite's 4.5 in a run here)."""
+    subprocess.run(["cargo", "test", "-q", "--workspace", "--no-run"], cwd=ROOT, check=True)
     return ROOT / "target" / "debug" / "waylay"
 
 

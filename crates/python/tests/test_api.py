@@ -198,8 +198,11 @@ def test_ctrl_c_raises_keyboard_interrupt_within_a_fraction_of_a_second(root, ca
     import sys
     import time
 
+    # The child handles Ctrl-C as an interactive Python does, even where this test was started
+    # with SIGINT ignored (a job in the background of a shell without job control).
     code = (
-        "import sys, time, waylay\n"
+        "import signal, sys, time, waylay\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         f"s = waylay.load({str(root / 'scenarios' / 'real-robot.toml')!r})\n"
         "print('started', flush=True)\n"
         "try:\n"
