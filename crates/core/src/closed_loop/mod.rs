@@ -121,6 +121,12 @@ impl<T: Real> LoopConfig<T> {
         }
     }
 
+    /// The control period, `dt` times `control_every` (s; 0 ticks count as 1).
+    #[inline]
+    pub fn control_period(&self) -> T {
+        self.dt * T::lit(f64::from(self.control_every.max(1)))
+    }
+
     /// The control chain this configuration runs, reset: its heading, its controller told the
     /// robot's limits, and the dynamic controller (eq. 8) on the model with them.
     pub fn tracker(&self) -> Tracker<T> {
@@ -426,7 +432,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let cfg = &self.config;
         let target = self.reference.sample(t);
         let tick_now = self.next_is_control_tick();
-        let period = cfg.dt * T::lit((cfg.control_every.max(1)) as f64);
+        let period = cfg.control_period();
         let fail = |quantity| SimError::NonFinite { time: t.to_f64(), quantity };
         if !(target.pose.is_finite() && target.v.is_finite() && target.w.is_finite()) {
             return Err(fail("reference"));

@@ -131,9 +131,7 @@ impl<T: Real> Simulation<T> {
         let [sp, sh] = spec.initial_std;
         let floor = |std: T| std.sq().max(T::lit(1e-12));
         let (vp, vh, vv, vr) = (floor(sp), floor(sh), T::lit(1e-6), floor(spec.radius_scale_std));
-        let initial =
-            DynamicState { pose: s.closed_loop.initial.pose, velocity: s.closed_loop.initial.velocity };
-        DynamicEkf::new(initial, [vp, vp, vh, vv, vv, vr], s.closed_loop.model, noise)
+        DynamicEkf::new(s.closed_loop.initial, [vp, vp, vh, vv, vv, vr], s.closed_loop.model, noise)
     }
 
     /// What the controller sees at this control tick through the filter: the commanded torques
@@ -146,8 +144,7 @@ impl<T: Real> Simulation<T> {
     ) -> Option<Measurement<T>> {
         let truth = *self.run.state();
         let plant = self.scenario.closed_loop.plant;
-        let period =
-            self.scenario.closed_loop.dt * T::lit(f64::from(self.scenario.closed_loop.control_every.max(1)));
+        let period = self.scenario.closed_loop.control_period();
         let torques = self.run.commanded_torques();
         let f = self.filter.as_mut()?;
         if f.ticks > 0 {
@@ -234,7 +231,7 @@ impl<T: Real> Simulation<T> {
     /// the filter when there is one; the encoders' velocity; the sensed target.
     fn measure(&mut self) -> Option<Measurement<T>> {
         let s = &self.scenario;
-        let period = s.closed_loop.dt * T::lit(f64::from(s.closed_loop.control_every.max(1)));
+        let period = s.closed_loop.control_period();
         let pose = self.run.state().pose;
         let noisy = s.noise.map(|n| {
             Pose::new(

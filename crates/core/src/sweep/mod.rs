@@ -282,34 +282,33 @@ pub fn apply(base: &Scenario<f64>, references: &[Reference<f64>], case: &Case) -
 
 /// Sets one dimension of `s` to `x` (the noise is set by [`apply`], both axes at once).
 fn apply_dimension(s: &mut Scenario<f64>, d: Dimension, x: f64) {
+    let c = &mut s.closed_loop;
     match d {
-        Dimension::StartX => s.closed_loop.initial.pose.x = x,
-        Dimension::StartY => s.closed_loop.initial.pose.y = x,
-        Dimension::StartHeading => s.closed_loop.initial.pose.theta = x,
+        Dimension::StartX => c.initial.pose.x = x,
+        Dimension::StartY => c.initial.pose.y = x,
+        Dimension::StartHeading => c.initial.pose.theta = x,
         Dimension::SpeedRatio => {
             use crate::trajectory::Trajectory;
             let v_d = s.reference.sample(0.0).v.abs();
             if x > 0.0 && v_d > 0.0 {
-                s.closed_loop.limits.wheel_speed = Some(v_d / x / s.closed_loop.model.wheel_radius);
+                c.limits.wheel_speed = Some(v_d / x / c.model.wheel_radius);
             }
         }
         Dimension::MassScale => {
-            s.closed_loop.plant.mass = s.closed_loop.model.mass * x;
-            s.closed_loop.plant.platform_mass = s.closed_loop.model.platform_mass * x;
+            c.plant.mass = c.model.mass * x;
+            c.plant.platform_mass = c.model.platform_mass * x;
         }
-        Dimension::InertiaScale => s.closed_loop.plant.inertia = s.closed_loop.model.inertia * x,
-        Dimension::WheelRadiusScale => {
-            s.closed_loop.plant.wheel_radius = s.closed_loop.model.wheel_radius * x
-        }
+        Dimension::InertiaScale => c.plant.inertia = c.model.inertia * x,
+        Dimension::WheelRadiusScale => c.plant.wheel_radius = c.model.wheel_radius * x,
         Dimension::NoisePosition | Dimension::NoiseHeading => {}
-        Dimension::TorqueLimit => s.closed_loop.limits.torque = Some(x),
+        Dimension::TorqueLimit => c.limits.torque = Some(x),
         Dimension::ServoTimeConstantScale => {
-            s.closed_loop.velocity_loop.k_v /= x;
-            s.closed_loop.velocity_loop.k_w /= x;
+            c.velocity_loop.k_v /= x;
+            c.velocity_loop.k_w /= x;
         }
         Dimension::LatencyTicks => {
             let ticks = libm::round(x).clamp(0.0, f64::from(crate::closed_loop::MAX_LATENCY_TICKS));
-            s.closed_loop.latency_ticks = ticks as u32;
+            c.latency_ticks = ticks as u32;
         }
     }
 }
