@@ -139,7 +139,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("name = 5\n", "name: 5 is not accepted", ":1:8"),
     ("name = \"a\\u0007b\"\n", "name: \"a\\u{7}b\" is not accepted", ":1:8"),
     ("[heading]\nstrategy = \"lineofsight\"\n", "heading.strategy: \"lineofsight\" is not accepted: expected one of \"reference\", \"line_of_sight\", \"intercept\", \"pure_pursuit\" or \"proportional_navigation\"", ":2:12"),
-    ("[robot]\nplatform_mass = 9.0\n", "robot.platform_mass: 9 is not accepted: expected 0 < platform_mass <= mass (4.5 kg)", ":2:17"),
+    ("[robot]\nplatform_mass = 9.0\n", "robot.platform_mass: 9 is not accepted: expected 0 < platform_mass <= mass (kg); mass = 4.5 kg", ":2:17"),
     ("[reference]\nkind = \"profile\"\nknots = [[1, 1, 0]]\n", "reference.knots[0].t", ":3:"),
     ("[reference]\nkind = \"profile\"\nknots = [[0, 1, 0], [0, 2, 0]]\n", "reference.knots[1].t", ":3:"),
     ("[reference]\nkind = \"spline\"\nwaypoints = [[0, 0]]\n", "reference.waypoints", ":3:"),

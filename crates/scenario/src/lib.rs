@@ -247,7 +247,7 @@ fn read_file(root: &Table<'_>, src: Source<'_>) -> Result<ScenarioFile, InputErr
     root.finish(&top)?;
     // The core's own check is the last net; its fields map to the file's keys once, here.
     scenario.check().map_err(|e| {
-        let key = specs::toml_key(&e.field);
+        let key = specs::key(e.field);
         src.error(
             edit::locate(src.text, &key),
             &key,

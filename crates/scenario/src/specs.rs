@@ -1,49 +1,58 @@
-//! The scenario's knowledge exported: the TOML key of each core field (the one mapping from the
-//! core's typed errors to the file), and every section's keys as JSON, from which the browser
+//! The scenario's knowledge exported: the TOML key of each core [`Field`] (the one mapping from
+//! the core's typed errors to the file), and every section's keys as JSON, from which the browser
 //! builds its controls.
 
 use crate::key::{Dv, Key, Ty};
 use crate::sections::{control, plant, reference, robot, run, tune};
 use serde::Serialize;
+use waylay_core::sim::Field;
 use waylay_core::{tune::Metric, ControllerKind, HeadingKind};
 
-/// The key in the scenario file of a core `Scenario` field (`model.mass` is `robot.mass`,
-/// `dt` is `simulation.dt`); fields the file names alike pass through.
-pub fn toml_key(field: &str) -> String {
-    let (head, rest) = field.split_once('.').unwrap_or((field, ""));
-    let mapped = match (head, rest) {
-        ("model", r) => format!("robot.{r}"),
-        ("plant", "mass" | "platform_mass") => "plant.mass_scale".into(),
-        ("plant", "inertia") => "plant.inertia_scale".into(),
-        ("plant", "wheel_radius") => "plant.wheel_radius_scale".into(),
-        ("plant", r) => format!("robot.{r}"),
-        ("dt" | "horizon" | "control_every", _) => format!("simulation.{head}"),
-        ("velocity_loop", "k_v") => "plant.velocity_gain_v".into(),
-        ("velocity_loop", _) => "plant.velocity_gain_w".into(),
-        ("limits", "torque") => "robot.torque_limit".into(),
-        ("limits", "motion.v") => "robot.linear_speed_limit".into(),
-        ("limits", "motion.w") => "robot.angular_speed_limit".into(),
-        ("limits", "motion.accel") => "robot.linear_accel_limit".into(),
-        ("limits", "motion.alpha") => "robot.angular_accel_limit".into(),
-        ("limits", _) => "robot.wheel_speed_limit".into(),
-        ("latency_ticks" | "encoder_counts", _) => format!("plant.{head}"),
-        ("target_sensing", "position_std") => "plant.target_noise_position_std".into(),
-        ("target_sensing", "heading_std") => "plant.target_noise_heading_std".into(),
-        ("target_sensing", _) => "plant.target_filter_time_constant".into(),
-        ("standoff", r) => format!("reference.standoff_{r}"),
-        ("initial_pose" | "initial_velocity", _) => format!("robot.{head}"),
-        ("strategy", r) => format!("heading.{r}"),
-        ("noise", "position") => "plant.noise_position_std".into(),
-        ("noise", _) => "plant.noise_heading_std".into(),
-        ("disturbance", "std") => "plant.disturbance_std".into(),
-        ("disturbance", _) => "plant.disturbance_right".into(),
-        ("command_bound", r) => format!("simulation.command_bound_{r}"),
-        ("thresholds", "position") => "metrics.position_threshold".into(),
-        ("thresholds", "heading") => "metrics.heading_threshold".into(),
-        ("thresholds", _) => "metrics.reach_radius".into(),
-        _ => field.to_string(),
+/// The key in the scenario file of a core [`Field`] (`model.mass` is `robot.mass`, `dt` is
+/// `simulation.dt`): the one table from the core's typed errors to the file.
+pub fn key(field: Field) -> String {
+    use Field as F;
+    let (section, key) = match field {
+        F::Dt => ("simulation", run::DT.name),
+        F::Horizon => ("simulation", run::HORIZON.name),
+        F::ControlEvery => ("simulation", run::CONTROL_EVERY.name),
+        F::CommandBoundV => ("simulation", run::COMMAND_BOUND_V.name),
+        F::CommandBoundW => ("simulation", run::COMMAND_BOUND_W.name),
+        F::PositionThreshold => ("metrics", run::POSITION.name),
+        F::HeadingThreshold => ("metrics", run::HEADING.name),
+        F::ReachRadius => ("metrics", run::REACH.name),
+        F::Model(r) => ("robot", robot::key_of(r).name),
+        F::Plant(r) => plant::scale_key(r).map_or(("robot", robot::key_of(r).name), |k| ("plant", k.name)),
+        F::TorqueLimit => ("robot", robot::TORQUE_LIMIT.name),
+        F::WheelSpeedLimit => ("robot", robot::WHEEL_SPEED_LIMIT.name),
+        F::SpeedLimit => ("robot", robot::LINEAR_SPEED_LIMIT.name),
+        F::TurnRateLimit => ("robot", robot::ANGULAR_SPEED_LIMIT.name),
+        F::AccelLimit => ("robot", robot::LINEAR_ACCEL_LIMIT.name),
+        F::AngularAccelLimit => ("robot", robot::ANGULAR_ACCEL_LIMIT.name),
+        F::InitialPose => ("robot", robot::INITIAL_POSE.name),
+        F::InitialVelocity => ("robot", robot::INITIAL_VELOCITY.name),
+        F::VelocityGainV => ("plant", plant::VELOCITY_GAIN_V.name),
+        F::VelocityGainW => ("plant", plant::VELOCITY_GAIN_W.name),
+        F::LatencyTicks => ("plant", plant::LATENCY_TICKS.name),
+        F::EncoderCounts => ("plant", plant::ENCODER_COUNTS.name),
+        F::TargetPositionStd => ("plant", plant::TARGET_NOISE_POSITION_STD.name),
+        F::TargetHeadingStd => ("plant", plant::TARGET_NOISE_HEADING_STD.name),
+        F::TargetFilterTimeConstant => ("plant", plant::TARGET_FILTER_TIME_CONSTANT.name),
+        F::NoisePosition => ("plant", plant::NOISE_POSITION_STD.name),
+        F::NoiseHeading => ("plant", plant::NOISE_HEADING_STD.name),
+        F::ConstantDisturbance => ("plant", plant::DISTURBANCE_RIGHT.name),
+        F::DisturbanceStd => ("plant", plant::DISTURBANCE_STD.name),
+        F::ControllerParam(name) => ("controller", name),
+        F::Controller => return "controller".into(),
+        F::Estimator => return "estimator".into(),
+        // The interception heading's parameters, by their names in its specs.
+        F::MinSpeed => ("heading", "min_speed"),
+        F::NominalSpeed => ("heading", "nominal_speed"),
+        F::StandoffBehind => ("reference", reference::STANDOFF_BEHIND.name),
+        F::StandoffLateral => ("reference", reference::STANDOFF_LATERAL.name),
+        F::Reference(r) => ("reference", reference::key_of(r).name),
     };
-    mapped
+    format!("{section}.{key}")
 }
 
 /// A key as the browser reads it.
@@ -162,4 +171,102 @@ pub fn specs_json() -> serde_json::Value {
         "swarm": keys(crate::sections::optimizer::SWARM_KEYS),
         "measures": measures,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use waylay_core::sim::ReferenceField as R;
+    use waylay_core::RobotField;
+
+    /// Whether `section.name` is a key of the file, in any of the section's kinds.
+    fn is_a_key(specs: &serde_json::Value, path: &str) -> bool {
+        let (section, name) = path.split_once('.').unwrap_or((path, ""));
+        let listed = |v: &serde_json::Value| v.as_array().is_some_and(|ks| ks.iter().any(|k| k["name"] == name));
+        match section {
+            "reference" => specs["references"].as_object().is_some_and(|kinds| kinds.values().any(listed)),
+            "controller" => specs["controllers"].as_object().is_some_and(|kinds| kinds.values().any(listed)),
+            "estimator" => name.is_empty(),
+            s => listed(&specs[s]),
+        }
+    }
+
+    #[test]
+    fn every_core_field_maps_to_a_key_of_the_file() {
+        let robot = [
+            RobotField::HalfTrack,
+            RobotField::WheelRadius,
+            RobotField::Mass,
+            RobotField::PlatformMass,
+            RobotField::Inertia,
+            RobotField::WheelInertia,
+            RobotField::ComOffset,
+        ];
+        let reference = [
+            R::CenterX,
+            R::CenterY,
+            R::Radius,
+            R::Speed,
+            R::StartAngle,
+            R::X0,
+            R::Y0,
+            R::Heading,
+            R::A,
+            R::B,
+            R::Rate,
+            R::Phase,
+            R::Amplitude,
+            R::Period,
+            R::Pose,
+            R::Knots(Some(1)),
+            R::KnotTime(2),
+            R::Start,
+            R::Waypoints(None),
+        ];
+        use Field as F;
+        let mut fields = vec![
+            F::Dt,
+            F::Horizon,
+            F::ControlEvery,
+            F::VelocityGainV,
+            F::VelocityGainW,
+            F::TorqueLimit,
+            F::WheelSpeedLimit,
+            F::SpeedLimit,
+            F::TurnRateLimit,
+            F::AccelLimit,
+            F::AngularAccelLimit,
+            F::CommandBoundV,
+            F::CommandBoundW,
+            F::InitialPose,
+            F::InitialVelocity,
+            F::ControllerParam("g1"),
+            F::MinSpeed,
+            F::NominalSpeed,
+            F::PositionThreshold,
+            F::HeadingThreshold,
+            F::ReachRadius,
+            F::LatencyTicks,
+            F::EncoderCounts,
+            F::TargetPositionStd,
+            F::TargetHeadingStd,
+            F::TargetFilterTimeConstant,
+            F::NoisePosition,
+            F::NoiseHeading,
+            F::Estimator,
+            F::ConstantDisturbance,
+            F::DisturbanceStd,
+            F::StandoffBehind,
+            F::StandoffLateral,
+        ];
+        fields.extend(robot.iter().flat_map(|r| [F::Model(*r), F::Plant(*r)]));
+        fields.extend(reference.map(F::Reference));
+        let specs = specs_json();
+        for f in fields {
+            assert!(is_a_key(&specs, &key(f)), "{f} maps to {}, which the file does not have", key(f));
+        }
+        assert_eq!(key(F::Plant(RobotField::PlatformMass)), "plant.mass_scale");
+        assert_eq!(key(F::Reference(R::CenterY)), "reference.center");
+        assert_eq!(key(F::Dt), "simulation.dt");
+    }
 }

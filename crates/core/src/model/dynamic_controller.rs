@@ -21,6 +21,16 @@ impl<T> VelocityLoop<T> {
     pub const DEFAULT_GAIN: f64 = 50.0;
 }
 
+impl<T: Real> VelocityLoop<T> {
+    /// Whether a loop gain `k` (1/s) is resolved by the integration step `dt` (s): the plant's
+    /// velocity loop runs at every step, `v_k+1 = v_k + K dt (v_c - v_k)`, deadbeat at
+    /// `K dt = 1`, overshooting beyond and diverging from `K dt = 2`. A servo's `K` is 1 / its
+    /// time constant: the same bound.
+    pub fn resolves(k: T, dt: T) -> bool {
+        k * dt <= T::ONE
+    }
+}
+
 impl<T: Real> Default for VelocityLoop<T> {
     /// `K_v = K_w = 50 1/s` (docs/CONVENTIONS.md, convention 1).
     fn default() -> Self {

@@ -1,13 +1,14 @@
 //! Errors of the simulator.
 
+use super::Field;
 use core::fmt;
 use std::string::{String, ToString};
 
 /// A scenario value outside its accepted range, found before anything runs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScenarioError {
-    /// The struct field's path (`model.mass`, `dt`, `controller.g1`, `reference.knots`, ...).
-    pub field: String,
+    /// The field, which shows as its struct path (`model.mass`, `dt`, `controller.g1`).
+    pub field: Field,
     /// The value given, in words.
     pub value: String,
     /// What is accepted.
@@ -16,12 +17,12 @@ pub struct ScenarioError {
 
 impl ScenarioError {
     /// An error for `field` with `value` and the accepted range `accepted`.
-    pub fn new(field: impl Into<String>, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
-        Self::of(field.into(), value.to_string(), accepted.into())
+    pub fn new(field: Field, value: impl fmt::Display, accepted: impl Into<String>) -> Self {
+        Self::of(field, value.to_string(), accepted.into())
     }
 
     // One body for every caller's argument types: the browser's module has each generic copy.
-    fn of(field: String, value: String, accepted: String) -> Self {
+    fn of(field: Field, value: String, accepted: String) -> Self {
         // A number shows in exponent form where plain digits would run long.
         let value = value.parse::<f64>().map_or(value, |x| crate::spec::Num(x).to_string());
         Self { field, value, accepted }

@@ -12,6 +12,7 @@
 
 mod engine;
 mod error;
+mod field;
 mod profile;
 mod reference;
 mod scenario;
@@ -29,6 +30,7 @@ pub use crate::closed_loop::{
 };
 pub use engine::{RunResult, Simulation};
 pub use error::ScenarioError;
+pub use field::{Field, ReferenceField};
 pub use profile::{ProfileKnot, VelocityProfile};
 pub use reference::Reference;
 pub use scenario::{Disturbance, Estimator, Noise, Scenario};

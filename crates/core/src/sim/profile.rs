@@ -1,6 +1,6 @@
 //! A target driven by arbitrary `(v_d(t), w_d(t))` profiles.
 
-use super::ScenarioError;
+use super::{Field, ReferenceField, ScenarioError};
 use crate::trajectory::Trajectory;
 use crate::{wrap_angle, Pose, Real, TargetState, Velocity};
 use std::vec::Vec;
@@ -45,11 +45,15 @@ impl<T: Real> VelocityProfile<T> {
         horizon: T,
     ) -> Result<Self, ScenarioError> {
         let Some(first) = knots.first() else {
-            return Err(ScenarioError::new("reference.knots", "[]", "at least one knot"));
+            return Err(ScenarioError::new(
+                Field::Reference(ReferenceField::Knots(None)),
+                "[]",
+                "at least one knot",
+            ));
         };
         if first.t != T::ZERO {
             return Err(ScenarioError::new(
-                "reference.knots[0].t",
+                Field::Reference(ReferenceField::KnotTime(0)),
                 first.t,
                 "0 (the first knot starts the profile)",
             ));
@@ -58,7 +62,7 @@ impl<T: Real> VelocityProfile<T> {
             if let [a, b] = w {
                 if !(b.t > a.t) {
                     return Err(ScenarioError::new(
-                        format!("reference.knots[{}].t", i + 1),
+                        Field::Reference(ReferenceField::KnotTime(i + 1)),
                         b.t,
                         format!("> {}", a.t),
                     ));
@@ -68,7 +72,7 @@ impl<T: Real> VelocityProfile<T> {
         for (i, k) in knots.iter().enumerate() {
             if !(k.t.is_finite() && k.v.is_finite() && k.w.is_finite()) {
                 return Err(ScenarioError::new(
-                    format!("reference.knots[{i}]"),
+                    Field::Reference(ReferenceField::Knots(Some(i))),
                     super::error::listed(&[k.t.to_f64(), k.v.to_f64(), k.w.to_f64()]),
                     "finite numbers",
                 ));
@@ -76,7 +80,7 @@ impl<T: Real> VelocityProfile<T> {
         }
         if !start.is_finite() {
             let shown = super::error::listed(&[start.x.to_f64(), start.y.to_f64(), start.theta.to_f64()]);
-            return Err(ScenarioError::new("reference.start", shown, "finite numbers"));
+            return Err(ScenarioError::new(Field::Reference(ReferenceField::Start), shown, "finite numbers"));
         }
         let mut p = Self { knots, grid_dt, grid: Vec::new() };
         let n = (horizon / grid_dt).to_f64().ceil().max(1.0) as usize + 1;

@@ -1,6 +1,6 @@
 //! Every reference trajectory the simulator knows.
 
-use super::{ScenarioError, SplinePath, VelocityProfile};
+use super::{Field, ReferenceField, ScenarioError, SplinePath, VelocityProfile};
 use crate::trajectory::{AnalyticTrajectory, Trajectory};
 use crate::{Real, TargetState};
 
@@ -54,63 +54,64 @@ impl<T: Real> Reference<T> {
 
     /// Checks the parameters.
     pub fn check(&self) -> Result<(), ScenarioError> {
-        let finite = |f: &str, x: T| {
+        use ReferenceField as F;
+        let finite = |f: ReferenceField, x: T| {
             if x.is_finite() {
                 Ok(())
             } else {
-                Err(ScenarioError::new(format!("reference.{f}"), x, "a finite number"))
+                Err(ScenarioError::new(Field::Reference(f), x, "a finite number"))
             }
         };
-        let positive = |f: &str, x: T| {
+        let positive = |f: ReferenceField, x: T| {
             if x.is_finite() && x > T::ZERO {
                 Ok(())
             } else {
-                Err(ScenarioError::new(format!("reference.{f}"), x, "finite and > 0"))
+                Err(ScenarioError::new(Field::Reference(f), x, "finite and > 0"))
             }
         };
         match self {
             Self::Analytic(AnalyticTrajectory::Circle(c)) => {
-                finite("center_x", c.center_x)?;
-                finite("center_y", c.center_y)?;
-                positive("radius", c.radius)?;
-                finite("speed", c.speed)?;
-                finite("start_angle", c.start_angle)
+                finite(F::CenterX, c.center_x)?;
+                finite(F::CenterY, c.center_y)?;
+                positive(F::Radius, c.radius)?;
+                finite(F::Speed, c.speed)?;
+                finite(F::StartAngle, c.start_angle)
             }
             Self::Analytic(AnalyticTrajectory::Line(l)) => {
-                finite("x0", l.x0)?;
-                finite("y0", l.y0)?;
-                finite("heading", l.heading)?;
-                finite("speed", l.speed)
+                finite(F::X0, l.x0)?;
+                finite(F::Y0, l.y0)?;
+                finite(F::Heading, l.heading)?;
+                finite(F::Speed, l.speed)
             }
             Self::Analytic(AnalyticTrajectory::Lemniscate(l)) => {
-                finite("center_x", l.center_x)?;
-                finite("center_y", l.center_y)?;
-                positive("a", l.a)?;
-                finite("rate", l.rate)?;
-                finite("phase", l.phase)
+                finite(F::CenterX, l.center_x)?;
+                finite(F::CenterY, l.center_y)?;
+                positive(F::A, l.a)?;
+                finite(F::Rate, l.rate)?;
+                finite(F::Phase, l.phase)
             }
             Self::Analytic(AnalyticTrajectory::FigureEight(f)) => {
-                finite("center_x", f.center_x)?;
-                finite("center_y", f.center_y)?;
-                positive("a", f.a)?;
-                positive("b", f.b)?;
-                finite("rate", f.rate)?;
-                finite("phase", f.phase)
+                finite(F::CenterX, f.center_x)?;
+                finite(F::CenterY, f.center_y)?;
+                positive(F::A, f.a)?;
+                positive(F::B, f.b)?;
+                finite(F::Rate, f.rate)?;
+                finite(F::Phase, f.phase)
             }
             Self::Analytic(AnalyticTrajectory::Sinusoid(s)) => {
-                finite("x0", s.x0)?;
-                finite("y0", s.y0)?;
-                finite("heading", s.heading)?;
-                finite("speed", s.speed)?;
-                finite("amplitude", s.amplitude)?;
-                positive("period", s.period)
+                finite(F::X0, s.x0)?;
+                finite(F::Y0, s.y0)?;
+                finite(F::Heading, s.heading)?;
+                finite(F::Speed, s.speed)?;
+                finite(F::Amplitude, s.amplitude)?;
+                positive(F::Period, s.period)
             }
             Self::Analytic(AnalyticTrajectory::Stationary(s)) => {
                 if s.pose.is_finite() {
                     Ok(())
                 } else {
                     let shown = super::error::listed(&[s.pose.x, s.pose.y, s.pose.theta].map(Real::to_f64));
-                    Err(ScenarioError::new("reference.pose", shown, "finite numbers"))
+                    Err(ScenarioError::new(Field::Reference(F::Pose), shown, "finite numbers"))
                 }
             }
             Self::Profile(_) | Self::Spline(_) => Ok(()), // checked when built

@@ -1,6 +1,6 @@
 //! A scenario: robot, plant, reference, strategy, controller and simulation settings.
 
-use super::{Reference, ScenarioError, TargetSensing};
+use super::{Field, Reference, ScenarioError, TargetSensing};
 use crate::closed_loop::{LoopConfig, PlantKind, MAX_STEPS};
 use crate::trajectory::{AnalyticTrajectory, Circle};
 use crate::{HeadingStrategy, Parameters, Real};
@@ -119,13 +119,13 @@ impl<T: Real> Scenario<T> {
         self.check_sensing()?;
         let c = &self.closed_loop;
         if let Some(b) = &c.command_bound {
-            positive("command_bound.v", b.v, "m/s")?;
-            positive("command_bound.w", b.w, "rad/s")?;
+            positive(Field::CommandBoundV, b.v, "m/s")?;
+            positive(Field::CommandBoundW, b.w, "rad/s")?;
         }
         self.check_robot_side()?;
-        positive("thresholds.position", c.thresholds.position, "m")?;
-        positive("thresholds.heading", c.thresholds.heading, "rad")?;
-        positive("thresholds.reach_radius", c.thresholds.reach_radius, "m")?;
+        positive(Field::PositionThreshold, c.thresholds.position, "m")?;
+        positive(Field::HeadingThreshold, c.thresholds.heading, "rad")?;
+        positive(Field::ReachRadius, c.thresholds.reach_radius, "m")?;
         self.reference.check()?;
         self.check_standoff()?;
         self.check_reachable()
@@ -136,33 +136,34 @@ impl<T: Real> Scenario<T> {
         let dt = self.closed_loop.dt.to_f64();
         let horizon = self.closed_loop.horizon.to_f64();
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(ScenarioError::new("dt", dt, "a finite time step > 0 s"));
+            return Err(ScenarioError::new(Field::Dt, dt, "a finite time step > 0 s"));
         }
         if !(horizon > 0.0 && horizon.is_finite()) {
-            return Err(ScenarioError::new("horizon", horizon, "a finite horizon > 0 s"));
+            return Err(ScenarioError::new(Field::Horizon, horizon, "a finite horizon > 0 s"));
         }
         if dt > horizon {
-            return Err(ScenarioError::new("dt", dt, format!("at most the horizon ({horizon} s)")));
+            return Err(ScenarioError::new(Field::Dt, dt, format!("at most the horizon ({horizon} s)")));
         }
         if horizon / dt > MAX_STEPS {
             return Err(ScenarioError::new(
-                "horizon",
+                Field::Horizon,
                 horizon,
                 format!("at most {MAX_STEPS:e} steps of dt = {dt} s (here {:.3e})", horizon / dt),
             ));
         }
         if self.closed_loop.control_every == 0 {
-            return Err(ScenarioError::new("control_every", 0, "an integer >= 1"));
+            return Err(ScenarioError::new(Field::ControlEvery, 0, "an integer >= 1"));
         }
         Ok(())
     }
 
     /// The controller's model and the plant: each parameter of Table 1.
     fn check_robots(&self) -> Result<(), ScenarioError> {
-        for (prefix, p) in [("model", &self.closed_loop.model), ("plant", &self.closed_loop.plant)] {
+        let robots: [(fn(_) -> Field, _); 2] =
+            [(Field::Model, &self.closed_loop.model), (Field::Plant, &self.closed_loop.plant)];
+        for (of, p) in robots {
             if let Err(field) = p.check() {
-                let name = format!("{prefix}.{}", field.name());
-                return Err(ScenarioError::new(name, field.of(p), field.accepted()));
+                return Err(ScenarioError::new(of(field), field.of(p), field.accepted()));
             }
         }
         Ok(())
@@ -172,33 +173,33 @@ impl<T: Real> Scenario<T> {
     /// heading.
     fn check_start_and_laws(&self) -> Result<(), ScenarioError> {
         let c = &self.closed_loop;
-        positive("velocity_loop.k_v", c.velocity_loop.k_v, "1/s")?;
-        positive("velocity_loop.k_w", c.velocity_loop.k_w, "1/s")?;
+        positive(Field::VelocityGainV, c.velocity_loop.k_v, "1/s")?;
+        positive(Field::VelocityGainW, c.velocity_loop.k_w, "1/s")?;
         if let Some(t) = c.limits.torque {
-            positive("limits.torque", t, "N m")?;
+            positive(Field::TorqueLimit, t, "N m")?;
         }
         if let Some(w) = c.limits.wheel_speed {
-            positive("limits.wheel_speed", w, "rad/s")?;
+            positive(Field::WheelSpeedLimit, w, "rad/s")?;
         }
         let (p, v) = (&c.initial.pose, &c.initial.velocity);
         if !p.is_finite() {
             let value = super::error::listed(&[p.x.to_f64(), p.y.to_f64(), p.theta.to_f64()]);
-            return Err(ScenarioError::new("initial_pose", value, "finite numbers"));
+            return Err(ScenarioError::new(Field::InitialPose, value, "finite numbers"));
         }
         if !v.is_finite() {
             let value = super::error::listed(&[v.v.to_f64(), v.w.to_f64()]);
-            return Err(ScenarioError::new("initial_velocity", value, "finite"));
+            return Err(ScenarioError::new(Field::InitialVelocity, value, "finite"));
         }
         c.controller.check().map_err(|e| match e {
             crate::ParamError::OutOfRange { name, value, accepted } => {
-                ScenarioError::new(format!("controller.{name}"), value, format!("{accepted}"))
+                ScenarioError::new(Field::ControllerParam(name), value, format!("{accepted}"))
             }
-            other => ScenarioError::new("controller", other, "valid parameters"),
+            other => ScenarioError::new(Field::Controller, other, "valid parameters"),
         })?;
         if let HeadingStrategy::Intercept(h) = &c.strategy {
-            positive("strategy.min_speed", h.min_speed, "m/s")?;
+            positive(Field::MinSpeed, h.min_speed, "m/s")?;
             if let Some(v) = h.nominal_speed {
-                positive("strategy.nominal_speed", v, "m/s")?;
+                positive(Field::NominalSpeed, v, "m/s")?;
             }
         }
         Ok(())
@@ -208,7 +209,7 @@ impl<T: Real> Scenario<T> {
     fn check_sensing(&self) -> Result<(), ScenarioError> {
         let ok = |x: T| x.is_finite() && x >= T::ZERO;
         if let Some(n) = &self.noise {
-            for (f, x) in [("noise.position", n.position), ("noise.heading", n.heading)] {
+            for (f, x) in [(Field::NoisePosition, n.position), (Field::NoiseHeading, n.heading)] {
                 if !ok(x) {
                     return Err(ScenarioError::new(f, x, "finite and >= 0"));
                 }
@@ -219,18 +220,18 @@ impl<T: Real> Scenario<T> {
             let all_ok = |xs: &[T]| xs.iter().all(|x| ok(*x));
             if !(all_ok(&stds) && all_ok(&e.initial_std) && e.fix_every >= 1) {
                 return Err(ScenarioError::new(
-                    "estimator",
+                    Field::Estimator,
                     super::error::listed(&stds.map(Real::to_f64)),
                     "finite standard deviations >= 0 and fix_every >= 1 (wheel_speed_std, torque_std, torque_fraction, radius_scale_std)",
                 ));
             }
         }
         match self.disturbance {
-            Disturbance::Constant { right, left } if !(right.is_finite() && left.is_finite()) => {
-                Err(ScenarioError::new("disturbance.right", format!("({right}, {left})"), "finite (N m)"))
-            }
+            Disturbance::Constant { right, left } if !(right.is_finite() && left.is_finite()) => Err(
+                ScenarioError::new(Field::ConstantDisturbance, format!("({right}, {left})"), "finite (N m)"),
+            ),
             Disturbance::Random { std, .. } if !ok(std) => {
-                Err(ScenarioError::new("disturbance.std", std, "finite and >= 0 (N m)"))
+                Err(ScenarioError::new(Field::DisturbanceStd, std, "finite and >= 0 (N m)"))
             }
             _ => Ok(()),
         }
@@ -261,9 +262,10 @@ impl<T: Real> Scenario<T> {
                 w = (s.w.abs(), t);
             }
         }
-        for (field, limit, (peak, at), unit, what) in
-            [("limits.motion.v", m.v, v, "m/s", "speed"), ("limits.motion.w", m.w, w, "rad/s", "turn rate")]
-        {
+        for (field, limit, (peak, at), unit, what) in [
+            (Field::SpeedLimit, m.v, v, "m/s", "speed"),
+            (Field::TurnRateLimit, m.w, w, "rad/s", "turn rate"),
+        ] {
             if let Some(limit) = limit.filter(|l| *l < peak) {
                 let accepted = format!(
                     "at least the reference's {what}, {} {unit} at t = {} s: below it the robot cannot keep up",
@@ -276,30 +278,27 @@ impl<T: Real> Scenario<T> {
         Ok(())
     }
 
-    /// The plant's loop, limits, latency and sensors. A dynamic plant's velocity loop runs at
-    /// every integration step: `v_k+1 = v_k + K dt (v_c - v_k)` is deadbeat at `K dt = 1`,
-    /// overshoots beyond and diverges from `K dt = 2`.
+    /// The plant's loop ([`crate::VelocityLoop::resolves`]), limits, latency and sensors.
     fn check_robot_side(&self) -> Result<(), ScenarioError> {
         let m = &self.closed_loop.limits.motion;
         let tau = self.target_sensing.map(|s| s.filter_time_constant);
         for (f, x, unit) in [
-            ("limits.motion.v", m.v, "m/s"),
-            ("limits.motion.w", m.w, "rad/s"),
-            ("limits.motion.accel", m.accel, "m/s^2"),
-            ("limits.motion.alpha", m.alpha, "rad/s^2"),
-            ("target_sensing.filter_time_constant", tau, "s"),
+            (Field::SpeedLimit, m.v, "m/s"),
+            (Field::TurnRateLimit, m.w, "rad/s"),
+            (Field::AccelLimit, m.accel, "m/s^2"),
+            (Field::AngularAccelLimit, m.alpha, "rad/s^2"),
+            (Field::TargetFilterTimeConstant, tau, "s"),
         ] {
             if let Some(x) = x {
                 positive(f, x, unit)?;
             }
         }
-        // A servo's K is 1 / its time constant, which the step must resolve: the same bound.
         if self.closed_loop.plant_kind != PlantKind::Kinematic {
             for (f, k) in [
-                ("velocity_loop.k_v", self.closed_loop.velocity_loop.k_v),
-                ("velocity_loop.k_w", self.closed_loop.velocity_loop.k_w),
+                (Field::VelocityGainV, self.closed_loop.velocity_loop.k_v),
+                (Field::VelocityGainW, self.closed_loop.velocity_loop.k_w),
             ] {
-                if k * self.closed_loop.dt > T::ONE {
+                if !crate::VelocityLoop::resolves(k, self.closed_loop.dt) {
                     let accepted = format!(
                         "K dt <= 1 (dt = {} s): the plant's velocity loop runs at every step",
                         self.closed_loop.dt
@@ -310,16 +309,15 @@ impl<T: Real> Scenario<T> {
         }
         if self.closed_loop.latency_ticks > crate::closed_loop::MAX_LATENCY_TICKS {
             let accepted = format!("0 to {} control ticks", crate::closed_loop::MAX_LATENCY_TICKS);
-            return Err(ScenarioError::new("latency_ticks", self.closed_loop.latency_ticks, accepted));
+            return Err(ScenarioError::new(Field::LatencyTicks, self.closed_loop.latency_ticks, accepted));
         }
         if self.encoder_counts == Some(0) {
-            return Err(ScenarioError::new("encoder_counts", 0, "at least 1 count per revolution"));
+            return Err(ScenarioError::new(Field::EncoderCounts, 0, "at least 1 count per revolution"));
         }
         if let Some(s) = &self.target_sensing {
-            for (f, x) in [
-                ("target_sensing.position_std", s.position_std),
-                ("target_sensing.heading_std", s.heading_std),
-            ] {
+            for (f, x) in
+                [(Field::TargetPositionStd, s.position_std), (Field::TargetHeadingStd, s.heading_std)]
+            {
                 if !(x.is_finite() && x >= T::ZERO) {
                     return Err(ScenarioError::new(f, x, "finite and >= 0"));
                 }
@@ -333,15 +331,15 @@ impl<T: Real> Scenario<T> {
     fn check_standoff(&self) -> Result<(), ScenarioError> {
         let [behind, lateral] = self.standoff;
         if !(behind.is_finite() && behind >= T::ZERO) {
-            return Err(ScenarioError::new("standoff.behind", behind, "finite and >= 0 (m)"));
+            return Err(ScenarioError::new(Field::StandoffBehind, behind, "finite and >= 0 (m)"));
         }
         if !lateral.is_finite() {
-            return Err(ScenarioError::new("standoff.lateral", lateral, "finite (m)"));
+            return Err(ScenarioError::new(Field::StandoffLateral, lateral, "finite (m)"));
         }
         if behind > T::ZERO && self.reference.constant_speed().is_none_or(|v| v == T::ZERO) {
             let kind = self.reference.kind();
             let accepted = format!("0 for this reference: a distance behind needs a moving reference of constant speed (circle, line), not {kind}");
-            return Err(ScenarioError::new("standoff.behind", behind, accepted));
+            return Err(ScenarioError::new(Field::StandoffBehind, behind, accepted));
         }
         if let Reference::Analytic(AnalyticTrajectory::Circle(c)) = &self.reference {
             if lateral.abs() >= c.radius {
@@ -349,7 +347,7 @@ impl<T: Real> Scenario<T> {
                     "less than the circle's radius ({} m) in magnitude",
                     crate::spec::Num(c.radius.to_f64())
                 );
-                return Err(ScenarioError::new("standoff.lateral", lateral, accepted));
+                return Err(ScenarioError::new(Field::StandoffLateral, lateral, accepted));
             }
         }
         Ok(())
@@ -365,7 +363,7 @@ impl<T: Real> Scenario<T> {
 }
 
 /// `x` finite and > 0, or the error for `field` naming its unit.
-fn positive<T: Real>(field: &str, x: T, unit: &str) -> Result<(), ScenarioError> {
+fn positive<T: Real>(field: Field, x: T, unit: &str) -> Result<(), ScenarioError> {
     if x.is_finite() && x > T::ZERO {
         Ok(())
     } else {

@@ -1,6 +1,6 @@
 //! A cubic-spline path through waypoints, driven at a constant speed.
 
-use super::ScenarioError;
+use super::{Field, ReferenceField, ScenarioError};
 use crate::trajectory::Trajectory;
 use crate::{Pose, Real, TargetState};
 use std::vec::Vec;
@@ -34,10 +34,18 @@ impl<T: Real> SplinePath<T> {
     /// A path through `points` (m), at least two, consecutive ones distinct, at `speed` (m/s, > 0).
     pub fn new(points: Vec<(T, T)>, speed: T) -> Result<Self, ScenarioError> {
         if points.len() < 2 {
-            return Err(ScenarioError::new("reference.waypoints", points.len(), "at least 2 waypoints"));
+            return Err(ScenarioError::new(
+                Field::Reference(ReferenceField::Waypoints(None)),
+                points.len(),
+                "at least 2 waypoints",
+            ));
         }
         if !(speed > T::ZERO && speed.is_finite()) {
-            return Err(ScenarioError::new("reference.speed", speed, "finite and > 0 (m/s)"));
+            return Err(ScenarioError::new(
+                Field::Reference(ReferenceField::Speed),
+                speed,
+                "finite and > 0 (m/s)",
+            ));
         }
         let mut u = Vec::with_capacity(points.len());
         let mut acc = T::ZERO;
@@ -46,7 +54,7 @@ impl<T: Real> SplinePath<T> {
             if let [a, b] = w {
                 if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
                     return Err(ScenarioError::new(
-                        format!("reference.waypoints[{}]", i + 1),
+                        Field::Reference(ReferenceField::Waypoints(Some(i + 1))),
                         super::error::listed(&[b.0.to_f64(), b.1.to_f64()]),
                         "finite",
                     ));
@@ -54,7 +62,7 @@ impl<T: Real> SplinePath<T> {
                 let d = (b.0 - a.0).hypot(b.1 - a.1);
                 if !(d > T::ZERO) {
                     return Err(ScenarioError::new(
-                        format!("reference.waypoints[{}]", i + 1),
+                        Field::Reference(ReferenceField::Waypoints(Some(i + 1))),
                         super::error::listed(&[b.0.to_f64(), b.1.to_f64()]),
                         "a point distinct from the one before",
                     ));

@@ -4,10 +4,10 @@
 use crate::key::{choice, int, num, opt_int, opt_num, Key};
 use crate::reader::Table;
 use crate::InputError;
-use waylay_core::closed_loop::PlantKind;
+use waylay_core::closed_loop::{PlantKind, MAX_LATENCY_TICKS};
 use waylay_core::sim::{Disturbance, Noise, TargetSensing};
 use waylay_core::spec::Num;
-use waylay_core::{Accepted, RobotParams, VelocityLoop};
+use waylay_core::{Accepted, RobotField, RobotParams, VelocityLoop};
 
 const SEED_MAX: i64 = i64::MAX;
 const MODEL: Key = choice(
@@ -23,9 +23,14 @@ const SERVO_TIME_CONSTANT: Key = num(
     Accepted::Positive,
     "time constant of each wheel's velocity servo, a first-order lag (model = \"servo\"; measure it from a step response)",
 );
-const LATENCY_TICKS: Key =
-    int("latency_ticks", 0, 0, 8, "control ticks between a command and the robot acting on it");
-const ENCODER_COUNTS: Key = opt_int(
+pub(crate) const LATENCY_TICKS: Key = int(
+    "latency_ticks",
+    0,
+    0,
+    MAX_LATENCY_TICKS as i64,
+    "control ticks between a command and the robot acting on it",
+);
+pub(crate) const ENCODER_COUNTS: Key = opt_int(
     "encoder_counts",
     1,
     1_000_000_000,
@@ -37,21 +42,21 @@ const TARGET_VELOCITY: Key = choice(
     "true",
     "the target's speed and turn rate: known, or estimated from fixes of its pose",
 );
-const TARGET_NOISE_POSITION_STD: Key = num(
+pub(crate) const TARGET_NOISE_POSITION_STD: Key = num(
     "target_noise_position_std",
     "m",
     0.0,
     Accepted::NonNegative,
     "standard deviation of the target's measured x and y (target_velocity = \"estimated\")",
 );
-const TARGET_NOISE_HEADING_STD: Key = num(
+pub(crate) const TARGET_NOISE_HEADING_STD: Key = num(
     "target_noise_heading_std",
     "rad",
     0.0,
     Accepted::NonNegative,
     "standard deviation of the target's measured heading (target_velocity = \"estimated\")",
 );
-const TARGET_FILTER_TIME_CONSTANT: Key = num(
+pub(crate) const TARGET_FILTER_TIME_CONSTANT: Key = num(
     "target_filter_time_constant",
     "s",
     0.5,
@@ -65,32 +70,32 @@ const VELOCITY_GAIN: Key = num(
     Accepted::Positive,
     "K of both velocity loops v' = K (v_c - v) (dynamic plant)",
 );
-const VELOCITY_GAIN_V: Key = opt_num(
+pub(crate) const VELOCITY_GAIN_V: Key = opt_num(
     "velocity_gain_v",
     "1/s",
     Accepted::Positive,
     "K_v of the linear-speed loop; default: velocity_gain",
 );
-const VELOCITY_GAIN_W: Key = opt_num(
+pub(crate) const VELOCITY_GAIN_W: Key = opt_num(
     "velocity_gain_w",
     "1/s",
     Accepted::Positive,
     "K_w of the angular-speed loop; default: velocity_gain",
 );
-const MASS_SCALE: Key =
+pub(crate) const MASS_SCALE: Key =
     num("mass_scale", "", 1.0, Accepted::Positive, "plant mass (and platform mass) over the model's");
-const INERTIA_SCALE: Key =
+pub(crate) const INERTIA_SCALE: Key =
     num("inertia_scale", "", 1.0, Accepted::Positive, "plant inertia over the model's");
-const WHEEL_RADIUS_SCALE: Key =
+pub(crate) const WHEEL_RADIUS_SCALE: Key =
     num("wheel_radius_scale", "", 1.0, Accepted::Positive, "plant wheel radius over the model's");
-const NOISE_POSITION_STD: Key =
+pub(crate) const NOISE_POSITION_STD: Key =
     num("noise_position_std", "m", 0.0, Accepted::NonNegative, "standard deviation of the measured x and y");
-const NOISE_HEADING_STD: Key =
+pub(crate) const NOISE_HEADING_STD: Key =
     num("noise_heading_std", "rad", 0.0, Accepted::NonNegative, "standard deviation of the measured theta");
 const NOISE_SEED: Key = int("noise_seed", 1, 0, SEED_MAX, "seed of the noise (with noise only)");
 const DISTURBANCE: Key =
     choice("disturbance", &["none", "constant", "random"], "none", "disturbance torque on the wheels");
-const DISTURBANCE_RIGHT: Key = num(
+pub(crate) const DISTURBANCE_RIGHT: Key = num(
     "disturbance_right",
     "N m",
     0.0,
@@ -104,7 +109,7 @@ const DISTURBANCE_LEFT: Key = num(
     Accepted::Finite,
     "constant torque on the left wheel (disturbance = \"constant\")",
 );
-const DISTURBANCE_STD: Key = num(
+pub(crate) const DISTURBANCE_STD: Key = num(
     "disturbance_std",
     "N m",
     0.0,
@@ -113,6 +118,16 @@ const DISTURBANCE_STD: Key = num(
 );
 const DISTURBANCE_SEED: Key =
     int("disturbance_seed", 1, 0, SEED_MAX, "seed of the random torques (disturbance = \"random\")");
+
+/// The key scaling the plant's `r` against the model's, for the parameters a plant scales.
+pub(crate) fn scale_key(r: RobotField) -> Option<&'static Key> {
+    match r {
+        RobotField::Mass | RobotField::PlatformMass => Some(&MASS_SCALE),
+        RobotField::Inertia => Some(&INERTIA_SCALE),
+        RobotField::WheelRadius => Some(&WHEEL_RADIUS_SCALE),
+        RobotField::HalfTrack | RobotField::WheelInertia | RobotField::ComOffset => None,
+    }
+}
 
 /// Why a servo's mass and inertia have no effect: its own loop holds the wheels' speeds
 /// whatever the load, so a heavier robot shows as a slower servo, not through its mass.
@@ -200,8 +215,8 @@ pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<P
     })
 }
 
-/// The dynamic plant's velocity loop, which runs at every integration step `dt` (s) and so
-/// needs `K dt <= 1` (deadbeat at 1, overshooting beyond); a servo's lag, `K = 1 / tau`, which the step must resolve (`tau >= dt`).
+/// The dynamic plant's velocity loop, or a servo's lag (`K = 1 / tau`), each resolved by the
+/// step `dt` (s) as the core bounds it ([`VelocityLoop::resolves`]).
 fn read_velocity_loop(t: &Table<'_>, kind: PlantKind, dt: f64) -> Result<VelocityLoop<f64>, InputError> {
     let gains = [&VELOCITY_GAIN, &VELOCITY_GAIN_V, &VELOCITY_GAIN_W];
     if kind != PlantKind::Servo {
@@ -219,7 +234,7 @@ fn read_velocity_loop(t: &Table<'_>, kind: PlantKind, dt: f64) -> Result<Velocit
                 t.forbid(k, "with model = \"servo\" (its loop is servo_time_constant)")?;
             }
             let tau = t.num(&SERVO_TIME_CONSTANT)?;
-            if tau < dt {
+            if !VelocityLoop::resolves(1.0 / tau, dt) {
                 let why = format!("{} is not accepted: expected at least simulation.dt = {} s, so that the step resolves the servo's lag", Num(tau), Num(dt));
                 return Err(t.fail(SERVO_TIME_CONSTANT.name, why));
             }
@@ -232,7 +247,7 @@ fn read_velocity_loop(t: &Table<'_>, kind: PlantKind, dt: f64) -> Result<Velocit
                 (&VELOCITY_GAIN_W, t.opt_num(&VELOCITY_GAIN_W)?.unwrap_or(k)),
             ];
             for (key, gain) in pair {
-                if gain * dt > 1.0 {
+                if !VelocityLoop::resolves(gain, dt) {
                     let named = if t.has(key.name) { key.name } else { VELOCITY_GAIN.name };
                     let why = format!(
                         "{} is not accepted: the velocity loop runs at every step of simulation.dt = {} s, and K dt = {} > 1 overshoots at every step (expected K <= {} 1/s, or a smaller dt)",

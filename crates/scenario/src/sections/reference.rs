@@ -4,7 +4,9 @@
 use crate::key::{choice, num, point, Dv, Key, Ty};
 use crate::reader::Table;
 use crate::InputError;
-use waylay_core::sim::{ProfileKnot, Reference, SplinePath, VelocityProfile};
+use waylay_core::sim::{
+    Field, ProfileKnot, Reference, ReferenceField, ScenarioError, SplinePath, VelocityProfile,
+};
 use waylay_core::trajectory::{
     AnalyticTrajectory, Circle, FigureEight, Lemniscate, Line, Sinusoid, Stationary,
 };
@@ -67,20 +69,43 @@ const WAYPOINTS: Key = Key {
     doc: crate::key::doc_of("at least 2 waypoints [x, y] for a cubic spline"),
 };
 const SPLINE_SPEED: Key = num("speed", "m/s", 1.0, Accepted::Positive, "constant speed along the spline");
-const STANDOFF_BEHIND: Key = num(
+pub(crate) const STANDOFF_BEHIND: Key = num(
     "standoff_behind",
     "m",
     0.0,
     Accepted::NonNegative,
     "the robot follows this far behind the target along its path (a path of constant speed)",
 );
-const STANDOFF_LATERAL: Key = num(
+pub(crate) const STANDOFF_LATERAL: Key = num(
     "standoff_lateral",
     "m",
     0.0,
     Accepted::Finite,
     "the robot follows this far to the target's left (negative: right), so that it ends beside it",
 );
+
+/// The key of a reference's parameter: a centre's and a start's x and y are one point key.
+pub(crate) fn key_of(r: ReferenceField) -> &'static Key {
+    use ReferenceField as F;
+    match r {
+        F::CenterX | F::CenterY => &CENTER,
+        F::Radius => &RADIUS,
+        F::Speed => &SPEED,
+        F::StartAngle => &START_ANGLE,
+        F::X0 | F::Y0 => &START,
+        F::Heading => &HEADING,
+        F::A => &A,
+        F::B => &B,
+        F::Rate => &RATE,
+        F::Phase => &PHASE,
+        F::Amplitude => &AMPLITUDE,
+        F::Period => &PERIOD,
+        F::Pose => &POSE,
+        F::Knots(_) | F::KnotTime(_) => &KNOTS,
+        F::Start => &START_POSE,
+        F::Waypoints(_) => &WAYPOINTS,
+    }
+}
 
 /// The keys of each kind (`kind` first).
 pub fn keys(kind: &str) -> &'static [Key] {
@@ -206,27 +231,27 @@ fn spline(t: &Table<'_>) -> Result<Reference<f64>, InputError> {
     SplinePath::new(pts, t.num(&SPLINE_SPEED)?).map(Reference::Spline).map_err(|e| core_error(t, &e))
 }
 
-/// A core error about the reference (`reference.knots[2].t`), under this table's path.
-fn core_error(t: &Table<'_>, e: &waylay_core::sim::ScenarioError) -> InputError {
-    let field = e.field.strip_prefix("reference.").unwrap_or(&e.field);
-    let key = field.split(['.', '[']).next().unwrap_or(field);
-    let mut err = t.fail(key, format!("{} is not accepted: expected {}", e.value, e.accepted));
-    err.path = t.key_path(field);
-    point_at_entry(t, key, field, &mut err);
+/// A core error about the reference (`reference.knots[2].t`), at its key and entry.
+fn core_error(t: &Table<'_>, e: &ScenarioError) -> InputError {
+    let why = format!("{} is not accepted: expected {}", e.value, e.accepted);
+    let Field::Reference(r) = e.field else { return t.fail_here(format!("{}: {why}", e.field)) };
+    let key = key_of(r).name;
+    let mut err = t.fail(key, why);
+    err.path = t.key_path(&r.to_string());
+    point_at_entry(t, key, r, &mut err);
     err
 }
 
-/// Moves `err` to the entry `field` names: `knots[2].t` is the first number of the third knot
+/// Moves `err` to the entry `r` names: `knots[2].t` is the first number of the third knot
 /// (`[t, v_d, w_d]`), `waypoints[2]` a point.
 #[cfg(feature = "hints")]
-fn point_at_entry(t: &Table<'_>, key: &str, field: &str, err: &mut InputError) {
-    let index = field.split_once('[').and_then(|(_, r)| r.split_once(']')).and_then(|(i, _)| i.parse().ok());
-    let component = field.ends_with("].t").then_some(0);
-    if let Some(at) = index.and_then(|i| t.entry_offset(key, i, component)) {
+fn point_at_entry(t: &Table<'_>, key: &str, r: ReferenceField, err: &mut InputError) {
+    let component = matches!(r, ReferenceField::KnotTime(_)).then_some(0);
+    if let Some(at) = r.entry().and_then(|i| t.entry_offset(key, i, component)) {
         err.position = Some(crate::error::line_col(t.src.text, at));
     }
 }
 
 /// Without hints the error stays at the list.
 #[cfg(not(feature = "hints"))]
-fn point_at_entry(_: &Table<'_>, _: &str, _: &str, _: &mut InputError) {}
+fn point_at_entry(_: &Table<'_>, _: &str, _: ReferenceField, _: &mut InputError) {}

@@ -5,75 +5,76 @@ use crate::reader::Table;
 use crate::InputError;
 use waylay_core::closed_loop::Limits;
 use waylay_core::spec::Num;
-use waylay_core::{paper, Accepted, CommandLimits, Pose, RobotParams, Velocity};
+use waylay_core::{paper, Accepted, CommandLimits, Pose, RobotField, RobotParams, Velocity};
 
-const HALF_TRACK: Key =
+pub(crate) const HALF_TRACK: Key =
     num("half_track", "m", paper::ROBOT.half_track, Accepted::Positive, "half the track width L (Table 1)");
-const WHEEL_RADIUS: Key =
+pub(crate) const WHEEL_RADIUS: Key =
     num("wheel_radius", "m", paper::ROBOT.wheel_radius, Accepted::Positive, "wheel radius R (Table 1)");
-const MASS: Key = num("mass", "kg", paper::ROBOT.mass, Accepted::Positive, "total mass m (Table 1)");
-const PLATFORM_MASS: Key = opt_num(
+pub(crate) const MASS: Key =
+    num("mass", "kg", paper::ROBOT.mass, Accepted::Positive, "total mass m (Table 1)");
+pub(crate) const PLATFORM_MASS: Key = opt_num(
     "platform_mass",
     "kg",
     Accepted::Positive,
     "mass without wheels and actuators m_c of eq. 8; default: mass",
 );
-const INERTIA: Key =
+pub(crate) const INERTIA: Key =
     num("inertia", "kg m^2", paper::ROBOT.inertia, Accepted::Positive, "total moment of inertia I (Table 1)");
-const WHEEL_INERTIA: Key = num(
+pub(crate) const WHEEL_INERTIA: Key = num(
     "wheel_inertia",
     "kg m^2",
     0.0,
     Accepted::NonNegative,
     "moment of inertia of each wheel I_w of eq. 8 (the paper: 0)",
 );
-const COM_OFFSET: Key = num(
+pub(crate) const COM_OFFSET: Key = num(
     "com_offset",
     "m",
     0.0,
     Accepted::Finite,
     "distance d of the centre of mass ahead of the axle, eq. 8 (the paper: 0)",
 );
-const TORQUE_LIMIT: Key = opt_num(
+pub(crate) const TORQUE_LIMIT: Key = opt_num(
     "torque_limit",
     "N m",
     Accepted::Positive,
     "saturation of each wheel's torque; none unless given",
 );
-const WHEEL_SPEED_LIMIT: Key = opt_num(
+pub(crate) const WHEEL_SPEED_LIMIT: Key = opt_num(
     "wheel_speed_limit",
     "rad/s",
     Accepted::Positive,
     "limit of each wheel's speed; none unless given",
 );
-const LINEAR_SPEED_LIMIT: Key = opt_num(
+pub(crate) const LINEAR_SPEED_LIMIT: Key = opt_num(
     "linear_speed_limit",
     "m/s",
     Accepted::Positive,
     "largest |v| the robot drives at, whatever it is commanded; none unless given",
 );
-const ANGULAR_SPEED_LIMIT: Key = opt_num(
+pub(crate) const ANGULAR_SPEED_LIMIT: Key = opt_num(
     "angular_speed_limit",
     "rad/s",
     Accepted::Positive,
     "largest |w| the robot turns at; none unless given",
 );
-const LINEAR_ACCEL_LIMIT: Key = opt_num(
+pub(crate) const LINEAR_ACCEL_LIMIT: Key = opt_num(
     "linear_accel_limit",
     "m/s^2",
     Accepted::Positive,
     "largest |v'| the robot accelerates at; none unless given",
 );
-const ANGULAR_ACCEL_LIMIT: Key =
+pub(crate) const ANGULAR_ACCEL_LIMIT: Key =
     opt_num("angular_accel_limit", "rad/s^2", Accepted::Positive, "largest |w'|; none unless given");
-const INITIAL_POSE: Key = point(
+pub(crate) const INITIAL_POSE: Key = point(
     "initial_pose",
     "m, m, rad",
     &paper::INITIAL_POSE,
     Accepted::Finite,
     "start [x, y, theta] (the paper: 6 m, 2 m, pi)",
 );
-const INITIAL_VELOCITY: Key = point(
+pub(crate) const INITIAL_VELOCITY: Key = point(
     "initial_velocity",
     "m/s, rad/s",
     &[0.0, 0.0],
@@ -101,6 +102,19 @@ pub const KEYS: &[Key] = &[
 ];
 
 /// What `[robot]` says.
+/// The key of each parameter of Table 1.
+pub(crate) fn key_of(r: RobotField) -> &'static Key {
+    match r {
+        RobotField::HalfTrack => &HALF_TRACK,
+        RobotField::WheelRadius => &WHEEL_RADIUS,
+        RobotField::Mass => &MASS,
+        RobotField::PlatformMass => &PLATFORM_MASS,
+        RobotField::Inertia => &INERTIA,
+        RobotField::WheelInertia => &WHEEL_INERTIA,
+        RobotField::ComOffset => &COM_OFFSET,
+    }
+}
+
 pub(crate) struct Robot {
     pub(crate) model: RobotParams<f64>,
     pub(crate) limits: Limits<f64>,
@@ -110,26 +124,25 @@ pub(crate) struct Robot {
 
 pub(crate) fn read(t: &Table<'_>) -> Result<Robot, InputError> {
     let mass = t.num(&MASS)?;
-    let platform_mass = t.opt_num(&PLATFORM_MASS)?.unwrap_or(mass);
-    if platform_mass > mass {
-        return Err(t.fail(
-            PLATFORM_MASS.name,
-            format!(
-                "{} is not accepted: expected 0 < platform_mass <= mass ({} kg)",
-                Num(platform_mass),
-                Num(mass)
-            ),
-        ));
-    }
     let model = RobotParams {
         half_track: t.num(&HALF_TRACK)?,
         wheel_radius: t.num(&WHEEL_RADIUS)?,
         mass,
-        platform_mass,
+        platform_mass: t.opt_num(&PLATFORM_MASS)?.unwrap_or(mass),
         inertia: t.num(&INERTIA)?,
         wheel_inertia: t.num(&WHEEL_INERTIA)?,
         com_offset: t.num(&COM_OFFSET)?,
     };
+    // Each key's own range is read above; what binds two keys is the core's bound, once.
+    if let Err(field) = model.check() {
+        let why = format!(
+            "{} is not accepted: expected {}; mass = {} kg",
+            Num(field.of(&model)),
+            field.accepted(),
+            Num(mass)
+        );
+        return Err(t.fail(key_of(field).name, why));
+    }
     let motion = CommandLimits {
         v: t.opt_num(&LINEAR_SPEED_LIMIT)?,
         w: t.opt_num(&ANGULAR_SPEED_LIMIT)?,

@@ -12,14 +12,14 @@ use waylay_core::{paper, Accepted};
 /// The largest trace a run may record (rows of about 500 bytes: half a gigabyte).
 pub const MAX_TRACE_ROWS: f64 = 1e6;
 
-const DT: Key =
+pub(crate) const DT: Key =
     num("dt", "s", paper::STEP_S, Accepted::Positive, "RK4 step (docs/CONVENTIONS.md, convention 2)");
-const HORIZON: Key = num("horizon", "s", paper::HORIZON_S, Accepted::Positive, "length of a run");
-const CONTROL_EVERY: Key =
+pub(crate) const HORIZON: Key = num("horizon", "s", paper::HORIZON_S, Accepted::Positive, "length of a run");
+pub(crate) const CONTROL_EVERY: Key =
     int("control_every", 1, 1, 1_000_000, "the controller runs every this many steps and its output is held");
-const COMMAND_BOUND_V: Key =
+pub(crate) const COMMAND_BOUND_V: Key =
     opt_num("command_bound_v", "m/s", Accepted::Positive, "a run whose |v_c| exceeds this fails");
-const COMMAND_BOUND_W: Key =
+pub(crate) const COMMAND_BOUND_W: Key =
     opt_num("command_bound_w", "rad/s", Accepted::Positive, "a run whose |w_c| exceeds this fails");
 const TRACE_DECIMATION: Key =
     int("trace_decimation", 10, 1, 1_000_000_000, "keep every this many steps in trace.csv");
@@ -28,21 +28,21 @@ const TRACE_DECIMATION: Key =
 pub const SIMULATION_KEYS: &[Key] =
     &[DT, HORIZON, CONTROL_EVERY, COMMAND_BOUND_V, COMMAND_BOUND_W, TRACE_DECIMATION];
 
-const POSITION: Key = num(
+pub(crate) const POSITION: Key = num(
     "position_threshold",
     "m",
     Thresholds::<f64>::DEFAULT.position,
     Accepted::Positive,
     "|x_e|, |y_e| at most this count as converged",
 );
-const HEADING: Key = num(
+pub(crate) const HEADING: Key = num(
     "heading_threshold",
     "rad",
     Thresholds::<f64>::DEFAULT.heading,
     Accepted::Positive,
     "|theta_e| at most this counts as converged",
 );
-const REACH: Key = num(
+pub(crate) const REACH: Key = num(
     "reach_radius",
     "m",
     Thresholds::<f64>::DEFAULT.reach_radius,
