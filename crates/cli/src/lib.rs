@@ -10,7 +10,6 @@
 //! another.
 
 pub mod commands;
-pub mod digest;
 pub mod error;
 pub mod export;
 pub mod interrupt;

@@ -1,16 +1,16 @@
 //! What the commands compute, shared so that no command imports another: a traced run, a tuning
-//! (from a seed or a checkpoint, with progress, cancellation that keeps the state from before the
-//! cut iteration, and the report), and the progress bar.
+//! (the core's executor from a seed or a checkpoint, with a progress bar, and its report), and
+//! the progress bar.
 
 use crate::error::{CliError, CliResult};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
 use waylay_core::closed_loop::{Observer, StepRecord};
 use waylay_core::sim::{RunResult, Scenario, Simulation, Trace};
-use waylay_core::tune::{polish, GainObjective, IterationInfo, PolishResult, StopReason, Swarm, SwarmResult};
+use waylay_core::tune::{
+    Checkpoint, GainObjective, IterationInfo, StartError, StopReason, SwarmResult, Tuning,
+};
 use waylay_scenario::ScenarioFile;
 
 /// Runs `scenario` with a trace kept every `decimation` steps.
@@ -34,115 +34,6 @@ pub fn run_watched(
     let result = sim.run(&mut both).map_err(|e| CliError::Run(format!("the run failed: {e}")))?;
     trace.finish();
     Ok((result, trace))
-}
-
-/// The checkpoint format this version writes and reads (3: a SHA-256 fingerprint and a seal).
-pub const CHECKPOINT_FORMAT: u32 = 4;
-/// The largest checkpoint read (bytes).
-pub const MAX_CHECKPOINT_BYTES: u64 = 256 << 20;
-
-/// A saved tuning: the swarm and the counters, tied to the tuning problem it was made from.
-#[derive(Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Checkpoint {
-    /// Format version ([`CHECKPOINT_FORMAT`]).
-    pub format: u32,
-    /// Fingerprint of the validated tuning problem (scenarios, parameters, cost, swarm options).
-    pub problem_fingerprint: String,
-    /// The swarm's seed.
-    pub seed: u64,
-    /// What the runs so far came to.
-    pub counters: Counters,
-    /// Wall-clock seconds so far.
-    pub seconds: f64,
-    /// The whole swarm.
-    pub swarm: Swarm,
-    /// SHA-256 of the checkpoint written with this field empty: a hand edit that keeps every
-    /// invariant (a generator position, a stop reason, a velocity) still breaks it.
-    pub seal: String,
-}
-
-impl Checkpoint {
-    /// The seal of everything but the seal.
-    fn computed_seal(&self) -> Result<String, serde_json::Error> {
-        let unsealed = Self { seal: String::new(), ..self.clone() };
-        Ok(crate::digest::sha256_hex(serde_json::to_string(&unsealed)?.as_bytes()))
-    }
-
-    /// The checkpoint as JSON, sealed.
-    pub fn to_sealed_json(mut self) -> Result<String, serde_json::Error> {
-        self.seal = self.computed_seal()?;
-        serde_json::to_string(&self)
-    }
-
-    /// Whether the seal is the one this content has.
-    pub fn seal_holds(&self) -> bool {
-        self.computed_seal().is_ok_and(|s| s == self.seal)
-    }
-}
-
-/// The fingerprint of what a tuning computes: its scenarios, tuned parameters, cost, aggregate,
-/// penalty and swarm options, as validated (a comment or a reordered key does not change it).
-pub fn fingerprint(file: &ScenarioFile, objective: &GainObjective) -> String {
-    use std::fmt::Write;
-    let mut h = crate::digest::Hasher::default();
-    let t = &file.tune;
-    let _ = write!(
-        h,
-        "{:?}{:?}{:?}{:?}{:?}{:?}",
-        objective.scenarios(),
-        objective.params(),
-        t.cost,
-        t.aggregate,
-        t.penalty,
-        t.swarm
-    );
-    h.finish()
-}
-
-/// What a tuning's runs came to, carried across a checkpoint.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Counters {
-    /// Simulations run (those stopped early among them).
-    pub runs: u64,
-    /// Simulations that failed (of those run to the end).
-    pub failures: u64,
-    /// Simulations stopped once their evaluation was proven no better than its bound.
-    pub stopped_runs: u64,
-    /// Simulated time run (ns).
-    pub simulated_ns: u64,
-    /// Simulated time the stopped runs skipped (ns).
-    pub skipped_ns: u64,
-}
-
-impl Counters {
-    /// These counts plus what `objective` counted.
-    pub fn plus(self, objective: &GainObjective) -> Self {
-        let (simulated, skipped) = objective.simulated_nanoseconds();
-        Self {
-            runs: self.runs.saturating_add(objective.runs()),
-            failures: self.failures.saturating_add(objective.failures()),
-            stopped_runs: self.stopped_runs.saturating_add(objective.stopped_runs()),
-            simulated_ns: self.simulated_ns.saturating_add(simulated),
-            skipped_ns: self.skipped_ns.saturating_add(skipped),
-        }
-    }
-
-    /// Whether the counts can be a tuning's (a hand edit may break them).
-    pub fn consistent(&self) -> bool {
-        self.failures.checked_add(self.stopped_runs).is_some_and(|n| n <= self.runs)
-    }
-
-    /// The share of the simulated time that stopping early skipped (0 to 1; 0 before any run).
-    pub fn skipped_share(&self) -> f64 {
-        let all = self.simulated_ns as f64 + self.skipped_ns as f64;
-        if all > 0.0 {
-            self.skipped_ns as f64 / all
-        } else {
-            0.0
-        }
-    }
 }
 
 /// A tuned parameter in the result.
@@ -222,16 +113,14 @@ pub struct TuneReport {
 
 /// The outcome of one tuning, for `tune`, `compare --tune` and `reproduce`.
 pub struct Tuned {
-    /// The result.
+    /// The optimizer's result.
     pub result: SwarmResult,
     /// The report.
     pub report: TuneReport,
     /// The scenario with the tuned gains.
     pub scenario: Scenario<f64>,
-    /// The swarm as it ended (for the checkpoint of an interrupted run).
-    pub swarm: Swarm,
-    /// What the runs of the saved swarm came to (before an interrupted iteration).
-    pub counters: Counters,
+    /// The checkpoint of the state kept (for an interrupted run's).
+    pub checkpoint: Checkpoint,
 }
 
 /// Progress on stderr, hidden when it is not a terminal or when quiet.
@@ -294,27 +183,6 @@ pub struct PolishSummary {
     pub cost: f64,
 }
 
-/// The polish of a stopped swarm's best point (`[tune] polish`); when it is interrupted, the
-/// swarm's result stands and the run is reported as interrupted.
-fn polish_stage(
-    file: &ScenarioFile,
-    objective: &GainObjective,
-    swarm: &Swarm,
-    result: &mut SwarmResult,
-    cancel: &AtomicBool,
-) -> Option<PolishResult> {
-    let opts = file.tune.polish?;
-    if swarm.stopped() == Some(StopReason::Cancelled) {
-        return None;
-    }
-    let p = polish(objective, &objective.bounds(), &result.best_position, result.best_cost, opts);
-    if cancel.load(Ordering::Relaxed) {
-        result.stop_reason = StopReason::Cancelled;
-        return None;
-    }
-    Some(p)
-}
-
 /// The report's description of what was tuned, on which plant, for which cost (the numbers left
 /// empty).
 fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjective) -> TuneReport {
@@ -353,106 +221,54 @@ fn describe(file: &ScenarioFile, scenario: &Scenario<f64>, objective: &GainObjec
     }
 }
 
-/// A new swarm of the seed, or the checkpoint's, with the counters it carries.
-fn start_swarm(
-    file: &ScenarioFile,
-    objective: &GainObjective,
-    start: Start,
-    cancel: &AtomicBool,
-) -> CliResult<(Swarm, u64, (Counters, f64))> {
-    match start {
-        Start::Resume(c) => {
-            let mut s = c.swarm;
-            s.resume();
-            Ok((s, c.seed, (c.counters, c.seconds)))
-        }
-        Start::Seed(seed) => {
-            let s = Swarm::new(file.tune.swarm.clone(), objective.bounds(), seed, objective)
-                .map_err(|e| file.error("tune.swarm", e.to_string()))?;
-            if cancel.load(Ordering::Relaxed) {
-                return Err(CliError::Run(
-                    "interrupted while the initial swarm was evaluated: nothing to resume, start again"
-                        .into(),
-                ));
-            }
-            Ok((s, seed, (Counters::default(), 0.0)))
-        }
-    }
-}
-
-/// Tunes `scenario` with `objective` from `start`; after every iteration `save` sees the swarm
-/// and the counters. When `cancel` is set the interrupted iteration is discarded, so that the
-/// swarm returned (stop reason `Cancelled`) resumes exactly. A stopped swarm's best point is then
-/// polished (`[tune] polish`), unless that too is interrupted.
+/// Tunes `scenario` with `objective` from `start` ([`Tuning`]: the optimizer, then the polish);
+/// after every whole iteration `save` sees the tuning. A cancellation (the objective's flag)
+/// keeps the state from before the iteration it cut, so that the checkpoint resumes exactly.
 pub fn tune_scenario(
     file: &ScenarioFile,
     scenario: &Scenario<f64>,
     objective: &GainObjective,
     start: Start,
-    cancel: &AtomicBool,
     bar: &ProgressBar,
-    save: &mut dyn FnMut(&Swarm, Counters, f64) -> CliResult<()>,
+    save: &mut dyn FnMut(&Tuning) -> CliResult<()>,
 ) -> CliResult<Tuned> {
-    let clock = Instant::now();
-    let (mut swarm, seed, (counted, seconds0)) = start_swarm(file, objective, start, cancel)?;
+    let (options, polish) = (file.tune.swarm.clone(), file.tune.polish);
+    let mut tuning = match start {
+        Start::Resume(c) => {
+            Tuning::resume(objective, &options, polish, *c).map_err(|e| CliError::Input(e.to_string()))?
+        }
+        Start::Seed(seed) => Tuning::start(objective, options, polish, seed).map_err(|e| match e {
+            StartError::Options(e) => file.error("tune.swarm", e.to_string()).into(),
+            StartError::Cancelled => CliError::Run(StartError::Cancelled.to_string()),
+        })?,
+    };
     bar.set_length(file.tune.swarm.max_iterations_for(objective.params().len()) as u64);
-    let mut show = |i: &IterationInfo<'_>| {
+    let show = |i: &IterationInfo<'_>| {
         bar.set_position(i.iteration as u64);
         bar.set_message(format!("best {:.6}", i.best_cost));
     };
-    show(&swarm.info());
-    let mut counters = counted.plus(objective);
-    while swarm.stopped().is_none() {
-        let before = swarm.clone();
-        swarm.run_until(objective, &mut show, Some(cancel), 1);
-        if cancel.load(Ordering::Relaxed) {
-            // The iteration was cut short: its costs are not the objective's. Keep the state
-            // from before it.
-            swarm = before;
-            swarm.cancel();
-            break;
-        }
-        counters = counted.plus(objective);
-        save(&swarm, counters, seconds0 + clock.elapsed().as_secs_f64())?;
-    }
+    show(&tuning.swarm().info());
+    tuning.run(objective, &mut |t: &Tuning, _: &GainObjective| {
+        show(&t.swarm().info());
+        save(t)
+    })?;
     bar.finish_and_clear();
-    let started = Started { seed, counted, seconds: seconds0, clock };
-    Ok(conclude(file, scenario, objective, swarm, &started, cancel, counters))
+    Ok(conclude(file, scenario, objective, &tuning))
 }
 
-/// Where a tuning's counts start: its seed, what a checkpoint counted, and the clock.
-pub struct Started {
-    /// The swarm's seed.
-    pub seed: u64,
-    /// What the runs before this process counted (a checkpoint's).
-    pub counted: Counters,
-    /// Wall-clock seconds before this process.
-    pub seconds: f64,
-    /// When this process started tuning.
-    pub clock: Instant,
-}
-
-/// The end of a tuning whose swarm stopped (or was cancelled): the polish of its best point
-/// (`[tune] polish`, unless cancelled), the report and the tuned scenario. `counters` are those
-/// of the swarm as saved, for the checkpoint of an interrupted run.
+/// The report of a tuning and the tuned scenario.
 pub fn conclude(
     file: &ScenarioFile,
     scenario: &Scenario<f64>,
     objective: &GainObjective,
-    swarm: Swarm,
-    started: &Started,
-    cancel: &AtomicBool,
-    counters: Counters,
+    tuning: &Tuning,
 ) -> Tuned {
-    let mut result = swarm.result();
-    let polished = polish_stage(file, objective, &swarm, &mut result, cancel);
-    let position = polished.as_ref().map_or(&result.best_position, |p| &p.position).clone();
-    let total = started.counted.plus(objective);
+    let o = tuning.outcome(objective);
     let report = TuneReport {
         params: objective
             .params()
             .iter()
-            .zip(&position)
+            .zip(&o.position)
             .map(|(p, v)| TunedValue {
                 name: p.name.clone(),
                 min: p.min,
@@ -461,31 +277,32 @@ pub fn conclude(
                 on_bound: p.on_bound(*v).map(String::from),
             })
             .collect(),
-        best_cost: polished.as_ref().map_or(result.best_cost, |p| p.cost),
-        swarm_best_cost: result.best_cost,
-        polish: polished.map(|p| PolishSummary {
+        best_cost: o.cost,
+        swarm_best_cost: o.result.best_cost,
+        polish: o.polished.as_ref().map(|p| PolishSummary {
             method: "nelder_mead".into(),
             evaluations: p.evaluations,
             start_cost: p.start_cost,
             cost: p.cost,
         }),
-        iterations: result.iterations,
-        evaluations: result.evaluations,
-        stop_reason: result.stop_reason,
-        runs: total.runs,
-        failed_runs: total.failures,
-        evaluations_stopped_early: result.stopped_early,
-        runs_stopped_early: total.stopped_runs,
-        simulated_time_skipped: total.skipped_share(),
-        swarm_size: swarm.size(),
-        seed: started.seed,
-        seconds: started.seconds + started.clock.elapsed().as_secs_f64(),
+        iterations: o.result.iterations,
+        evaluations: o.result.evaluations,
+        stop_reason: o.result.stop_reason,
+        runs: o.counters.runs,
+        failed_runs: o.counters.failures,
+        evaluations_stopped_early: o.result.stopped_early,
+        runs_stopped_early: o.counters.stopped_runs,
+        simulated_time_skipped: o.counters.skipped_share(),
+        swarm_size: tuning.swarm().size(),
+        seed: o.seed,
+        seconds: o.seconds,
         threads: rayon::current_num_threads(),
-        best_history: result.best_history.clone(),
-        mean_history: result.mean_history.clone(),
+        best_history: o.result.best_history.clone(),
+        mean_history: o.result.mean_history.clone(),
         ..describe(file, scenario, objective)
     };
-    Tuned { scenario: objective.apply(scenario, &position), result, report, swarm, counters }
+    let checkpoint = tuning.checkpoint(objective);
+    Tuned { scenario: objective.apply(scenario, &o.position), result: o.result, report, checkpoint }
 }
 
 /// Tunes `scenario` once, from the file's seed, with no checkpoint and no interruption: the
@@ -496,6 +313,5 @@ pub fn tune_once(
     objective: &GainObjective,
     bar: &ProgressBar,
 ) -> CliResult<Tuned> {
-    let never = AtomicBool::new(false);
-    tune_scenario(file, scenario, objective, Start::Seed(file.tune.seed), &never, bar, &mut |_, _, _| Ok(()))
+    tune_scenario(file, scenario, objective, Start::Seed(file.tune.seed), bar, &mut |_| Ok(()))
 }

@@ -12,10 +12,8 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 use waylay_cli::commands::tune::tuned_toml;
 use waylay_cli::error::CliError;
-use waylay_cli::runner::{
-    conclude, progress_bar, tune_scenario, Counters, Start, Started, TuneReport, Tuned,
-};
-use waylay_core::tune::{GainObjective, Initial, Swarm, TunedParam};
+use waylay_cli::runner::{conclude, progress_bar, tune_scenario, Start, TuneReport, Tuned};
+use waylay_core::tune::{GainObjective, Initial, Swarm, TunedParam, Tuning};
 use waylay_scenario::ScenarioFile;
 
 /// The candidates `x`: one (`(d,)`, returned as one row and `false`) or several (`(n, d)`,
@@ -169,18 +167,20 @@ pub fn tune(
     let raised: Mutex<Option<PyErr>> = Mutex::new(None);
     let work = || {
         let bar = progress_bar(0, true, "");
-        let mut save = |swarm: &Swarm, _: Counters, _: f64| -> Result<(), CliError> {
+        let mut save = |tuning: &Tuning| -> Result<(), CliError> {
             let Some(callback) = &progress else { return Ok(()) };
-            Python::attach(|py| progress_of(py, swarm).and_then(|d| callback.call1(py, (d,)).map(drop)))
-                .map_err(|e| {
-                    if let Ok(mut slot) = raised.lock() {
-                        *slot = Some(e);
-                    }
-                    CliError::Run("the progress callback raised".into())
-                })
+            Python::attach(|py| {
+                progress_of(py, tuning.swarm()).and_then(|d| callback.call1(py, (d,)).map(drop))
+            })
+            .map_err(|e| {
+                if let Ok(mut slot) = raised.lock() {
+                    *slot = Some(e);
+                }
+                CliError::Run("the progress callback raised".into())
+            })
         };
         let start = Start::Seed(seed.unwrap_or(file.tune.seed));
-        tune_scenario(file, &file.scenario, &objective, start, &cancel, &bar, &mut save)
+        tune_scenario(file, &file.scenario, &objective, start, &bar, &mut save)
     };
     let outcome = match threads {
         None => interruptible(py, &cancel, work)?,
@@ -356,19 +356,13 @@ impl Optimizer {
         }
         let cancel = &self.cancel;
         cancel.store(false, std::sync::atomic::Ordering::Relaxed);
-        let started =
-            Started { seed: self.seed, counted: Counters::default(), seconds: 0.0, clock: self.clock };
         let file = &self.file;
+        let (objective, seconds) = (&self.objective, self.clock.elapsed().as_secs_f64());
         let tuned = interruptible(py, cancel, || {
-            conclude(
-                file,
-                &file.scenario,
-                &self.objective,
-                (**swarm).clone(),
-                &started,
-                cancel,
-                Counters::default(),
-            )
+            let mut tuning =
+                Tuning::of_swarm(objective, (**swarm).clone(), file.tune.polish, self.seed, seconds);
+            let Ok(()) = tuning.run(objective, &mut ());
+            conclude(file, &file.scenario, objective, &tuning)
         })?;
         TuneResult::of(py, file, tuned)
     }

@@ -182,7 +182,8 @@ mod tests {
     /// Whether `section.name` is a key of the file, in any of the section's kinds.
     fn is_a_key(specs: &serde_json::Value, path: &str) -> bool {
         let (section, name) = path.split_once('.').unwrap_or((path, ""));
-        let listed = |v: &serde_json::Value| v.as_array().is_some_and(|ks| ks.iter().any(|k| k["name"] == name));
+        let listed =
+            |v: &serde_json::Value| v.as_array().is_some_and(|ks| ks.iter().any(|k| k["name"] == name));
         match section {
             "reference" => specs["references"].as_object().is_some_and(|kinds| kinds.values().any(listed)),
             "controller" => specs["controllers"].as_object().is_some_and(|kinds| kinds.values().any(listed)),

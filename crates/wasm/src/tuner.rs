@@ -3,17 +3,14 @@
 //! Web Worker.
 
 use wasm_bindgen::prelude::*;
-use waylay_core::tune::{polish, GainObjective, PolishOptions, PolishResult, StopReason, Swarm};
+use waylay_core::tune::{GainObjective, Phase, Tuning};
 use waylay_scenario::load_str;
 
 /// A tuning the worker steps; it posts progress between calls and stops calling to cancel.
 #[wasm_bindgen]
 pub struct Tuner {
     objective: GainObjective,
-    swarm: Swarm,
-    /// The polish still to run once the optimizer stops.
-    polish: Option<PolishOptions>,
-    polished: Option<PolishResult>,
+    tuning: Tuning,
     optimizer: &'static str,
 }
 
@@ -25,77 +22,59 @@ impl Tuner {
     pub fn new(toml: &str, file: &str) -> Result<Tuner, JsError> {
         let loaded = load_str(file, toml).map_err(crate::js_error)?;
         let objective = loaded.objective(&loaded.scenario).map_err(crate::js_error)?;
-        let swarm = Swarm::new(loaded.tune.swarm.clone(), objective.bounds(), loaded.tune.seed, &objective)
+        let t = &loaded.tune;
+        let tuning = Tuning::start(&objective, t.swarm.clone(), t.polish, t.seed)
             .map_err(|e| JsError::new(&format!("error: {file}: tune.swarm: {e}")))?;
-        let optimizer = loaded.tune.swarm.optimizer.name();
-        Ok(Tuner { objective, swarm, polish: loaded.tune.polish, polished: None, optimizer })
+        Ok(Tuner { objective, tuning, optimizer: t.swarm.optimizer.name() })
     }
 
     /// Runs `n` iterations of the optimizer, or, once it has stopped, the polish (in one call);
     /// returns whether there is more to do.
     pub fn step(&mut self, n: u32) -> bool {
-        if self.swarm.stopped().is_none() {
-            self.swarm.run_until(&self.objective, &mut (), None, n as usize);
-            return self.swarm.stopped().is_none() || self.polish_pending();
-        }
-        if let Some(opts) = self.polish.take().filter(|_| !self.cancelled()) {
-            let start = self.swarm.best_position().to_vec();
-            self.polished =
-                Some(polish(&self.objective, &self.objective.bounds(), &start, self.swarm.best_cost(), opts));
-        }
-        false
-    }
-
-    /// Whether the optimizer was cancelled (then no polish runs, as on the command line).
-    fn cancelled(&self) -> bool {
-        self.swarm.stopped() == Some(StopReason::Cancelled)
-    }
-
-    fn polish_pending(&self) -> bool {
-        self.polish.is_some() && !self.cancelled()
+        let Ok(phase) = self.tuning.advance(&self.objective, n as usize, &mut ());
+        phase != Phase::Done
     }
 
     /// What runs next: the optimizer's name (`particleswarm`, `differential_evolution`),
     /// `polish`, or `done`.
     pub fn phase(&self) -> String {
-        let phase = if self.swarm.stopped().is_none() {
-            self.optimizer
-        } else if self.polish_pending() {
-            "polish"
-        } else {
-            "done"
+        let phase = match self.tuning.phase() {
+            Phase::Optimizing => self.optimizer,
+            Phase::Polishing => "polish",
+            Phase::Done => "done",
         };
         phase.to_string()
     }
 
     /// Objective evaluations the polish spent (0 before it ran, or without one).
     pub fn polish_evaluations(&self) -> usize {
-        self.polished.as_ref().map_or(0, |p| p.evaluations)
+        self.tuning.polished().map_or(0, |p| p.evaluations)
     }
 
-    /// Stops the swarm (the worker's cancel).
+    /// Stops the optimizer (the worker's cancel); no polish runs after it, as on the command line.
     pub fn cancel(&mut self) {
-        self.swarm.cancel();
+        self.tuning.cancel();
     }
 
     /// Iterations so far.
     pub fn iteration(&self) -> usize {
-        self.swarm.iteration()
+        self.tuning.swarm().iteration()
     }
 
     /// The iteration limit.
     pub fn max_iterations(&self) -> usize {
-        self.swarm.options().max_iterations_for(self.objective.params().len())
+        self.tuning.swarm().options().max_iterations_for(self.objective.params().len())
     }
 
     /// Best cost so far (the polish's once it ran: never above the optimizer's).
     pub fn best_cost(&self) -> f64 {
-        self.polished.as_ref().map_or(self.swarm.best_cost(), |p| p.cost)
+        self.tuning.polished().map_or(self.tuning.swarm().best_cost(), |p| p.cost)
     }
 
     /// Best position so far, one value per tuned parameter.
     pub fn best_position(&self) -> Vec<f64> {
-        self.polished.as_ref().map_or_else(|| self.swarm.best_position().to_vec(), |p| p.position.clone())
+        let optimizer = || self.tuning.swarm().best_position().to_vec();
+        self.tuning.polished().map_or_else(optimizer, |p| p.position.clone())
     }
 
     /// The tuned parameters' names.
@@ -105,12 +84,12 @@ impl Tuner {
 
     /// Best cost after each iteration.
     pub fn history(&self) -> Vec<f64> {
-        self.swarm.result().best_history
+        self.tuning.swarm().result().best_history
     }
 
     /// Why it stopped, if it did.
     pub fn stop_reason(&self) -> Option<String> {
-        self.swarm.stopped().map(|s| s.describe().to_string())
+        self.tuning.swarm().stopped().map(|s| s.describe().to_string())
     }
 
     /// Failed runs so far (costed at the penalty).
@@ -145,7 +124,7 @@ mod tests {
         phases.push(t.phase());
         phases.dedup();
         assert_eq!(phases, ["particleswarm", "polish", "done"]);
-        let swarm = t.swarm.best_cost();
+        let swarm = t.tuning.swarm().best_cost();
         assert!(t.best_cost() <= swarm, "{} > {swarm}", t.best_cost());
         assert!(t.polish_evaluations() > 0 && t.polish_evaluations() <= 40);
         let b = t.objective.bounds();
@@ -159,7 +138,7 @@ mod tests {
         let mut t = tuner(&short("polish = \"none\"\n"));
         while t.step(1) {}
         assert_eq!((t.phase().as_str(), t.polish_evaluations()), ("done", 0));
-        assert_eq!(t.best_cost(), t.swarm.best_cost());
+        assert_eq!(t.best_cost(), t.tuning.swarm().best_cost());
         let mut c = tuner(&short(""));
         c.step(1);
         c.cancel();

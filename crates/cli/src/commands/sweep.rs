@@ -364,7 +364,7 @@ struct ShardJson {
 /// The fingerprint of what a campaign computes (a comment or a reordered key does not change it).
 fn campaign_fingerprint(file: &ScenarioFile, sweep: &SweepSettings) -> String {
     use std::fmt::Write;
-    let mut h = crate::digest::Hasher::default();
+    let mut h = waylay_core::tune::digest::Hasher::default();
     let _ = write!(h, "{:?}{:?}{:?}{:?}", file.scenario, sweep.spec, sweep.references, sweep.configs);
     h.finish()
 }

@@ -5,14 +5,10 @@ use crate::error::{CliError, CliResult};
 use crate::export::{figures, json};
 use crate::invocation::Invocation;
 use crate::output::{check_replaceable, read_bounded, write_atomic, write_new, OutDir};
-use crate::runner::{
-    fingerprint, progress_bar, tune_scenario, Checkpoint, Counters, Start, TuneReport, CHECKPOINT_FORMAT,
-    MAX_CHECKPOINT_BYTES,
-};
+use crate::runner::{progress_bar, tune_scenario, Start, TuneReport};
 use crate::say;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use waylay_core::tune::{GainObjective, StopReason, Swarm};
+use waylay_core::tune::{Checkpoint, GainObjective, StopReason, Tuning, MAX_CHECKPOINT_BYTES};
 use waylay_scenario::{edit, load_str, ScenarioFile};
 
 /// `waylay tune`'s own arguments.
@@ -103,7 +99,8 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
     Ok(())
 }
 
-/// Reads and verifies a checkpoint for this tuning problem.
+/// Reads a checkpoint of this tuning problem ([`Checkpoint::read`]), resumed with the seed it
+/// was made with.
 fn read_checkpoint(
     path: &Path,
     file: &ScenarioFile,
@@ -112,25 +109,7 @@ fn read_checkpoint(
 ) -> CliResult<Checkpoint> {
     let bad = |why: String| CliError::Input(format!("{}: {why}", path.display()));
     let text = read_bounded(path, MAX_CHECKPOINT_BYTES, "checkpoint")?;
-    let format = serde_json::from_str::<serde_json::Value>(&text)
-        .map_err(|e| bad(format!("not a waylay tune checkpoint: {e}")))?
-        .get("format")
-        .and_then(serde_json::Value::as_u64);
-    if format != Some(u64::from(CHECKPOINT_FORMAT)) {
-        return Err(bad(format!(
-            "checkpoint format {format:?} is not accepted: expected {CHECKPOINT_FORMAT} (a checkpoint of another \
-             version of waylay cannot be resumed: start the tune again)"
-        )));
-    }
-    let c: Checkpoint =
-        serde_json::from_str(&text).map_err(|e| bad(format!("not a waylay tune checkpoint: {e}")))?;
-    if c.problem_fingerprint != fingerprint(file, objective) {
-        return Err(bad(format!(
-            "the checkpoint was made for another tuning problem than {} describes (its scenario, tune.params, \
-             cost or tune.swarm differ); resume with the scenario it was made from",
-            file.file
-        )));
-    }
+    let c = Checkpoint::read(&text, objective, &file.tune.swarm).map_err(|e| bad(e.to_string()))?;
     if let Some(s) = seed.filter(|s| *s != c.seed) {
         return Err(bad(format!(
             "--seed {s} differs from the checkpoint's seed {}; resume with --seed {} or without --seed",
@@ -144,27 +123,7 @@ fn read_checkpoint(
             file.tune.seed, file.file, c.seed, c.seed
         )));
     }
-    c.swarm.verify(&file.tune.swarm, &objective.bounds()).map_err(|e| bad(e.to_string()))?;
-    if !(c.seconds.is_finite() && c.seconds >= 0.0 && c.counters.consistent()) {
-        return Err(bad("the checkpoint's counters are not consistent".into()));
-    }
-    if !c.seal_holds() {
-        return Err(bad(
-            "the checkpoint was edited after waylay wrote it (its seal does not match its content); resume from \
-             the file as written, or start the tune again"
-                .into(),
-        ));
-    }
     Ok(c)
-}
-
-/// Whether `text` is a checkpoint waylay wrote (of any tuning problem): only those may be
-/// replaced by `--checkpoint`.
-fn is_checkpoint(text: &str) -> bool {
-    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| {
-        v.get("format").is_some_and(serde_json::Value::is_u64)
-            && v.get("problem_fingerprint").is_some_and(serde_json::Value::is_string)
-    })
 }
 
 /// The command.
@@ -186,24 +145,23 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
     let output = inv.output(args.out.as_deref(), inputs.into_iter().flatten())?;
     if let Some(p) = &args.checkpoint {
         check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, |head| {
-            std::str::from_utf8(head).is_ok_and(is_checkpoint)
+            std::str::from_utf8(head).is_ok_and(Checkpoint::is_checkpoint)
         })?;
     }
     let dir = output.prepare()?;
-    let cancel = crate::interrupt::cancel_flag();
-    objective.set_cancel(Arc::clone(&cancel));
-    let saver = Saver { fingerprint: fingerprint(&file, &objective), seed: start.seed() };
-    let mut save = |swarm: &Swarm, counters: Counters, seconds: f64| match &args.checkpoint {
-        Some(p) => saver.write(p, swarm, counters, seconds),
+    objective.set_cancel(crate::interrupt::cancel_flag());
+    let mut each = |tuning: &Tuning| match &args.checkpoint {
+        Some(p) => write_atomic(p, sealed(tuning.checkpoint(&objective))?.as_bytes()),
         None => Ok(()),
     };
     let bar = progress_bar(0, args.quiet, "tuning");
-    let tuned = tune_scenario(&file, &file.scenario, &objective, start, &cancel, &bar, &mut save)?;
+    let tuned = tune_scenario(&file, &file.scenario, &objective, start, &bar, &mut each)?;
     let report = &tuned.report;
     if report.stop_reason == StopReason::Cancelled {
+        let text = sealed(tuned.checkpoint.clone())?;
         let saved = match &args.checkpoint {
-            Some(p) => saver.write(p, &tuned.swarm, tuned.counters, report.seconds).map(|()| p.clone()),
-            None => saver.write_new(&fallback_checkpoint(args), &tuned.swarm, tuned.counters, report.seconds),
+            Some(p) => write_atomic(p, text.as_bytes()).map(|()| p.clone()),
+            None => write_new(&fallback_checkpoint(args), text.as_bytes()),
         }?;
         let saved = saved.display();
         let seed = args.seed.map(|s| format!(" --seed {s}")).unwrap_or_default();
@@ -233,33 +191,8 @@ fn fallback_checkpoint(args: &TuneArgs) -> PathBuf {
     )
 }
 
-/// Writes checkpoints of one tuning problem.
-struct Saver {
-    fingerprint: String,
-    seed: u64,
-}
-
-impl Saver {
-    fn text(&self, swarm: &Swarm, counters: Counters, seconds: f64) -> CliResult<String> {
-        let c = Checkpoint {
-            format: CHECKPOINT_FORMAT,
-            problem_fingerprint: self.fingerprint.clone(),
-            seed: self.seed,
-            counters,
-            seconds,
-            swarm: swarm.clone(),
-            seal: String::new(),
-        };
-        c.to_sealed_json().map_err(CliError::run)
-    }
-
-    fn write(&self, to: &Path, swarm: &Swarm, counters: Counters, seconds: f64) -> CliResult<()> {
-        write_atomic(to, self.text(swarm, counters, seconds)?.as_bytes())
-    }
-
-    fn write_new(&self, to: &Path, swarm: &Swarm, counters: Counters, seconds: f64) -> CliResult<PathBuf> {
-        write_new(to, self.text(swarm, counters, seconds)?.as_bytes())
-    }
+fn sealed(c: Checkpoint) -> CliResult<String> {
+    c.to_sealed_json().map_err(CliError::run)
 }
 
 /// A tuning whose best position still failed tuned nothing: an error, and no result is written.

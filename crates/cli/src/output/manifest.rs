@@ -3,11 +3,11 @@
 //! exactly what it lists: a file added, changed, linked or of another kind is the user's, and
 //! the folder is refused. A marker that merely claims to be waylay's proves nothing.
 
-use crate::digest::Hasher;
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use waylay_core::tune::digest::Hasher;
 
 /// The manifest's file name in an output folder.
 pub const MANIFEST: &str = ".waylay-output";

@@ -208,6 +208,11 @@ impl GainObjective {
         &self.cost
     }
 
+    /// How the scenarios' costs combine.
+    pub fn aggregate(&self) -> Aggregate {
+        self.aggregate
+    }
+
     /// The tuned parameters.
     pub fn params(&self) -> &[TunedParam] {
         &self.params
@@ -232,6 +237,11 @@ impl GainObjective {
     /// meaningless: a caller that cancels discards the evaluation it interrupted).
     pub fn set_cancel(&mut self, flag: Arc<AtomicBool>) {
         self.cancel = Some(flag);
+    }
+
+    /// Whether a flag can cancel its runs ([`GainObjective::set_cancel`]).
+    pub fn cancellable(&self) -> bool {
+        self.cancel.is_some()
     }
 
     /// Whether a cancellation was asked for.

@@ -1,6 +1,8 @@
 //! The particle swarm tuner (behind `std`): MATLAB's documented `particleswarm` algorithm
-//! (docs/CONVENTIONS.md, convention 8), parallel with rayon and bit-identical for a seed whatever the number
-//! of threads; and the objective that tunes controller gains on scenarios.
+//! (docs/CONVENTIONS.md, convention 8) and differential evolution over one population, parallel
+//! with rayon and bit-identical for a seed whatever the number of threads; the objective that
+//! tunes controller gains on scenarios; and the executor of a gain tuning ([`Tuning`]: the
+//! optimizer, then the polish, with cancellation, observers and checkpoints).
 //!
 //! ```
 //! use waylay_core::tune::{Bounds, Swarm, SwarmOptions};
@@ -10,8 +12,12 @@
 //! assert!(result.best_cost < 1e-6);
 //! ```
 
+mod checkpoint;
+mod clock;
 mod cost;
+pub mod digest;
 mod early_stop;
+mod executor;
 mod gains;
 mod landscape;
 mod metric;
@@ -21,7 +27,9 @@ mod polish;
 mod report;
 mod swarm;
 
+pub use checkpoint::{fingerprint, Checkpoint, Counters, CHECKPOINT_FORMAT, MAX_CHECKPOINT_BYTES};
 pub use cost::{Constraint, Cost};
+pub use executor::{Outcome, Phase, StartError, TuneObserver, Tuning};
 pub use gains::{cvar, default_params, Aggregate, GainObjective, TunedParam};
 pub use landscape::{landscape, Landscape};
 pub use metric::Metric;

@@ -1,6 +1,7 @@
 //! MATLAB's documented `particleswarm` algorithm, one iteration at a time; differential
 //! evolution moves the same population in its own way (`evolution.rs`).
 
+use super::clock::Clock;
 use super::report::{IterationInfo, StopReason, SwarmObserver, SwarmResult};
 use super::{Bounded, Bounds, InertiaRule, InitialDesign, Objective, Optimizer, SwarmOptions, TuneError};
 use core::sync::atomic::{AtomicBool, Ordering};
@@ -10,33 +11,6 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Wall-clock time for `max_time`; the browser's wasm has no clock (`Instant::now` panics there),
-/// so there the elapsed time stays 0 and `max_time` never fires.
-#[derive(Clone, Copy, Debug)]
-struct Clock(#[cfg(not(target_family = "wasm"))] std::time::Instant);
-
-impl Clock {
-    fn start() -> Self {
-        #[cfg(not(target_family = "wasm"))]
-        {
-            Self(std::time::Instant::now())
-        }
-        #[cfg(target_family = "wasm")]
-        {
-            Self()
-        }
-    }
-    fn seconds(&self) -> f64 {
-        #[cfg(not(target_family = "wasm"))]
-        {
-            self.0.elapsed().as_secs_f64()
-        }
-        #[cfg(target_family = "wasm")]
-        {
-            0.0
-        }
-    }
-}
 use std::format;
 use std::vec;
 use std::vec::Vec;

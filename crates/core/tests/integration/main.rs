@@ -4,6 +4,7 @@ mod anchors;
 mod core_properties;
 mod estimation;
 mod evolution;
+mod executor;
 mod firmware;
 mod heading_rates;
 mod mpc;

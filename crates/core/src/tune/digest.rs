@@ -1,8 +1,9 @@
-//! SHA-256, the one digest of the command line: an output folder's manifest, a tuning problem's
-//! fingerprint and a checkpoint's seal.
+//! SHA-256, waylay's one digest: a tuning problem's fingerprint and a checkpoint's seal here,
+//! and the command line's output manifests and campaign fingerprints.
 
+use core::fmt::Write as _;
 use sha2::{Digest, Sha256};
-use std::fmt::Write as _;
+use std::string::String;
 
 /// A SHA-256 being computed, fed with bytes or with formatted text (`write!`).
 #[derive(Default)]
@@ -23,8 +24,8 @@ impl Hasher {
     }
 }
 
-impl std::fmt::Write for Hasher {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+impl core::fmt::Write for Hasher {
+    fn write_str(&mut self, s: &str) -> core::fmt::Result {
         self.update(s.as_bytes());
         Ok(())
     }
