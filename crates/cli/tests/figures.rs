@@ -137,10 +137,9 @@ fn the_cost_figure_labels_its_axes_and_series() {
     }
 }
 
-#[test]
-fn the_landscape_maps_the_cost_with_the_swarms_path_and_refuses_what_it_cannot_map() {
-    let dir = tempfile::tempdir().unwrap();
-    let f = dir.path().join("l.toml");
+/// A short paper-circle tune (3 iterations of 4 particles) to map, in `dir`.
+fn short_landscape(dir: &std::path::Path) -> std::path::PathBuf {
+    let f = dir.join("l.toml");
     let text = std::fs::read_to_string(root().join("scenarios/paper-circle.toml")).unwrap();
     std::fs::write(
         &f,
@@ -148,6 +147,13 @@ fn the_landscape_maps_the_cost_with_the_swarms_path_and_refuses_what_it_cannot_m
             + "\n[tune.swarm]\nmax_iterations = 3\nswarm_size = 4\n",
     )
     .unwrap();
+    f
+}
+
+#[test]
+fn the_landscape_maps_the_cost_with_the_swarms_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = short_landscape(dir.path());
     let out = dir.path().join("land");
     waylay(&["landscape", f.to_str().unwrap(), "--grid", "6x5", "--quiet", "--out", out.to_str().unwrap()]);
     let csv = read(&out, "landscape.csv");
@@ -173,6 +179,12 @@ fn the_landscape_maps_the_cost_with_the_swarms_path_and_refuses_what_it_cannot_m
     ] {
         assert!(t.iter().any(|x| x == label), "landscape.svg lacks {label:?}");
     }
+}
+
+#[test]
+fn the_landscape_refuses_what_it_cannot_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = short_landscape(dir.path());
     for (args, message) in [
         (vec!["--grid", "1x5"], "--grid \"1x5\" is not accepted"),
         (vec!["--grid", "2000x2000"], "is not accepted"),

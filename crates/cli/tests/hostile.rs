@@ -451,7 +451,7 @@ fn checkpointed(dir: &Path) -> (PathBuf, PathBuf, Value) {
 #[test]
 fn edited_checkpoints_are_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let (f, ck, whole) = checkpointed(dir.path());
+    let (f, ck, _) = checkpointed(dir.path());
     let good: Value = serde_json::from_str(&std::fs::read_to_string(&ck).unwrap()).unwrap();
     type Edit = fn(&mut Value);
     let edits: Vec<(&str, Edit, &str)> = vec![
@@ -505,6 +505,12 @@ fn edited_checkpoints_are_refused() {
         let o = run(&["tune", f.to_str().unwrap(), "--quiet", "--resume", bad.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{text:?}: {}", stderr(&o));
     }
+}
+
+#[test]
+fn a_checkpoint_resumes_only_with_its_seed_and_its_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let (f, ck, whole) = checkpointed(dir.path());
     // The file's tune.seed, changed, is refused as --seed is.
     let reseeded = dir.path().join("reseeded.toml");
     std::fs::write(&reseeded, std::fs::read_to_string(&f).unwrap().replace("seed = 1\n", "seed = 2\n"))

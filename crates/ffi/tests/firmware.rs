@@ -90,61 +90,60 @@ fn run(cmd: &mut Command) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-#[test]
-#[ignore = "slow tier: builds the static library for the Cortex-M and runs the firmware on QEMU (64 s here)"]
-fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
-    let file = root().join("docs/turtlebot3-burger/tuned-30hz.toml");
-    let scenario = waylay_scenario::load(&file).unwrap().scenario;
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("scenario.h"), scenario_header(&scenario)).unwrap();
-    let (src, include) = (root().join("examples/firmware-c"), root().join("crates/ffi/include"));
-    let flags = ["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off"];
+/// The C compiler's flags, on the host and the device alike.
+const FLAGS: [&str; 6] = ["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off"];
 
-    // The host: the same C loop against the host's static library.
+/// The firmware's C sources and the ABI's header folder.
+fn sources() -> (PathBuf, PathBuf) {
+    (root().join("examples/firmware-c"), root().join("crates/ffi/include"))
+}
+
+/// The same C loop against the host's static library, run: its summary.
+fn on_the_host(dir: &Path) -> String {
+    let (src, include) = sources();
     run(Command::new(env!("CARGO")).args(["build", "-p", "waylay-ffi"]).current_dir(root()));
     let host_lib = root().join("target/debug/libwaylay_ffi.a");
-    let host = dir.path().join("host");
+    let host = dir.join("host");
     run(Command::new("cc")
-        .args(flags)
+        .args(FLAGS)
         .arg("-I")
-        .arg(dir.path())
+        .arg(dir)
         .arg("-I")
         .arg(&include)
         .args([src.join("burger.c"), src.join("host.c"), host_lib])
         .args(["-lm", "-lpthread", "-ldl", "-o"])
         .arg(&host));
-    let on_host = run(&mut Command::new(&host));
+    run(&mut Command::new(&host))
+}
 
-    // The device: the static library for thumbv7em-none-eabihf, without std.
+/// The firmware against the static library for thumbv7em-none-eabihf, without std.
+fn device_elf(dir: &Path) -> PathBuf {
+    let (src, include) = sources();
     run(Command::new(env!("CARGO"))
-        .args([
-            "build",
-            "-p",
-            "waylay-ffi",
-            "--release",
-            "--target",
-            "thumbv7em-none-eabihf",
-            "--no-default-features",
-        ])
+        .args(["build", "-p", "waylay-ffi", "--release", "--target", "thumbv7em-none-eabihf"])
+        .arg("--no-default-features")
         .current_dir(root()));
     let lib = root().join("target/thumbv7em-none-eabihf/release/libwaylay_ffi.a");
-    let elf = dir.path().join("firmware.elf");
+    let elf = dir.join("firmware.elf");
     run(Command::new("arm-none-eabi-gcc")
-        .args(flags)
+        .args(FLAGS)
         .args(["-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-sp-d16", "-nostartfiles"])
         .args(["--specs=rdimon.specs", "-Wl,--gc-sections", "-T"])
         .arg(src.join("link.ld"))
         .arg("-I")
-        .arg(dir.path())
+        .arg(dir)
         .arg("-I")
         .arg(&include)
         .args([src.join("firmware.c"), src.join("burger.c"), lib])
         .args(["-lm", "-lc", "-lrdimon", "-o"])
         .arg(&elf));
-    eprintln!("{}", run(Command::new("arm-none-eabi-size").arg(&elf)));
-    // The library's share of the flash: its C functions and the Rust code behind them.
-    let symbols = run(Command::new("arm-none-eabi-nm").args(["--print-size", "--size-sort"]).arg(&elf));
-    let library: u64 = symbols
+    elf
+}
+
+/// The library's share of the flash: its C functions and the Rust code behind them (bytes).
+fn library_bytes(elf: &Path) -> u64 {
+    let symbols = run(Command::new("arm-none-eabi-nm").args(["--print-size", "--size-sort"]).arg(elf));
+    symbols
         .lines()
         .filter_map(|l| {
             let f: Vec<&str> = l.split_whitespace().collect();
@@ -152,13 +151,30 @@ fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
             (rust_or_abi && matches!(f[2], "T" | "t" | "R" | "r"))
                 .then(|| u64::from_str_radix(f[1], 16).unwrap())
         })
-        .sum();
-    eprintln!("the library's code and constants in the firmware: {library} bytes");
-    let on_device = run(Command::new("timeout")
+        .sum()
+}
+
+/// The firmware on QEMU's Cortex-M7, counted in instructions: what it prints.
+fn on_qemu(elf: &Path) -> String {
+    run(Command::new("timeout")
         .args(["120", "qemu-system-arm", "-machine", "mps2-an500", "-cpu", "cortex-m7", "-nographic"])
         .args(["-monitor", "none", "-serial", "none", "-icount", "shift=0"])
         .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
-        .arg(&elf));
+        .arg(elf))
+}
+
+#[test]
+#[ignore = "slow tier: builds the static library for the Cortex-M and runs the firmware on QEMU (64 s here)"]
+fn the_firmware_on_a_cortex_m7_runs_the_hosts_loop_bit_for_bit() {
+    let file = root().join("docs/turtlebot3-burger/tuned-30hz.toml");
+    let scenario = waylay_scenario::load(&file).unwrap().scenario;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scenario.h"), scenario_header(&scenario)).unwrap();
+    let on_host = on_the_host(dir.path());
+    let elf = device_elf(dir.path());
+    eprintln!("{}", run(Command::new("arm-none-eabi-size").arg(&elf)));
+    eprintln!("the library's code and constants in the firmware: {} bytes", library_bytes(&elf));
+    let on_device = on_qemu(&elf);
 
     let summary = on_device.split_once("summary\n").map(|(_, s)| s).expect(&on_device);
     assert!(summary.starts_with(&on_host), "device:\n{summary}\nhost:\n{on_host}");

@@ -33,37 +33,45 @@ enum Command {
     /// timeout, and on Ctrl-C or SIGTERM.
     ///
     /// Example: waylay-ros drive tuned.toml --target-topic /target/odom
-    Drive {
-        /// The scenario file (TOML): its [heading], [controller], limits and stand-off.
-        file: PathBuf,
-        #[command(flatten)]
-        wire: WireArgs,
-        /// Zero command when the odometry or the target is older than this (s).
-        #[arg(long, default_value_t = 0.5)]
-        timeout: f64,
-        /// Stop after this long (s).
-        #[arg(long)]
-        duration: Option<f64>,
-        /// Record what the node heard and sent here (MCAP, ROS 2 CDR).
-        #[arg(long, value_name = "FILE")]
-        record: Option<PathBuf>,
-        /// Print the run's counts as JSON at the end.
-        #[arg(long)]
-        json: bool,
-    },
+    Drive(DriveArgs),
     /// Simulates the scenario's robot as a node: hears cmd_vel, publishes its odometry (as its
     /// sensors give it) and the target's state, in real time, to the horizon.
     ///
     /// Example: waylay-ros sim scenarios/turtlebot3-burger.toml
-    Sim {
-        /// The scenario file (TOML).
-        file: PathBuf,
-        #[command(flatten)]
-        wire: WireArgs,
-        /// Record the run here, as `waylay simulate --mcap` does.
-        #[arg(long, value_name = "FILE")]
-        record: Option<PathBuf>,
-    },
+    Sim(SimArgs),
+}
+
+/// `waylay-ros drive`'s arguments.
+#[derive(Args)]
+struct DriveArgs {
+    /// The scenario file (TOML): its [heading], [controller], limits and stand-off.
+    file: PathBuf,
+    #[command(flatten)]
+    wire: WireArgs,
+    /// Zero command when the odometry or the target is older than this (s).
+    #[arg(long, default_value_t = 0.5)]
+    timeout: f64,
+    /// Stop after this long (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Record what the node heard and sent here (MCAP, ROS 2 CDR).
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
+    /// Print the run's counts as JSON at the end.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `waylay-ros sim`'s arguments.
+#[derive(Args)]
+struct SimArgs {
+    /// The scenario file (TOML).
+    file: PathBuf,
+    #[command(flatten)]
+    wire: WireArgs,
+    /// Record the run here, as `waylay simulate --mcap` does.
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
 }
 
 /// Where the node sits on the graph and what it calls things (ROS 2's conventions).
@@ -156,75 +164,88 @@ fn checked_positive(name: &str, v: f64) -> Result<(), String> {
     }
 }
 
-fn run(cli: Cli) -> Result<(), (u8, String)> {
-    let input = |e: String| (2, e);
+/// An error: the exit code (2 for bad input) and the message.
+type Failure = (u8, String);
+
+fn input(e: String) -> Failure {
+    (2, e)
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
     let stop = stop_flag().map_err(|e| (1, e))?;
     match cli.command {
-        Command::Drive { file, wire, timeout, duration, record, json } => {
-            wire.check().map_err(input)?;
-            checked_positive("--timeout", timeout).map_err(input)?;
-            if let Some(d) = duration {
-                checked_positive("--duration", d).map_err(input)?;
-            }
-            let f = waylay_scenario::load(&file).map_err(|e| input(e.to_string()))?;
-            if let Some(why) = record.as_deref().and_then(recording::refusal) {
-                return Err(input(why));
-            }
-            if let Some(why) = drive::refusal(&f.scenario, wire.target_type) {
-                return Err(input(format!("{}: {why}", file.display())));
-            }
-            let topics = wire.topics();
-            let o = drive::Options {
-                place: wire.place(),
-                odom: topics.odom,
-                target: topics.target,
-                target_kind: wire.target_type,
-                cmd_vel: topics.cmd_vel,
-                stamped: wire.enable_stamped_cmd_vel,
-                frames: wire.frames(),
-                timeout,
-                duration,
-                record,
-            };
-            eprintln!(
-                "waylay-ros drive: {} ({} with {}), {:.0} Hz, hearing {} and {}, publishing {}",
-                f.title(),
-                f.scenario.closed_loop.controller.name(),
-                f.scenario.closed_loop.strategy.name(),
-                1.0 / (f.scenario.closed_loop.dt * f64::from(f.scenario.closed_loop.control_every.max(1))),
-                o.odom,
-                o.target,
-                o.cmd_vel
-            );
-            let report = drive::run(&f.scenario, &o, &stop).map_err(|e| (1, e))?;
-            let text = serde_json::to_string_pretty(&report).map_err(|e| (1, e.to_string()))?;
-            if json {
-                println!("{text}");
-            } else {
-                eprintln!("waylay-ros drive: stopped: {text}");
-            }
-            Ok(())
-        }
-        Command::Sim { file, wire, record } => {
-            wire.check().map_err(input)?;
-            let f = waylay_scenario::load(&file).map_err(|e| input(e.to_string()))?;
-            if let Some(why) = record.as_deref().and_then(recording::refusal) {
-                return Err(input(why));
-            }
-            let o = sim::Options {
-                place: wire.place(),
-                topics: wire.topics(),
-                target_kind: wire.target_type,
-                stamped: wire.enable_stamped_cmd_vel,
-                frames: wire.frames(),
-                record,
-            };
-            let (summary, report) = sim::run(&f.scenario, &f.title(), &o, &stop).map_err(|e| (1, e))?;
-            let both = serde_json::json!({ "summary": summary, "wire": report });
-            println!("{}", serde_json::to_string_pretty(&both).map_err(|e| (1, e.to_string()))?);
-            Ok(())
-        }
+        Command::Drive(args) => drive_command(args, &stop),
+        Command::Sim(args) => sim_command(args, &stop),
     }
+}
+
+fn drive_command(a: DriveArgs, stop: &AtomicBool) -> Result<(), Failure> {
+    let DriveArgs { file, wire, timeout, duration, record, json } = a;
+    wire.check().map_err(input)?;
+    checked_positive("--timeout", timeout).map_err(input)?;
+    if let Some(d) = duration {
+        checked_positive("--duration", d).map_err(input)?;
+    }
+    let f = waylay_scenario::load(&file).map_err(|e| input(e.to_string()))?;
+    if let Some(why) = record.as_deref().and_then(recording::refusal) {
+        return Err(input(why));
+    }
+    if let Some(why) = drive::refusal(&f.scenario, wire.target_type) {
+        return Err(input(format!("{}: {why}", file.display())));
+    }
+    let topics = wire.topics();
+    let o = drive::Options {
+        place: wire.place(),
+        odom: topics.odom,
+        target: topics.target,
+        target_kind: wire.target_type,
+        cmd_vel: topics.cmd_vel,
+        stamped: wire.enable_stamped_cmd_vel,
+        frames: wire.frames(),
+        timeout,
+        duration,
+        record,
+    };
+    let c = &f.scenario.closed_loop;
+    eprintln!(
+        "waylay-ros drive: {} ({} with {}), {:.0} Hz, hearing {} and {}, publishing {}",
+        f.title(),
+        c.controller.name(),
+        c.strategy.name(),
+        1.0 / c.control_period(),
+        o.odom,
+        o.target,
+        o.cmd_vel
+    );
+    let report = drive::run(&f.scenario, &o, stop).map_err(|e| (1, e))?;
+    let text = serde_json::to_string_pretty(&report).map_err(|e| (1, e.to_string()))?;
+    if json {
+        println!("{text}");
+    } else {
+        eprintln!("waylay-ros drive: stopped: {text}");
+    }
+    Ok(())
+}
+
+fn sim_command(a: SimArgs, stop: &AtomicBool) -> Result<(), Failure> {
+    let SimArgs { file, wire, record } = a;
+    wire.check().map_err(input)?;
+    let f = waylay_scenario::load(&file).map_err(|e| input(e.to_string()))?;
+    if let Some(why) = record.as_deref().and_then(recording::refusal) {
+        return Err(input(why));
+    }
+    let o = sim::Options {
+        place: wire.place(),
+        topics: wire.topics(),
+        target_kind: wire.target_type,
+        stamped: wire.enable_stamped_cmd_vel,
+        frames: wire.frames(),
+        record,
+    };
+    let (summary, report) = sim::run(&f.scenario, &f.title(), &o, stop).map_err(|e| (1, e))?;
+    let both = serde_json::json!({ "summary": summary, "wire": report });
+    println!("{}", serde_json::to_string_pretty(&both).map_err(|e| (1, e.to_string()))?);
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -192,18 +192,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn every_core_field_maps_to_a_key_of_the_file() {
-        let robot = [
-            RobotField::HalfTrack,
-            RobotField::WheelRadius,
-            RobotField::Mass,
-            RobotField::PlatformMass,
-            RobotField::Inertia,
-            RobotField::WheelInertia,
-            RobotField::ComOffset,
-        ];
-        let reference = [
+    /// Every reference parameter, and an entry of each list.
+    fn reference_fields() -> [R; 19] {
+        [
             R::CenterX,
             R::CenterY,
             R::Radius,
@@ -223,6 +214,19 @@ mod tests {
             R::KnotTime(2),
             R::Start,
             R::Waypoints(None),
+        ]
+    }
+
+    /// Every field of the core's scenario checks (the controller's by one of its names).
+    fn every_field() -> Vec<Field> {
+        let robot = [
+            RobotField::HalfTrack,
+            RobotField::WheelRadius,
+            RobotField::Mass,
+            RobotField::PlatformMass,
+            RobotField::Inertia,
+            RobotField::WheelInertia,
+            RobotField::ComOffset,
         ];
         use Field as F;
         let mut fields = vec![
@@ -261,9 +265,15 @@ mod tests {
             F::StandoffLateral,
         ];
         fields.extend(robot.iter().flat_map(|r| [F::Model(*r), F::Plant(*r)]));
-        fields.extend(reference.map(F::Reference));
+        fields.extend(reference_fields().map(F::Reference));
+        fields
+    }
+
+    #[test]
+    fn every_core_field_maps_to_a_key_of_the_file() {
+        use Field as F;
         let specs = specs_json();
-        for f in fields {
+        for f in every_field() {
             assert!(is_a_key(&specs, &key(f)), "{f} maps to {}, which the file does not have", key(f));
         }
         assert_eq!(key(F::Plant(RobotField::PlatformMass)), "plant.mass_scale");

@@ -99,7 +99,24 @@ fn stack_used(depth: usize, f: impl FnOnce()) -> usize {
 
 #[entry]
 fn main() -> ! {
-    // 1. The paper's run through the same closed loop as the host's simulator.
+    paper_run();
+    let Some(mut p) = Peripherals::take() else {
+        exit(debug::EXIT_FAILURE);
+    };
+    p.SYST.set_clock_source(SystClkSource::Core);
+    p.SYST.set_reload(0x00FF_FFFF);
+    p.SYST.clear_current();
+    p.SYST.enable_counter();
+    let config = LoopConfig::<f32>::paper();
+    let tracker = time_control_step(&config);
+    report_stack(tracker);
+    from_the_timer(&mut p.SYST, &config);
+    mpc::solves(&mut p.SYST);
+    exit(debug::EXIT_SUCCESS)
+}
+
+/// 1. The paper's run through the same closed loop as the host's simulator.
+fn paper_run() {
     let mut run = ClosedLoop::new(LoopConfig::<f32>::paper(), Circle::paper());
     loop {
         match run.step(None, Torques::default(), &mut ()) {
@@ -113,16 +130,12 @@ fn main() -> ! {
     }
     hprintln!("summary");
     summary(&run.metrics(), run.state());
+}
 
-    // 2. The control step alone, timed by SysTick, on the same 10,000 ticks.
-    let Some(mut p) = Peripherals::take() else {
-        exit(debug::EXIT_FAILURE);
-    };
-    p.SYST.set_clock_source(SystClkSource::Core);
-    p.SYST.set_reload(0x00FF_FFFF);
-    p.SYST.clear_current();
-    p.SYST.enable_counter();
-    let config = LoopConfig::<f32>::paper();
+/// 2. The control step alone, timed by SysTick (already counting), on the paper's ticks.
+///
+/// Returns the tracker as the run left it.
+fn time_control_step(config: &LoopConfig<f32>) -> Tracker<f32> {
     let circle = Circle::<f32>::paper();
     let mut tracker = Tracker::new(
         HeadingStrategy::intercept(),
@@ -143,11 +156,15 @@ fn main() -> ! {
     }
     hprintln!("control_step systick_counts_total {} over {} steps, max {}", total, config.steps(), most);
     hprintln!("control_step instructions_mean {}", total * 40 / config.steps() as u64);
-    let mut t2 = tracker;
-    let target = circle.sample(0.0);
+    tracker
+}
+
+/// The stack one control step uses, and the tracker's state.
+fn report_stack(mut tracker: Tracker<f32>) {
+    let target = Circle::<f32>::paper().sample(0.0);
     let used = stack_used(16 * 1024, || {
         let _ = control_step(
-            &mut t2,
+            &mut tracker,
             &Pose::new(6.0, 2.0, core::f32::consts::PI),
             Velocity::default(),
             &target,
@@ -156,9 +173,6 @@ fn main() -> ! {
     });
     hprintln!("control_step stack_bytes {}", used);
     hprintln!("tracker_state_bytes {}", core::mem::size_of::<Tracker<f32>>());
-    from_the_timer(&mut p.SYST, &config);
-    mpc::solves(&mut p.SYST);
-    exit(debug::EXIT_SUCCESS)
 }
 
 /// 3. The loop as a firmware runs it: 10 s of 1 kHz SysTick exceptions with encoder odometry.

@@ -312,22 +312,35 @@ fn write_all(
             .collect();
     let varied = |d: Dimension| sweep.spec.ranges.get(d.index()).copied().flatten().is_some();
     if varied(Dimension::StartX) || varied(Dimension::StartY) {
-        for (strategy, controller) in &sweep.configs {
-            let pts: Vec<(f64, f64, Option<f64>)> = rows
-                .iter()
-                .filter(|r| r.controller == controller.kind() && r.strategy == strategy.kind())
-                .map(|r| (r.start.x, r.start.y, r.convergence))
-                .collect();
-            let name = format!("map-{}-{}.svg", controller.name(), strategy.name());
-            let title = format!(
-                "{}: convergence time over the start, {}, {}",
-                s.scenario,
-                controller.name(),
-                strategy.symbol()
-            );
-            start_map_figure(&dir.path(&name), format, &title, &pts, file.scenario.closed_loop.horizon)?;
-            written.push(format.file(&name));
-        }
+        written.extend(write_start_maps(dir, format, file, sweep, rows, &s.scenario)?);
+    }
+    Ok(written)
+}
+
+/// A map of the convergence time over the start, one per configuration of the campaign.
+fn write_start_maps(
+    dir: &OutDir,
+    format: Format,
+    file: &ScenarioFile,
+    sweep: &SweepSettings,
+    rows: &[RunRow],
+    scenario: &str,
+) -> CliResult<Vec<String>> {
+    let mut written = Vec::new();
+    for (strategy, controller) in &sweep.configs {
+        let pts: Vec<(f64, f64, Option<f64>)> = rows
+            .iter()
+            .filter(|r| r.controller == controller.kind() && r.strategy == strategy.kind())
+            .map(|r| (r.start.x, r.start.y, r.convergence))
+            .collect();
+        let name = format!("map-{}-{}.svg", controller.name(), strategy.name());
+        let title = format!(
+            "{scenario}: convergence time over the start, {}, {}",
+            controller.name(),
+            strategy.symbol()
+        );
+        start_map_figure(&dir.path(&name), format, &title, &pts, file.scenario.closed_loop.horizon)?;
+        written.push(format.file(&name));
     }
     Ok(written)
 }

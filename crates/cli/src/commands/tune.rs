@@ -58,14 +58,7 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
     for p in &r.params {
         say!("  {} = {:.6}   (bounds [{}, {}])", p.name, p.value, p.min, p.max);
     }
-    for p in r.params.iter().filter(|p| p.on_bound.is_some()) {
-        let (side, bound) =
-            if p.on_bound.as_deref() == Some("min") { ("lower", p.min) } else { ("upper", p.max) };
-        say!(
-            "note: {} ended on its {side} bound, {bound}: the best value may lie beyond it; widen its range in [tune] params and tune again",
-            p.name
-        );
-    }
+    print_on_bound(r)?;
     say!("best cost {:.6}", r.best_cost);
     if let Some(p) = &r.polish {
         say!(
@@ -96,6 +89,19 @@ pub fn print_report(r: &TuneReport) -> CliResult<()> {
         );
     }
     say!("stopped: {}", r.stop_reason.describe());
+    Ok(())
+}
+
+/// A note for each tuned value that ended on a bound of its range.
+fn print_on_bound(r: &TuneReport) -> CliResult<()> {
+    for p in r.params.iter().filter(|p| p.on_bound.is_some()) {
+        let (side, bound) =
+            if p.on_bound.as_deref() == Some("min") { ("lower", p.min) } else { ("upper", p.max) };
+        say!(
+            "note: {} ended on its {side} bound, {bound}: the best value may lie beyond it; widen its range in [tune] params and tune again",
+            p.name
+        );
+    }
     Ok(())
 }
 

@@ -98,27 +98,32 @@ pub fn read_runs(
     Ok(rows)
 }
 
-/// One row of `runs.csv`, checked against the campaign's `cases`.
-fn read_row(
-    record: &csv::StringRecord,
-    cases: &[Case],
-    file: &ScenarioFile,
-    sweep: &SweepSettings,
-) -> Result<RunRow, String> {
-    let cells: Vec<&str> = record.iter().collect();
-    let text = |i: usize| cells.get(i).copied().unwrap_or("");
-    let number = |i: usize| -> Result<Option<f64>, String> {
-        let c = text(i);
+/// A row's cells, by column.
+struct Cells<'a>(Vec<&'a str>);
+
+impl Cells<'_> {
+    fn text(&self, i: usize) -> &str {
+        self.0.get(i).copied().unwrap_or("")
+    }
+
+    /// The number in column `i`, `None` where empty.
+    fn number(&self, i: usize) -> Result<Option<f64>, String> {
+        let c = self.text(i);
         if c.is_empty() {
             return Ok(None);
         }
         c.parse::<f64>()
             .map(Some)
             .map_err(|_| format!("column {}: {} is not a number", header()[i], waylay_scenario::quoted(c)))
-    };
-    let index: usize = text(0)
+    }
+}
+
+/// The row's case: one of the campaign's `cases`, with its reference and drawn values to the bit.
+fn read_case<'c>(cells: &Cells<'_>, cases: &'c [Case], file: &ScenarioFile) -> Result<&'c Case, String> {
+    let index: usize = cells
+        .text(0)
         .parse()
-        .map_err(|_| format!("case {} is not a case index", waylay_scenario::quoted(text(0))))?;
+        .map_err(|_| format!("case {} is not a case index", waylay_scenario::quoted(cells.text(0))))?;
     let Some(case) = cases.get(index) else {
         return Err(format!(
             "case {index} is not one of the {} cases of {}'s campaign",
@@ -128,15 +133,30 @@ fn read_row(
     };
     let mut values = [None; DIMENSION_COUNT];
     for (k, v) in values.iter_mut().enumerate() {
-        *v = number(4 + k)?;
+        *v = cells.number(4 + k)?;
     }
     let same = |a: &Option<f64>, b: &Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
-    if text(1) != case.reference.to_string() || !values.iter().zip(&case.values).all(|(a, b)| same(a, b)) {
+    if cells.text(1) != case.reference.to_string()
+        || !values.iter().zip(&case.values).all(|(a, b)| same(a, b))
+    {
         return Err(format!(
             "case {index} is not the one {}'s campaign draws: the runs are of another scenario",
             file.file
         ));
     }
+    Ok(case)
+}
+
+/// One row of `runs.csv`, checked against the campaign's `cases`.
+fn read_row(
+    record: &csv::StringRecord,
+    cases: &[Case],
+    file: &ScenarioFile,
+    sweep: &SweepSettings,
+) -> Result<RunRow, String> {
+    let cells = Cells(record.iter().collect());
+    let (text, number) = (|i| cells.text(i), |i| cells.number(i));
+    let case = read_case(&cells, cases, file)?;
     let (controller, strategy) = (ControllerKind::from_name(text(2)), HeadingKind::from_name(text(3)));
     let pair = sweep.configs.iter().any(|(s, c)| Some(c.kind()) == controller && Some(s.kind()) == strategy);
     let (Some(controller), Some(strategy), true) = (controller, strategy, pair) else {

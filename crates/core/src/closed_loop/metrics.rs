@@ -190,44 +190,18 @@ impl<T: Real> MetricsAccumulator<T> {
             wheels: r.wheels,
             velocity: r.velocity,
         };
-        let m = &mut self.metrics;
         if let Some(p) = &self.prev {
-            let h = r.time - p.time;
-            let trap = |a: T, b: T| (a + b) * T::HALF * h;
-            let acc = |ei: &mut ErrorIntegrals<T>, a: &[T; 2], b: &[T; 2]| {
-                ei.itse += trap(p.time * a[0], r.time * b[0]);
-                ei.ise += trap(a[0], b[0]);
-                ei.iae += trap(a[1], b[1]);
-            };
-            acc(&mut m.tracking, &p.tracking, &now.tracking);
-            acc(&mut m.control, &p.control, &now.control);
-            // Torques are held over the step; the wheel speeds move, so trapezoid on them.
-            let tq = &p.torques;
-            m.torque_energy += (tq.right.sq() + tq.left.sq()) * h;
-            m.mechanical_energy += trap((tq.right * p.wheels.right).abs(), (tq.right * r.wheels.right).abs())
-                + trap((tq.left * p.wheels.left).abs(), (tq.left * r.wheels.left).abs());
-            m.steps += 1;
-            if h > T::ZERO {
-                m.real.accel = m.real.accel.max(((r.velocity.v - p.velocity.v) / h).abs());
-                m.real.alpha = m.real.alpha.max(((r.velocity.w - p.velocity.w) / h).abs());
-            }
+            add_interval(&mut self.metrics, p, &now, r);
         }
+        let m = &mut self.metrics;
         let real = &mut m.real;
         real.wheel_speed = real.wheel_speed.max(r.wheels.right.abs()).max(r.wheels.left.abs());
         real.v = real.v.max(r.velocity.v.abs());
         real.w = real.w.max(r.velocity.w.abs());
         if r.control_tick {
-            if let Some((v, w)) = self.prev_command {
-                m.tv_v += (r.command.v - v).abs();
-                m.tv_w += (r.command.w - w).abs();
-            }
-            self.prev_command = Some((r.command.v, r.command.w));
-            if r.heading.intercept != InterceptStatus::NotPredicted
-                && r.heading.intercept.interception().is_none()
-            {
-                m.no_interception_ticks += 1;
-            }
+            self.add_tick(r);
         }
+        let m = &mut self.metrics;
         m.peak_torque = m.peak_torque.max(r.torques.right.abs()).max(r.torques.left.abs());
         m.peak_v = m.peak_v.max(r.command.v.abs());
         m.peak_w = m.peak_w.max(r.command.w.abs());
@@ -247,6 +221,23 @@ impl<T: Real> MetricsAccumulator<T> {
         }
         self.prev = Some(now);
         self.last_time = Some(r.time);
+    }
+
+    /// A control tick's command: its total variation, and whether the heading found no
+    /// interception.
+    #[inline(always)]
+    fn add_tick(&mut self, r: &StepRecord<T>) {
+        let m = &mut self.metrics;
+        if let Some((v, w)) = self.prev_command {
+            m.tv_v += (r.command.v - v).abs();
+            m.tv_w += (r.command.w - w).abs();
+        }
+        self.prev_command = Some((r.command.v, r.command.w));
+        if r.heading.intercept != InterceptStatus::NotPredicted
+            && r.heading.intercept.interception().is_none()
+        {
+            m.no_interception_ticks += 1;
+        }
     }
 
     /// Counts a control tick's guard, fallback and saturation flags.
@@ -305,4 +296,29 @@ pub fn time_reduction(ours: Option<f64>, classical: Option<f64>) -> Option<f64> 
 pub fn relative_difference(ours: f64, reference: f64) -> Option<f64> {
     (reference != 0.0 && ours.is_finite() && reference.is_finite())
         .then(|| 100.0 * (ours - reference) / reference)
+}
+
+/// The integrals over the step from the previous sample `p` to `now` (the record `r`): the
+/// errors' by the trapezoid rule, the held torques' energy, and the true accelerations.
+#[inline(always)]
+fn add_interval<T: Real>(m: &mut Metrics<T>, p: &Previous<T>, now: &Previous<T>, r: &StepRecord<T>) {
+    let h = r.time - p.time;
+    let trap = |a: T, b: T| (a + b) * T::HALF * h;
+    let acc = |ei: &mut ErrorIntegrals<T>, a: &[T; 2], b: &[T; 2]| {
+        ei.itse += trap(p.time * a[0], r.time * b[0]);
+        ei.ise += trap(a[0], b[0]);
+        ei.iae += trap(a[1], b[1]);
+    };
+    acc(&mut m.tracking, &p.tracking, &now.tracking);
+    acc(&mut m.control, &p.control, &now.control);
+    // Torques are held over the step; the wheel speeds move, so trapezoid on them.
+    let tq = &p.torques;
+    m.torque_energy += (tq.right.sq() + tq.left.sq()) * h;
+    m.mechanical_energy += trap((tq.right * p.wheels.right).abs(), (tq.right * r.wheels.right).abs())
+        + trap((tq.left * p.wheels.left).abs(), (tq.left * r.wheels.left).abs());
+    m.steps += 1;
+    if h > T::ZERO {
+        m.real.accel = m.real.accel.max(((r.velocity.v - p.velocity.v) / h).abs());
+        m.real.alpha = m.real.alpha.max(((r.velocity.w - p.velocity.w) / h).abs());
+    }
 }

@@ -429,45 +429,15 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         }
         let k = self.step;
         let t = self.time(k);
-        let cfg = &self.config;
         let target = self.reference.sample(t);
         let tick_now = self.next_is_control_tick();
-        let period = cfg.control_period();
+        let period = self.config.control_period();
         let fail = |quantity| SimError::NonFinite { time: t.to_f64(), quantity };
         if !(target.pose.is_finite() && target.v.is_finite() && target.w.is_finite()) {
             return Err(fail("reference"));
         }
         if tick_now {
-            let seen = measured.map_or(self.state.pose, |m| m.pose);
-            let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
-            let target_seen = measured.and_then(|m| m.target).unwrap_or(target);
-            let tick = match outside {
-                None => {
-                    let ahead = Lookahead { path: &self.reference, now: t, period };
-                    self.tracker.tick_ahead(&seen, velocity, &target_seen, Some(ahead), period)
-                }
-                Some(command) => self.outside_tick(command, velocity),
-            };
-            let cmd = tick.torque.command;
-            if !cmd.is_finite() {
-                return Err(fail("command"));
-            }
-            if let Some(b) = &cfg.command_bound {
-                for (quantity, value, bound) in [("v_c", cmd.v, b.v), ("w_c", cmd.w, b.w)] {
-                    if value.abs() > bound {
-                        return Err(SimError::CommandBound {
-                            time: t.to_f64(),
-                            quantity,
-                            value: value.to_f64(),
-                            bound: bound.to_f64(),
-                        });
-                    }
-                }
-            }
-            self.driver = self.latency.pass(tick.control.command);
-            self.loop_velocity = velocity;
-            self.metrics.add_flags(tick.control.guarded, tick.control.fallback, tick.torque.torque_saturated);
-            self.held = tick;
+            self.control_tick(t, &target, measured, outside, period)?;
         } else {
             self.loop_velocity = self.state.velocity;
         }
@@ -477,9 +447,73 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         if !self.applied.is_finite() {
             return Err(fail("torque"));
         }
-        // The errors on the true pose. When the controller saw the true pose at this tick, its
-        // control error is the one to record.
-        let control_error = if tick_now && measured.is_none() && outside.is_none() {
+        // When the controller saw the true pose at this tick, its control error is the record's.
+        let own_error = tick_now && measured.is_none() && outside.is_none();
+        self.record_sample(k, t, target, tick_now, own_error, period);
+        observer.observe(&self.record);
+        if k >= self.steps {
+            self.finished = true;
+            return Ok(false);
+        }
+        self.integrate(driven)?;
+        self.step = k + 1;
+        Ok(true)
+    }
+
+    /// A control tick at `t`: the tracker's command for what the sensors show (or the command
+    /// from outside), checked finite and within the command bound, passed through the latency
+    /// and held.
+    #[inline(always)]
+    fn control_tick(
+        &mut self,
+        t: T,
+        target: &TargetState<T>,
+        measured: Option<Measurement<T>>,
+        outside: Option<Velocity<T>>,
+        period: T,
+    ) -> Result<(), SimError> {
+        let seen = measured.map_or(self.state.pose, |m| m.pose);
+        let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
+        let target_seen = measured.and_then(|m| m.target).unwrap_or(*target);
+        let tick = match outside {
+            None => {
+                let ahead = Lookahead { path: &self.reference, now: t, period };
+                self.tracker.tick_ahead(&seen, velocity, &target_seen, Some(ahead), period)
+            }
+            Some(command) => self.outside_tick(command, velocity),
+        };
+        let cmd = tick.torque.command;
+        if !cmd.is_finite() {
+            return Err(SimError::NonFinite { time: t.to_f64(), quantity: "command" });
+        }
+        if let Some(b) = &self.config.command_bound {
+            for (quantity, value, bound) in [("v_c", cmd.v, b.v), ("w_c", cmd.w, b.w)] {
+                if value.abs() > bound {
+                    let (time, value, bound) = (t.to_f64(), value.to_f64(), bound.to_f64());
+                    return Err(SimError::CommandBound { time, quantity, value, bound });
+                }
+            }
+        }
+        self.driver = self.latency.pass(tick.control.command);
+        self.loop_velocity = velocity;
+        self.metrics.add_flags(tick.control.guarded, tick.control.fallback, tick.torque.torque_saturated);
+        self.held = tick;
+        Ok(())
+    }
+
+    /// The sample of step `k` at `t`, into the record and the metrics: the errors on the true
+    /// pose (the tick's own control error when `own_error`, else this loop's heading's).
+    #[inline(always)]
+    fn record_sample(
+        &mut self,
+        k: usize,
+        t: T,
+        target: TargetState<T>,
+        tick_now: bool,
+        own_error: bool,
+        period: T,
+    ) {
+        let control_error = if own_error {
             self.held.error
         } else {
             let h = self.tracker.strategy.desired_without_rate(&HeadingInput {
@@ -492,6 +526,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         };
         let tracking_error =
             PostureError { theta: wrap_angle(target.pose.theta - self.state.pose.theta), ..control_error };
+        let plant = &self.config.plant;
         self.record = StepRecord {
             step: k,
             time: t,
@@ -503,21 +538,10 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             heading: self.held.heading,
             command: self.held.torque.command,
             torques: self.applied,
-            wheels: self
-                .state
-                .velocity
-                .to_wheels(self.config.plant.half_track, self.config.plant.wheel_radius),
+            wheels: self.state.velocity.to_wheels(plant.half_track, plant.wheel_radius),
             control_tick: tick_now,
         };
         self.has_record = true;
         self.metrics.add(&self.record);
-        observer.observe(&self.record);
-        if k >= self.steps {
-            self.finished = true;
-            return Ok(false);
-        }
-        self.integrate(driven)?;
-        self.step = k + 1;
-        Ok(true)
     }
 }

@@ -28,6 +28,49 @@ pub struct VelocityProfile<T> {
     grid: Vec<Pose<T>>,
 }
 
+/// Knots of increasing finite times, the first at `t = 0`, and a finite start.
+fn check_knots<T: Real>(knots: &[ProfileKnot<T>], start: &Pose<T>) -> Result<(), ScenarioError> {
+    let Some(first) = knots.first() else {
+        return Err(ScenarioError::new(
+            Field::Reference(ReferenceField::Knots(None)),
+            "[]",
+            "at least one knot",
+        ));
+    };
+    if first.t != T::ZERO {
+        return Err(ScenarioError::new(
+            Field::Reference(ReferenceField::KnotTime(0)),
+            first.t,
+            "0 (the first knot starts the profile)",
+        ));
+    }
+    for (i, w) in knots.windows(2).enumerate() {
+        if let [a, b] = w {
+            if !(b.t > a.t) {
+                return Err(ScenarioError::new(
+                    Field::Reference(ReferenceField::KnotTime(i + 1)),
+                    b.t,
+                    format!("> {}", a.t),
+                ));
+            }
+        }
+    }
+    for (i, k) in knots.iter().enumerate() {
+        if !(k.t.is_finite() && k.v.is_finite() && k.w.is_finite()) {
+            return Err(ScenarioError::new(
+                Field::Reference(ReferenceField::Knots(Some(i))),
+                super::error::listed(&[k.t.to_f64(), k.v.to_f64(), k.w.to_f64()]),
+                "finite numbers",
+            ));
+        }
+    }
+    if !start.is_finite() {
+        let shown = super::error::listed(&[start.x.to_f64(), start.y.to_f64(), start.theta.to_f64()]);
+        return Err(ScenarioError::new(Field::Reference(ReferenceField::Start), shown, "finite numbers"));
+    }
+    Ok(())
+}
+
 impl<T: Real> VelocityProfile<T> {
     /// Builds the profile over `[0, horizon]` s. Knots must have increasing finite times, the
     /// first at `t = 0`.
@@ -44,44 +87,7 @@ impl<T: Real> VelocityProfile<T> {
         grid_dt: T,
         horizon: T,
     ) -> Result<Self, ScenarioError> {
-        let Some(first) = knots.first() else {
-            return Err(ScenarioError::new(
-                Field::Reference(ReferenceField::Knots(None)),
-                "[]",
-                "at least one knot",
-            ));
-        };
-        if first.t != T::ZERO {
-            return Err(ScenarioError::new(
-                Field::Reference(ReferenceField::KnotTime(0)),
-                first.t,
-                "0 (the first knot starts the profile)",
-            ));
-        }
-        for (i, w) in knots.windows(2).enumerate() {
-            if let [a, b] = w {
-                if !(b.t > a.t) {
-                    return Err(ScenarioError::new(
-                        Field::Reference(ReferenceField::KnotTime(i + 1)),
-                        b.t,
-                        format!("> {}", a.t),
-                    ));
-                }
-            }
-        }
-        for (i, k) in knots.iter().enumerate() {
-            if !(k.t.is_finite() && k.v.is_finite() && k.w.is_finite()) {
-                return Err(ScenarioError::new(
-                    Field::Reference(ReferenceField::Knots(Some(i))),
-                    super::error::listed(&[k.t.to_f64(), k.v.to_f64(), k.w.to_f64()]),
-                    "finite numbers",
-                ));
-            }
-        }
-        if !start.is_finite() {
-            let shown = super::error::listed(&[start.x.to_f64(), start.y.to_f64(), start.theta.to_f64()]);
-            return Err(ScenarioError::new(Field::Reference(ReferenceField::Start), shown, "finite numbers"));
-        }
+        check_knots(&knots, &start)?;
         let mut p = Self { knots, grid_dt, grid: Vec::new() };
         let n = (horizon / grid_dt).to_f64().ceil().max(1.0) as usize + 1;
         p.grid.reserve(n + 1);

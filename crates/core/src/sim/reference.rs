@@ -26,6 +26,9 @@ impl<T: Real> Trajectory<T> for Reference<T> {
     }
 }
 
+/// Parameters of a trajectory with their values, as a check names them.
+type Values<'a, T> = &'a [(ReferenceField, T)];
+
 impl<T: Real> Reference<T> {
     /// A short name of the kind (`circle`, `line`, ..., `profile`, `spline`).
     pub fn kind(&self) -> &'static str {
@@ -52,69 +55,55 @@ impl<T: Real> Reference<T> {
         }
     }
 
-    /// Checks the parameters.
+    /// Checks the parameters: each finite, and a length, a radius or a period > 0. A profile
+    /// and a spline are checked when built.
     pub fn check(&self) -> Result<(), ScenarioError> {
+        use AnalyticTrajectory as A;
         use ReferenceField as F;
-        let finite = |f: ReferenceField, x: T| {
-            if x.is_finite() {
-                Ok(())
-            } else {
-                Err(ScenarioError::new(Field::Reference(f), x, "a finite number"))
+        let Self::Analytic(path) = self else { return Ok(()) };
+        let (finite, positive): (Values<'_, T>, Values<'_, T>) = match path {
+            A::Circle(c) => (
+                &[
+                    (F::CenterX, c.center_x),
+                    (F::CenterY, c.center_y),
+                    (F::Speed, c.speed),
+                    (F::StartAngle, c.start_angle),
+                ],
+                &[(F::Radius, c.radius)],
+            ),
+            A::Line(l) => {
+                (&[(F::X0, l.x0), (F::Y0, l.y0), (F::Heading, l.heading), (F::Speed, l.speed)], &[])
             }
+            A::Lemniscate(l) => (
+                &[(F::CenterX, l.center_x), (F::CenterY, l.center_y), (F::Rate, l.rate), (F::Phase, l.phase)],
+                &[(F::A, l.a)],
+            ),
+            A::FigureEight(f) => (
+                &[(F::CenterX, f.center_x), (F::CenterY, f.center_y), (F::Rate, f.rate), (F::Phase, f.phase)],
+                &[(F::A, f.a), (F::B, f.b)],
+            ),
+            A::Sinusoid(s) => (
+                &[
+                    (F::X0, s.x0),
+                    (F::Y0, s.y0),
+                    (F::Heading, s.heading),
+                    (F::Speed, s.speed),
+                    (F::Amplitude, s.amplitude),
+                ],
+                &[(F::Period, s.period)],
+            ),
+            A::Stationary(s) if !s.pose.is_finite() => {
+                let shown = super::error::listed(&[s.pose.x, s.pose.y, s.pose.theta].map(Real::to_f64));
+                return Err(ScenarioError::new(Field::Reference(F::Pose), shown, "finite numbers"));
+            }
+            A::Stationary(_) => (&[], &[]),
         };
-        let positive = |f: ReferenceField, x: T| {
-            if x.is_finite() && x > T::ZERO {
-                Ok(())
-            } else {
-                Err(ScenarioError::new(Field::Reference(f), x, "finite and > 0"))
-            }
-        };
-        match self {
-            Self::Analytic(AnalyticTrajectory::Circle(c)) => {
-                finite(F::CenterX, c.center_x)?;
-                finite(F::CenterY, c.center_y)?;
-                positive(F::Radius, c.radius)?;
-                finite(F::Speed, c.speed)?;
-                finite(F::StartAngle, c.start_angle)
-            }
-            Self::Analytic(AnalyticTrajectory::Line(l)) => {
-                finite(F::X0, l.x0)?;
-                finite(F::Y0, l.y0)?;
-                finite(F::Heading, l.heading)?;
-                finite(F::Speed, l.speed)
-            }
-            Self::Analytic(AnalyticTrajectory::Lemniscate(l)) => {
-                finite(F::CenterX, l.center_x)?;
-                finite(F::CenterY, l.center_y)?;
-                positive(F::A, l.a)?;
-                finite(F::Rate, l.rate)?;
-                finite(F::Phase, l.phase)
-            }
-            Self::Analytic(AnalyticTrajectory::FigureEight(f)) => {
-                finite(F::CenterX, f.center_x)?;
-                finite(F::CenterY, f.center_y)?;
-                positive(F::A, f.a)?;
-                positive(F::B, f.b)?;
-                finite(F::Rate, f.rate)?;
-                finite(F::Phase, f.phase)
-            }
-            Self::Analytic(AnalyticTrajectory::Sinusoid(s)) => {
-                finite(F::X0, s.x0)?;
-                finite(F::Y0, s.y0)?;
-                finite(F::Heading, s.heading)?;
-                finite(F::Speed, s.speed)?;
-                finite(F::Amplitude, s.amplitude)?;
-                positive(F::Period, s.period)
-            }
-            Self::Analytic(AnalyticTrajectory::Stationary(s)) => {
-                if s.pose.is_finite() {
-                    Ok(())
-                } else {
-                    let shown = super::error::listed(&[s.pose.x, s.pose.y, s.pose.theta].map(Real::to_f64));
-                    Err(ScenarioError::new(Field::Reference(F::Pose), shown, "finite numbers"))
-                }
-            }
-            Self::Profile(_) | Self::Spline(_) => Ok(()), // checked when built
+        if let Some((f, x)) = finite.iter().find(|(_, x)| !x.is_finite()) {
+            return Err(ScenarioError::new(Field::Reference(*f), x, "a finite number"));
+        }
+        match positive.iter().find(|(_, x)| !(x.is_finite() && *x > T::ZERO)) {
+            Some((f, x)) => Err(ScenarioError::new(Field::Reference(*f), x, "finite and > 0")),
+            None => Ok(()),
         }
     }
 }

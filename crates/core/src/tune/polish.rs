@@ -114,6 +114,31 @@ pub fn polish(
     best
 }
 
+/// The objective with its evaluations counted.
+struct Counted<'a, O: ?Sized> {
+    objective: &'a O,
+    evaluations: core::cell::Cell<usize>,
+}
+
+impl<O: Objective + ?Sized> Counted<'_, O> {
+    fn full(&self, x: &[f64]) -> f64 {
+        self.evaluations.set(self.evaluations.get() + 1);
+        cost_of(self.objective, x)
+    }
+
+    fn below(&self, x: &[f64], bound: f64) -> Option<f64> {
+        self.evaluations.set(self.evaluations.get() + 1);
+        cost_below(self.objective, x, bound)
+    }
+
+    fn spent(&self) -> usize {
+        self.evaluations.get()
+    }
+}
+
+/// A point of the simplex and its cost.
+type Vertex = (Vec<f64>, f64);
+
 /// One Nelder-Mead run from `start` with an initial simplex of edge `step` (a fraction of each
 /// range), until the simplex collapses or the evaluations run out.
 fn nelder_mead(
@@ -124,29 +149,9 @@ fn nelder_mead(
     opts: PolishOptions,
     step: f64,
 ) -> PolishResult {
-    let n = start.len();
-    let evaluations = core::cell::Cell::new(0usize);
-    let eval = |x: &[f64]| {
-        evaluations.set(evaluations.get() + 1);
-        cost_of(objective, x)
-    };
-    let eval_below = |x: &[f64], bound: f64| {
-        evaluations.set(evaluations.get() + 1);
-        cost_below(objective, x, bound)
-    };
-    let mut simplex: Vec<(Vec<f64>, f64)> = std::vec![(start.to_vec(), start_cost)];
-    for (i, (lo, hi)) in bounds.lower().iter().zip(bounds.upper()).enumerate().take(n) {
-        let mut x = start.to_vec();
-        let step = (hi - lo) * step;
-        if let Some(v) = x.get_mut(i) {
-            // Step inwards when the start sits on the upper bound.
-            *v = if *v + step <= *hi { *v + step } else { *v - step };
-        }
-        clamp(&mut x, bounds);
-        let c = eval(&x);
-        simplex.push((x, c));
-    }
-    while evaluations.get() + 2 <= opts.max_evaluations {
+    let f = Counted { objective, evaluations: core::cell::Cell::new(0) };
+    let mut simplex = initial_simplex(&f, bounds, start, start_cost, step);
+    while f.spent() + 2 <= opts.max_evaluations {
         simplex.sort_by(by_cost);
         let (Some(best), Some(worst), Some(second)) = (
             simplex.first().cloned(),
@@ -158,27 +163,7 @@ fn nelder_mead(
         if (worst.1 - best.1).abs() <= opts.tolerance * best.1.abs().max(1e-300) {
             break;
         }
-        let centroid: Vec<f64> = (0..n)
-            .map(|d| simplex.iter().take(n).filter_map(|p| p.0.get(d)).sum::<f64>() / n as f64)
-            .collect();
-        let mut reflected = toward(&centroid, &worst.0, -1.0);
-        clamp(&mut reflected, bounds);
-        let replacement = match eval_below(&reflected, second) {
-            Some(fr) if fr < best.1 => {
-                let mut expanded = toward(&centroid, &worst.0, -2.0);
-                clamp(&mut expanded, bounds);
-                Some(match eval_below(&expanded, fr) {
-                    Some(fe) if fe < fr => (expanded, fe),
-                    _ => (reflected, fr),
-                })
-            }
-            Some(fr) if fr < second => Some((reflected, fr)),
-            _ => {
-                let contracted = toward(&centroid, &worst.0, 0.5);
-                eval_below(&contracted, worst.1).filter(|fc| *fc < worst.1).map(|fc| (contracted, fc))
-            }
-        };
-        match replacement {
+        match replacement(&f, &simplex, bounds, &best, &worst, second) {
             Some(p) => {
                 if let Some(last) = simplex.last_mut() {
                     *last = p;
@@ -187,11 +172,11 @@ fn nelder_mead(
             None => {
                 // Shrink towards the best point.
                 for p in simplex.iter_mut().skip(1) {
-                    if evaluations.get() >= opts.max_evaluations {
+                    if f.spent() >= opts.max_evaluations {
                         break;
                     }
                     p.0 = toward(&best.0, &p.0, 0.5);
-                    p.1 = eval(&p.0);
+                    p.1 = f.full(&p.0);
                 }
             }
         }
@@ -201,7 +186,63 @@ fn nelder_mead(
         Some((x, c)) if *c < start_cost => (x.clone(), *c),
         _ => (start.to_vec(), start_cost),
     };
-    PolishResult { position, cost, start_cost, evaluations: evaluations.get() }
+    PolishResult { position, cost, start_cost, evaluations: f.spent() }
+}
+
+/// The start and one point `step` of each range along each axis from it (inwards on an upper
+/// bound).
+fn initial_simplex<O: Objective + ?Sized>(
+    f: &Counted<'_, O>,
+    bounds: &Bounds,
+    start: &[f64],
+    start_cost: f64,
+    step: f64,
+) -> Vec<Vertex> {
+    let mut simplex: Vec<Vertex> = std::vec![(start.to_vec(), start_cost)];
+    for (i, (lo, hi)) in bounds.lower().iter().zip(bounds.upper()).enumerate().take(start.len()) {
+        let mut x = start.to_vec();
+        let step = (hi - lo) * step;
+        if let Some(v) = x.get_mut(i) {
+            *v = if *v + step <= *hi { *v + step } else { *v - step };
+        }
+        clamp(&mut x, bounds);
+        let c = f.full(&x);
+        simplex.push((x, c));
+    }
+    simplex
+}
+
+/// The point that replaces the worst: its reflection through the others' centroid, expanded
+/// when it beats the best, or else the contraction; `None` when none improves (then the simplex
+/// shrinks). Each trial is evaluated under the one cost it must beat.
+fn replacement<O: Objective + ?Sized>(
+    f: &Counted<'_, O>,
+    simplex: &[Vertex],
+    bounds: &Bounds,
+    best: &Vertex,
+    worst: &Vertex,
+    second: f64,
+) -> Option<Vertex> {
+    let n = simplex.len().saturating_sub(1);
+    let centroid: Vec<f64> =
+        (0..n).map(|d| simplex.iter().take(n).filter_map(|p| p.0.get(d)).sum::<f64>() / n as f64).collect();
+    let mut reflected = toward(&centroid, &worst.0, -1.0);
+    clamp(&mut reflected, bounds);
+    match f.below(&reflected, second) {
+        Some(fr) if fr < best.1 => {
+            let mut expanded = toward(&centroid, &worst.0, -2.0);
+            clamp(&mut expanded, bounds);
+            Some(match f.below(&expanded, fr) {
+                Some(fe) if fe < fr => (expanded, fe),
+                _ => (reflected, fr),
+            })
+        }
+        Some(fr) if fr < second => Some((reflected, fr)),
+        _ => {
+            let contracted = toward(&centroid, &worst.0, 0.5);
+            f.below(&contracted, worst.1).filter(|fc| *fc < worst.1).map(|fc| (contracted, fc))
+        }
+    }
 }
 
 #[cfg(test)]

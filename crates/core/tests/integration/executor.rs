@@ -25,12 +25,8 @@ fn options() -> SwarmOptions {
     SwarmOptions { swarm_size: Some(8), max_iterations: Some(6), ..SwarmOptions::default() }
 }
 
-const POLISH: Option<PolishOptions> = Some(PolishOptions {
-    max_evaluations: 24,
-    tolerance: 1e-9,
-    initial_step: 0.05,
-    smallest_step: 1e-3,
-});
+const POLISH: Option<PolishOptions> =
+    Some(PolishOptions { max_evaluations: 24, tolerance: 1e-9, initial_step: 0.05, smallest_step: 1e-3 });
 
 fn whole() -> Outcome {
     let o = objective(Aggregate::Mean);
@@ -87,7 +83,10 @@ fn a_tuning_cancelled_between_iterations_resumes_from_its_checkpoint_to_the_whol
     });
     assert_eq!(t.phase(), Phase::Done);
     let cut = t.outcome(&o);
-    assert_eq!((cut.result.iterations, cut.result.stop_reason, cut.polished), (2, StopReason::Cancelled, None));
+    assert_eq!(
+        (cut.result.iterations, cut.result.stop_reason, cut.polished),
+        (2, StopReason::Cancelled, None)
+    );
     let json = t.checkpoint(&o).to_sealed_json().unwrap();
     same(&resumed(&json), &whole());
 }
@@ -102,7 +101,10 @@ fn an_interrupted_polish_leaves_the_optimizer_s_result_and_its_checkpoint_polish
     flag.store(true, Ordering::Relaxed);
     assert_eq!(t.advance(&o, 1, &mut ()), Ok(Phase::Done));
     let cut = t.outcome(&o);
-    assert_eq!((cut.result.stop_reason, cut.polished, cut.cost), (StopReason::Cancelled, None, cut.result.best_cost));
+    assert_eq!(
+        (cut.result.stop_reason, cut.polished, cut.cost),
+        (StopReason::Cancelled, None, cut.result.best_cost)
+    );
     let json = t.checkpoint(&o).to_sealed_json().unwrap();
     same(&resumed(&json), &whole());
 }
@@ -120,12 +122,17 @@ fn a_checkpoint_of_another_problem_of_another_format_or_edited_is_refused_with_w
     let mut t = Tuning::start(&o, options(), POLISH, 3).unwrap();
     let _ = t.advance(&o, 2, &mut ());
     let json = t.checkpoint(&o).to_sealed_json().unwrap();
-    let refused = |o: &GainObjective, text: &str| Checkpoint::read(text, o, &options()).err().unwrap().to_string();
+    let refused =
+        |o: &GainObjective, text: &str| Checkpoint::read(text, o, &options()).err().unwrap().to_string();
     let mut penalised = objective(Aggregate::Mean);
     penalised.penalty = 2e6;
     assert!(refused(&penalised, &json).contains("another tuning problem"));
     let other = SwarmOptions { max_iterations: Some(7), ..options() };
-    assert!(Checkpoint::read(&json, &o, &other).err().unwrap().to_string().contains("another tuning problem"));
+    assert!(Checkpoint::read(&json, &o, &other)
+        .err()
+        .unwrap()
+        .to_string()
+        .contains("another tuning problem"));
     let edited = json.replacen("\"seconds\":", "\"seconds\":1e3,\"was\":", 1);
     assert!(refused(&o, &edited).contains("not a waylay tune checkpoint"), "{}", refused(&o, &edited));
     let mut v: serde_json::Value = serde_json::from_str(&json).unwrap();

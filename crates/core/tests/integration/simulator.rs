@@ -48,6 +48,36 @@ fn rk4_converges_at_fourth_order() {
     }
 }
 
+/// One analytic trajectory of each kind, away from the defaults.
+fn analytic() -> Vec<(&'static str, AnalyticTrajectory<f64>)> {
+    use AnalyticTrajectory as A;
+    vec![
+        ("circle", A::Circle(Circle::paper())),
+        ("circle_cw", A::Circle(Circle { clockwise: true, center_x: 1.0, ..Circle::paper() })),
+        ("line", A::Line(Line { x0: 1.0, y0: 2.0, heading: 0.7, speed: 3.0 })),
+        (
+            "lemniscate",
+            A::Lemniscate(Lemniscate { center_x: 0.5, center_y: -0.5, a: 4.0, rate: 0.6, phase: 0.3 }),
+        ),
+        (
+            "figure_eight",
+            A::FigureEight(FigureEight {
+                center_x: 0.0,
+                center_y: 0.0,
+                a: 4.0,
+                b: 3.0,
+                rate: 0.5,
+                phase: 0.0,
+            }),
+        ),
+        (
+            "sinusoid",
+            A::Sinusoid(Sinusoid { x0: 0.0, y0: 0.0, heading: 0.4, speed: 2.0, amplitude: 1.5, period: 4.0 }),
+        ),
+        ("stationary", A::Stationary(Stationary { pose: Pose::new(1.0, 2.0, 0.5) })),
+    ]
+}
+
 fn kinds() -> Vec<(&'static str, Reference<f64>)> {
     let k = |t, v, w| ProfileKnot { t, v, w };
     let profile = VelocityProfile::new(
@@ -59,60 +89,9 @@ fn kinds() -> Vec<(&'static str, Reference<f64>)> {
     .unwrap();
     let spline =
         SplinePath::new(vec![(0.0, 0.0), (3.0, 2.0), (6.0, -1.0), (9.0, 1.0), (12.0, 0.0)], 1.5).unwrap();
-    let a = AnalyticTrajectory::<f64>::Circle;
-    vec![
-        ("circle", Reference::Analytic(a(Circle::paper()))),
-        ("circle_cw", Reference::Analytic(a(Circle { clockwise: true, center_x: 1.0, ..Circle::paper() }))),
-        (
-            "line",
-            Reference::Analytic(AnalyticTrajectory::Line(Line {
-                x0: 1.0,
-                y0: 2.0,
-                heading: 0.7,
-                speed: 3.0,
-            })),
-        ),
-        (
-            "lemniscate",
-            Reference::Analytic(AnalyticTrajectory::Lemniscate(Lemniscate {
-                center_x: 0.5,
-                center_y: -0.5,
-                a: 4.0,
-                rate: 0.6,
-                phase: 0.3,
-            })),
-        ),
-        (
-            "figure_eight",
-            Reference::Analytic(AnalyticTrajectory::FigureEight(FigureEight {
-                center_x: 0.0,
-                center_y: 0.0,
-                a: 4.0,
-                b: 3.0,
-                rate: 0.5,
-                phase: 0.0,
-            })),
-        ),
-        (
-            "sinusoid",
-            Reference::Analytic(AnalyticTrajectory::Sinusoid(Sinusoid {
-                x0: 0.0,
-                y0: 0.0,
-                heading: 0.4,
-                speed: 2.0,
-                amplitude: 1.5,
-                period: 4.0,
-            })),
-        ),
-        (
-            "stationary",
-            Reference::Analytic(AnalyticTrajectory::Stationary(Stationary {
-                pose: Pose::new(1.0, 2.0, 0.5),
-            })),
-        ),
-        ("profile", Reference::Profile(profile)),
-        ("spline", Reference::Spline(spline)),
-    ]
+    let mut kinds: Vec<_> = analytic().into_iter().map(|(n, a)| (n, Reference::Analytic(a))).collect();
+    kinds.extend([("profile", Reference::Profile(profile)), ("spline", Reference::Spline(spline))]);
+    kinds
 }
 
 #[test]

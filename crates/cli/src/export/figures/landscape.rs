@@ -85,27 +85,42 @@ pub fn landscape_figure(
             .map_err(draw_err)?
             .label("failed run (costs the penalty)")
             .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], RGBColor(90, 90, 90).filled()));
-        let white = WHITE.stroke_width(2);
-        chart
-            .draw_series(LineSeries::new(marks.path.iter().copied(), white))
-            .map_err(draw_err)?
-            .label("the swarm's best point, iteration by iteration")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
-        chart
-            .draw_series(marks.path.first().map(|p| Circle::new(*p, 5, WHITE.filled())))
-            .map_err(draw_err)?
-            .label("after the initial swarm")
-            .legend(|(x, y)| Circle::new((x + 9, y), 5, BLACK.filled()));
-        chart
-            .draw_series(marks.path.last().map(|p| TriangleMarker::new(*p, 7, BLACK.filled())))
-            .map_err(draw_err)?
-            .label("where the swarm stopped")
-            .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, BLACK.filled()));
-        chart
-            .draw_series(l.best().map(|(x, y, _)| Cross::new((x, y), 6, BLACK.stroke_width(2))))
-            .map_err(draw_err)?
-            .label("the grid's least cost")
-            .legend(|(x, y)| Cross::new((x + 9, y), 5, BLACK.stroke_width(2)));
+        draw_marks(&mut chart, l, marks)?;
         legend(&mut chart, SeriesLabelPosition::UpperRight)
     })
+}
+
+/// Over the map: the swarm's best point iteration by iteration (its start and its end marked),
+/// and the grid's least cost.
+fn draw_marks<'a>(
+    chart: &mut ChartContext<
+        'a,
+        SVGBackend<'a>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    l: &Landscape,
+    marks: &LandscapeMarks<'_>,
+) -> CliResult<()> {
+    let white = WHITE.stroke_width(2);
+    chart
+        .draw_series(LineSeries::new(marks.path.iter().copied(), white))
+        .map_err(draw_err)?
+        .label("the swarm's best point, iteration by iteration")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+    chart
+        .draw_series(marks.path.first().map(|p| Circle::new(*p, 5, WHITE.filled())))
+        .map_err(draw_err)?
+        .label("after the initial swarm")
+        .legend(|(x, y)| Circle::new((x + 9, y), 5, BLACK.filled()));
+    chart
+        .draw_series(marks.path.last().map(|p| TriangleMarker::new(*p, 7, BLACK.filled())))
+        .map_err(draw_err)?
+        .label("where the swarm stopped")
+        .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, BLACK.filled()));
+    chart
+        .draw_series(l.best().map(|(x, y, _)| Cross::new((x, y), 6, BLACK.stroke_width(2))))
+        .map_err(draw_err)?
+        .label("the grid's least cost")
+        .legend(|(x, y)| Cross::new((x + 9, y), 5, BLACK.stroke_width(2)));
+    Ok(())
 }
