@@ -98,9 +98,21 @@ impl Cost {
     /// assert_eq!(cost.lower_bound(&m, 3.0, 10.0), 3.0 + 0.5 * 2.0);
     /// ```
     pub fn lower_bound(&self, m: &Metrics<f64>, now: f64, horizon: f64) -> f64 {
-        let base: f64 = self.terms.iter().map(|(metric, w)| w * metric.lower_bound(m, now, horizon)).sum();
-        let violation: f64 =
-            self.constraints.iter().map(|c| c.violation_of(c.metric.lower_bound(m, now, horizon))).sum();
+        self.lower_bound_reaching(m, now, horizon, now)
+    }
+
+    /// [`Cost::lower_bound`] knowing that the error cannot be within its thresholds before
+    /// `earliest_within` (s; [`Metric::lower_bound_reaching`]).
+    pub fn lower_bound_reaching(
+        &self,
+        m: &Metrics<f64>,
+        now: f64,
+        horizon: f64,
+        earliest_within: f64,
+    ) -> f64 {
+        let bound = |metric: &Metric| metric.lower_bound_reaching(m, now, horizon, earliest_within);
+        let base: f64 = self.terms.iter().map(|(metric, w)| w * bound(metric)).sum();
+        let violation: f64 = self.constraints.iter().map(|c| c.violation_of(bound(&c.metric))).sum();
         base + self.constraint_weight * violation
     }
 

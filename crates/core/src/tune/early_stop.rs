@@ -1,7 +1,8 @@
 //! Evaluations that stop when they cannot win. An evaluation under a bound runs its cases one
 //! after the other (the swarm's members run in parallel); the finished cases' costs, the
-//! running case's partial cost and 0 for the cases still to run make a lower bound on the
-//! evaluation's cost, and once it reaches the bound the evaluation stops. The answer is exact, not a guess: each number is at
+//! running case's partial cost and, for the cases still to run, what their start alone proves
+//! (0, or a convergence no sooner than the robot can reach its target) make a lower bound on
+//! the evaluation's cost, and once it reaches the bound the evaluation stops. The answer is exact, not a guess: each number is at
 //! most the cost its case will end with ([`Cost::lower_bound`](super::Cost::lower_bound), or the
 //! failure penalty), and the aggregates only grow with each case's cost, in floating point too
 //! (a mean in a fixed order, a maximum, the sum of the sorted worst). The cases run in a fixed
@@ -10,7 +11,7 @@
 
 use super::gains::{Case, GainObjective};
 use super::{Bounded, Objective};
-use crate::sim::Simulation;
+use crate::sim::{Metrics, Reference, Scenario, Simulation};
 use crate::Parameters;
 use std::vec::Vec;
 
@@ -63,7 +64,12 @@ impl GainObjective {
             return Bounded::Cost(self.cost(x));
         }
         let cases = self.scenarios();
-        let mut lower = std::vec![0.0; cases.len()];
+        let mut lower: Vec<f64> = cases.iter().map(|s| self.before_it_runs(s)).collect();
+        // Their starts alone may prove it: then no case runs.
+        if self.aggregate_of(&mut lower.clone()) >= bound {
+            self.skip(cases.iter());
+            return Bounded::NotBelow;
+        }
         let order = self.hardest_first();
         let batches: Vec<&[usize]> = order.chunks(width.max(1)).collect();
         for (k, batch) in batches.iter().enumerate() {
@@ -87,10 +93,7 @@ impl GainObjective {
             let rest: Vec<usize> =
                 batches.get(k + 1..).unwrap_or_default().iter().flat_map(|b| b.iter().copied()).collect();
             if stopped || (!rest.is_empty() && self.aggregate_of(&mut lower.clone()) >= bound) {
-                for r in rest.iter().filter_map(|&r| cases.get(r)) {
-                    self.account(r.closed_loop.horizon, 0.0);
-                    self.count(Case::Stopped);
-                }
+                self.skip(rest.iter().filter_map(|&r| cases.get(r)));
                 return Bounded::NotBelow;
             }
         }
@@ -98,12 +101,22 @@ impl GainObjective {
         Bounded::Cost(self.aggregate_of(&mut lower))
     }
 
+    /// Counts `cases` as runs stopped before they started, their whole horizons skipped.
+    fn skip<'a>(&self, cases: impl Iterator<Item = &'a Scenario<f64>>) {
+        for c in cases {
+            self.account(c.closed_loop.horizon, 0.0);
+            self.count(Case::Stopped);
+        }
+    }
+
     /// Whether case `i`'s run is to stop: the cases finished before its batch (`before`) and
     /// its own partial cost (or the penalty, should it fail) prove the evaluation at least
     /// `bound`.
     fn proven_by(&self, before: &[f64], i: usize, sim: &Simulation<f64>, horizon: f64, bound: f64) -> bool {
         let now = sim.time_now();
-        let at_least = self.run_cost().lower_bound(&sim.metrics(), now, horizon).min(self.penalty);
+        let m = sim.metrics();
+        let earliest = earliest_within(sim.scenario(), m.final_distance, now);
+        let at_least = self.run_cost().lower_bound_reaching(&m, now, horizon, earliest).min(self.penalty);
         if !at_least.is_finite() {
             return false;
         }
@@ -117,6 +130,73 @@ impl GainObjective {
         }
         stop
     }
+}
+
+impl GainObjective {
+    /// What a case's start alone proves of its cost: its metrics all 0 but a convergence no
+    /// sooner than the robot can reach its target ([`earliest_within`]).
+    fn before_it_runs(&self, s: &Scenario<f64>) -> f64 {
+        use crate::trajectory::Trajectory;
+        let c = &s.closed_loop;
+        let start = Metrics { has_torques: c.plant_kind.has_torques(), ..Metrics::default() };
+        let path = crate::trajectory::Standoff {
+            path: &s.reference,
+            delay: s.standoff_delay(),
+            lateral: s.standoff[1],
+        };
+        let target = path.sample(0.0).pose;
+        let distance = (target.x - c.initial.pose.x).hypot(target.y - c.initial.pose.y);
+        let earliest = earliest_within(s, distance, 0.0);
+        let at_least =
+            self.run_cost().lower_bound_reaching(&start, 0.0, c.horizon, earliest).min(self.penalty);
+        if at_least.is_finite() {
+            at_least
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The earliest time (s) the error of `s`'s robot, `distance` (m) from its target at `now` (s),
+/// can be within its position thresholds (`|x_e|, |y_e| <= p`: within `sqrt(2) p` of the
+/// target), given how fast the two can close ([`closing_speed`]); `now` where that is unbounded.
+fn earliest_within(s: &Scenario<f64>, distance: f64, now: f64) -> f64 {
+    let Some(speed) = closing_speed(s) else { return now };
+    // The margins absorb rounding: the bound must hold for the computed distances.
+    let gap = distance * (1.0 - 1e-9)
+        - core::f64::consts::SQRT_2 * s.closed_loop.thresholds.position * (1.0 + 1e-9);
+    if gap > 0.0 && speed > 0.0 && gap.is_finite() {
+        now + gap / speed
+    } else {
+        now
+    }
+}
+
+/// A bound (m/s) on how fast the robot and its target close. The robot: its speed limit or its
+/// wheels' (`R w_max`), which the state of a velocity servo or the ideal kinematics keeps and so
+/// do the RK4 stages of a step between two such states (convex combinations of them); not the
+/// torque-driven plant, whose stages may pass the limits within a step. The target: a circle's
+/// or a line's constant speed (a circle's stand-off to the side runs on a circle up to
+/// `|lateral|` wider), a stationary one's 0; `None` for the others. With 0.1 % for rounding.
+fn closing_speed(s: &Scenario<f64>) -> Option<f64> {
+    use crate::trajectory::AnalyticTrajectory as A;
+    let c = &s.closed_loop;
+    if c.plant_kind.has_torques() {
+        return None;
+    }
+    let radius = c.plant.wheel_radius.max(c.model.wheel_radius);
+    let robot = match (c.limits.motion.v, c.limits.wheel_speed.map(|w| w * radius)) {
+        (Some(v), Some(w)) => v.min(w),
+        (v, w) => v.or(w)?,
+    };
+    let target = match &s.reference {
+        Reference::Analytic(A::Circle(k)) => k.speed.abs() * (k.radius + s.standoff[1].abs()) / k.radius,
+        Reference::Analytic(A::Line(l)) => l.speed.abs(),
+        Reference::Analytic(A::Stationary(_)) => 0.0,
+        _ => return None,
+    };
+    let speed = (robot.abs() + target) * 1.001;
+    speed.is_finite().then_some(speed)
 }
 
 /// The width of an evaluation's batches when it is evaluated alone (the polish's one point at a
@@ -134,4 +214,100 @@ fn map_indices<R: Send>(indices: &[usize], f: impl Fn(usize) -> R + Sync + Send)
 #[cfg(target_arch = "wasm32")]
 fn map_indices<R>(indices: &[usize], f: impl Fn(usize) -> R) -> Vec<R> {
     indices.iter().map(|&i| f(i)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closed_loop::{PlantKind, StepRecord};
+    use crate::trajectory::{AnalyticTrajectory, Circle, Stationary};
+    use crate::tune::{Aggregate, Metric, TunedParam};
+    use crate::{Pose, VelocityLoop};
+
+    /// A velocity-servo robot at 0.5 m/s at most (1 m/s by its wheels), from `start`.
+    fn servo(start: Pose<f64>, reference: Reference<f64>) -> Scenario<f64> {
+        let mut s = Scenario::<f64>::paper();
+        let c = &mut s.closed_loop;
+        c.plant_kind = PlantKind::Servo;
+        c.velocity_loop = VelocityLoop { k_v: 20.0, k_w: 20.0 };
+        c.limits.motion.v = Some(0.5);
+        c.limits.wheel_speed = Some(1.0 / c.plant.wheel_radius);
+        c.initial.pose = start;
+        c.horizon = 30.0;
+        s.reference = reference;
+        s
+    }
+
+    fn still(x: f64, y: f64) -> Reference<f64> {
+        Reference::Analytic(AnalyticTrajectory::Stationary(Stationary { pose: Pose::new(x, y, 0.0) }))
+    }
+
+    #[test]
+    fn a_start_far_from_its_target_proves_a_late_convergence_before_it_runs() {
+        let s = servo(Pose::new(0.0, 0.0, 0.0), still(6.0, 8.0));
+        let o = GainObjective::new(
+            std::vec![s.clone()],
+            std::vec![TunedParam { name: "g1".into(), min: 1.0, max: 50.0 }],
+            Metric::ConvergenceTracking,
+            Aggregate::Mean,
+        )
+        .unwrap();
+        let p = s.closed_loop.thresholds.position;
+        let by_hand = (10.0 * (1.0 - 1e-9) - core::f64::consts::SQRT_2 * p * (1.0 + 1e-9)) / (0.5 * 1.001);
+        assert_eq!(o.before_it_runs(&s), by_hand);
+        // The torque-driven plant's steps may pass its limits: nothing proven.
+        let mut dynamic = s.clone();
+        dynamic.closed_loop.plant_kind = PlantKind::Dynamic;
+        assert_eq!(o.before_it_runs(&dynamic), 0.0);
+        // Neither for a reference whose speed is not bounded.
+        let mut eight = s;
+        eight.reference =
+            Reference::Analytic(AnalyticTrajectory::FigureEight(crate::trajectory::FigureEight {
+                center_x: 0.0,
+                center_y: 0.0,
+                a: 4.0,
+                b: 3.0,
+                rate: 0.5,
+                phase: 0.0,
+            }));
+        assert_eq!(closing_speed(&eight), None);
+    }
+
+    /// The bound holds on the runs themselves: from every sample, the error is first within its
+    /// thresholds no sooner than `earliest_within` says, for robots and targets that approach,
+    /// chase and circle.
+    #[test]
+    fn no_run_is_within_its_thresholds_sooner_than_the_earliest_time() {
+        let circle =
+            |speed: f64| Reference::Analytic(AnalyticTrajectory::Circle(Circle { speed, ..Circle::paper() }));
+        let cases = [
+            (servo(Pose::new(6.0, 2.0, 3.1), circle(0.4)), [0.0, 0.0]),
+            (servo(Pose::new(-3.0, 1.0, 0.0), circle(-0.3)), [0.0, 0.5]),
+            (servo(Pose::new(2.0, -2.0, 1.0), still(0.0, 0.0)), [0.0, 0.0]),
+        ];
+        for (mut s, standoff) in cases {
+            s.standoff = standoff;
+            // The bound is on the position alone: no heading threshold.
+            s.closed_loop.thresholds.heading = 4.0;
+            let mut samples: std::vec::Vec<(f64, f64, bool)> = std::vec::Vec::new();
+            let p = s.closed_loop.thresholds;
+            let mut watch = |r: &StepRecord<f64>| {
+                let e = &r.tracking_error;
+                let within = e.x.abs() <= p.position && e.y.abs() <= p.position && e.theta.abs() <= p.heading;
+                samples.push((r.time, e.x.hypot(e.y), within));
+            };
+            let sim = Simulation::new(s.clone()).unwrap();
+            let _ = sim.run(&mut watch).unwrap();
+            let mut first_within = f64::INFINITY;
+            let mut reached = false;
+            for &(t, d, within) in samples.iter().rev() {
+                if within {
+                    first_within = t;
+                    reached = true;
+                }
+                assert!(earliest_within(&s, d, t) <= first_within, "at {t} s, {d} m away");
+            }
+            assert!(reached, "the robot reaches its target within the horizon: {:?}", samples.last());
+        }
+    }
 }

@@ -83,9 +83,29 @@ impl Metric {
     /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&m, 2.0, 10.0), 1.5);
     /// ```
     pub fn lower_bound(&self, m: &Metrics<f64>, now: f64, horizon: f64) -> f64 {
+        self.lower_bound_reaching(m, now, horizon, now)
+    }
+
+    /// [`Metric::lower_bound`] knowing that the error cannot be within its thresholds before
+    /// `earliest_within` (s, at least `now`): a convergence time outside them is at least that.
+    ///
+    /// ```
+    /// use waylay_core::sim::Metrics;
+    /// use waylay_core::tune::Metric;
+    /// let m = Metrics::<f64>::default();
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound_reaching(&m, 2.0, 10.0, 3.5), 3.5);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound_reaching(&m, 2.0, 10.0, 12.0), 10.0);
+    /// ```
+    pub fn lower_bound_reaching(
+        &self,
+        m: &Metrics<f64>,
+        now: f64,
+        horizon: f64,
+        earliest_within: f64,
+    ) -> f64 {
         match self {
             Self::ConvergenceTracking | Self::ConvergenceControl => {
-                self.measured(m).unwrap_or(now).min(horizon)
+                self.measured(m).unwrap_or(now.max(earliest_within)).min(horizon)
             }
             _ => self.value(m, horizon),
         }

@@ -245,6 +245,107 @@ fn robust_from(
     o
 }
 
+/// Runs a short swarm on `objective` with its evaluations bounded and again in full, asserts
+/// that the two are the same bit for bit, and returns how many evaluations stopped early.
+fn bounded_is_whole(objective: &GainObjective, seed: u64, optimizer: waylay_core::tune::Optimizer) -> u64 {
+    let full = |x: &[f64]| objective.cost(x);
+    let options =
+        SwarmOptions { swarm_size: Some(8), max_iterations: Some(6), optimizer, ..SwarmOptions::default() };
+    let bounds = objective.bounds();
+    let bounded =
+        Swarm::new(options.clone(), bounds.clone(), seed, objective).unwrap().run(objective, &mut ());
+    let whole = Swarm::new(options, bounds, seed, &full).unwrap().run(&full, &mut ());
+    let what = format!(
+        "{} of {}, {}, seed {seed}",
+        objective.aggregate().name(),
+        objective.run_cost().describe(),
+        optimizer.name()
+    );
+    assert_eq!(bounded.best_position, whole.best_position, "{what}");
+    assert_eq!(bounded.best_cost.to_bits(), whole.best_cost.to_bits(), "{what}");
+    assert_eq!(bounded.best_history, whole.best_history, "{what}");
+    assert_eq!(
+        (bounded.iterations, bounded.evaluations, bounded.stop_reason),
+        (whole.iterations, whole.evaluations, whole.stop_reason),
+        "{what}"
+    );
+    assert_eq!(whole.stopped_early, 0, "{what}");
+    bounded.stopped_early
+}
+
+/// Cases of a velocity-servo robot at 0.3 m/s at most from `starts` after a target on a
+/// circle of 2 m at 0.2 m/s, 20 s each: their starts prove convergences no sooner than the
+/// robot can reach the target.
+fn servo_chase(
+    starts: &[(f64, f64, f64)],
+    cost: waylay_core::tune::Cost,
+    aggregate: Aggregate,
+) -> GainObjective {
+    use waylay_core::closed_loop::PlantKind;
+    use waylay_core::trajectory::{AnalyticTrajectory, Circle};
+    let cases = starts
+        .iter()
+        .map(|&(x, y, theta)| {
+            let mut s = Scenario::paper();
+            let circle = Circle { radius: 2.0, speed: 0.2, ..Circle::paper() };
+            s.reference = waylay_core::sim::Reference::Analytic(AnalyticTrajectory::Circle(circle));
+            let c = &mut s.closed_loop;
+            c.horizon = 12.0;
+            c.plant_kind = PlantKind::Servo;
+            c.velocity_loop = waylay_core::VelocityLoop { k_v: 20.0, k_w: 20.0 };
+            c.limits.motion.v = Some(0.3);
+            c.limits.motion.w = Some(2.0);
+            c.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
+            c.initial.pose = waylay_core::Pose { x, y, theta };
+            s
+        })
+        .collect();
+    let p = |n: &str| TunedParam { name: n.into(), min: 0.1, max: 20.0 };
+    let mut o = GainObjective::new(cases, vec![p("g1"), p("g2")], cost, aggregate).unwrap();
+    o.cvar_fraction = 0.5;
+    o
+}
+
+/// The bound a start proves (a servo robot's convergence no sooner than it can reach its
+/// target) changes nothing of the swarm either, for each optimizer and aggregate, and it stops
+/// evaluations before their cases run.
+#[test]
+fn evaluations_stopped_by_what_their_starts_prove_leave_the_swarm_bit_identical() {
+    use waylay_core::tune::{Cost, Evolution, Optimizer};
+    let cost = Cost {
+        terms: vec![(Metric::ConvergenceTracking, 1.0), (Metric::ItseTracking, 0.01)],
+        ..Cost::from(Metric::ItseTracking)
+    };
+    let starts = [(-1.0, -1.0, 0.0), (5.0, 3.0, 3.0), (-4.0, 4.0, -1.0)];
+    let optimizers = [Optimizer::ParticleSwarm, Optimizer::DifferentialEvolution(Evolution::default())];
+    let mut stopped = 0;
+    for (k, aggregate) in Aggregate::ALL.into_iter().enumerate() {
+        let objective = servo_chase(&starts, cost.clone(), aggregate);
+        for (seed, optimizer) in optimizers.iter().enumerate() {
+            stopped += bounded_is_whole(&objective, (k * 2 + seed) as u64, *optimizer);
+        }
+        assert!(objective.simulated_seconds().1 > 0.0, "{}", aggregate.name());
+    }
+    assert!(stopped > 20, "only {stopped} evaluations stopped early");
+}
+
+/// Starts far from their targets prove a mean convergence time before any case runs: an
+/// evaluation under a lower bound stops without simulating a step, and the bound is exact.
+#[test]
+fn starts_that_prove_a_late_convergence_stop_an_evaluation_before_it_runs() {
+    use waylay_core::tune::{Bounded, Cost, Objective};
+    let starts = [(-1.0, -1.0, 0.0), (5.0, 3.0, 3.0), (-4.0, 4.0, -1.0)];
+    let objective = servo_chase(&starts, Cost::from(Metric::ConvergenceTracking), Aggregate::Mean);
+    let x = [2.0, 3.0];
+    let bound = 1.0;
+    let before = objective.simulated_nanoseconds();
+    assert_eq!(objective.cost_below(&x, bound), Bounded::NotBelow);
+    let after = objective.simulated_nanoseconds();
+    assert_eq!(after.0, before.0, "no step of any case was simulated");
+    assert_eq!(after.1 - before.1, 3 * 12_000_000_000, "the three cases' horizons were skipped");
+    assert!(objective.cost(&x) >= bound);
+}
+
 /// Issue 29: an evaluation stopped once its partial cost reaches its member's best changes
 /// nothing of the swarm (its path, best point and best cost, its stop), for both optimizers,
 /// every aggregate, a cost that only grows and one with a convergence time and a constraint;
@@ -269,36 +370,8 @@ fn evaluations_stopped_at_their_bound_leave_the_swarm_bit_identical() {
         .enumerate()
     {
         let objective = robust(cost, aggregate);
-        let full = |x: &[f64]| objective.cost(x);
         for (seed, optimizer) in optimizers.iter().enumerate() {
-            let seed = (k * 2 + seed) as u64;
-            let options = SwarmOptions {
-                swarm_size: Some(8),
-                max_iterations: Some(6),
-                optimizer: *optimizer,
-                ..SwarmOptions::default()
-            };
-            let bounds = objective.bounds();
-            let bounded = Swarm::new(options.clone(), bounds.clone(), seed, &objective)
-                .unwrap()
-                .run(&objective, &mut ());
-            let whole = Swarm::new(options, bounds, seed, &full).unwrap().run(&full, &mut ());
-            let what = format!(
-                "{} of {}, {}, seed {seed}",
-                aggregate.name(),
-                objective.run_cost().describe(),
-                optimizer.name()
-            );
-            assert_eq!(bounded.best_position, whole.best_position, "{what}");
-            assert_eq!(bounded.best_cost.to_bits(), whole.best_cost.to_bits(), "{what}");
-            assert_eq!(bounded.best_history, whole.best_history, "{what}");
-            assert_eq!(
-                (bounded.iterations, bounded.evaluations, bounded.stop_reason),
-                (whole.iterations, whole.evaluations, whole.stop_reason),
-                "{what}"
-            );
-            assert_eq!(whole.stopped_early, 0, "{what}");
-            stopped += bounded.stopped_early;
+            stopped += bounded_is_whole(&objective, (k * 2 + seed) as u64, *optimizer);
         }
     }
     assert!(stopped > 50, "only {stopped} evaluations stopped early");
