@@ -1,7 +1,7 @@
 //! What a tuning minimises: a weighted sum of a run's metrics, plus a graded penalty for every
 //! constraint the run breaks (a slope the swarm can follow, not a flat wall).
 
-use super::Metric;
+use super::{Metric, RunSoFar};
 use crate::sim::Metrics;
 use serde::{Deserialize, Serialize};
 use std::format;
@@ -84,35 +84,22 @@ impl Cost {
         self.terms.iter().all(|(_, w)| ok(*w)) && ok(self.constraint_weight)
     }
 
-    /// A lower bound on the cost at the end of a run whose metrics at time `now` (s) are `m`:
-    /// [`Cost::value`] with each metric at its [`Metric::lower_bound`]. The same sums in the
-    /// same order as `value`, of terms each no larger than `value`'s, so no larger in floating
-    /// point either; it holds when [`Cost::grows_with_its_metrics`].
+    /// A lower bound on the cost at the end of `run`: [`Cost::value`] with each metric at its
+    /// [`Metric::lower_bound`]. The same sums in the same order as `value`, of terms each no
+    /// larger than `value`'s, so no larger in floating point either; it holds when
+    /// [`Cost::grows_with_its_metrics`].
     ///
     /// ```
     /// use waylay_core::sim::Metrics;
-    /// use waylay_core::tune::{Cost, Metric};
+    /// use waylay_core::tune::{Cost, Metric, RunSoFar};
     /// let cost = Cost { terms: vec![(Metric::ConvergenceTracking, 1.0), (Metric::ItseTracking, 0.5)], ..Cost::from(Metric::ItseTracking) };
     /// let mut m = Metrics::<f64>::default();
     /// m.tracking.itse = 2.0;
-    /// assert_eq!(cost.lower_bound(&m, 3.0, 10.0), 3.0 + 0.5 * 2.0);
+    /// assert_eq!(cost.lower_bound(&RunSoFar::at(&m, 3.0, 10.0)), 3.0 + 0.5 * 2.0);
     /// ```
-    pub fn lower_bound(&self, m: &Metrics<f64>, now: f64, horizon: f64) -> f64 {
-        self.lower_bound_reaching(m, now, horizon, now)
-    }
-
-    /// [`Cost::lower_bound`] knowing that the error cannot be within its thresholds before
-    /// `earliest_within` (s; [`Metric::lower_bound_reaching`]).
-    pub fn lower_bound_reaching(
-        &self,
-        m: &Metrics<f64>,
-        now: f64,
-        horizon: f64,
-        earliest_within: f64,
-    ) -> f64 {
-        let bound = |metric: &Metric| metric.lower_bound_reaching(m, now, horizon, earliest_within);
-        let base: f64 = self.terms.iter().map(|(metric, w)| w * bound(metric)).sum();
-        let violation: f64 = self.constraints.iter().map(|c| c.violation_of(bound(&c.metric))).sum();
+    pub fn lower_bound(&self, run: &RunSoFar) -> f64 {
+        let base: f64 = self.terms.iter().map(|(metric, w)| w * metric.lower_bound(run)).sum();
+        let violation: f64 = self.constraints.iter().map(|c| c.violation_of(c.metric.lower_bound(run))).sum();
         base + self.constraint_weight * violation
     }
 

@@ -10,7 +10,7 @@
 //! not depend on the threads either.
 
 use super::gains::{Case, GainObjective};
-use super::{Bounded, Objective};
+use super::{Bounded, Objective, RunSoFar};
 use crate::sim::{Metrics, Reference, Scenario, Simulation};
 use crate::Parameters;
 use std::vec::Vec;
@@ -116,7 +116,8 @@ impl GainObjective {
         let now = sim.time_now();
         let m = sim.metrics();
         let earliest = earliest_within(sim.scenario(), m.final_distance, now);
-        let at_least = self.run_cost().lower_bound_reaching(&m, now, horizon, earliest).min(self.penalty);
+        let run = RunSoFar { earliest_within: earliest, ..RunSoFar::at(&m, now, horizon) };
+        let at_least = self.run_cost().lower_bound(&run).min(self.penalty);
         if !at_least.is_finite() {
             return false;
         }
@@ -147,8 +148,8 @@ impl GainObjective {
         let target = path.sample(0.0).pose;
         let distance = (target.x - c.initial.pose.x).hypot(target.y - c.initial.pose.y);
         let earliest = earliest_within(s, distance, 0.0);
-        let at_least =
-            self.run_cost().lower_bound_reaching(&start, 0.0, c.horizon, earliest).min(self.penalty);
+        let run = RunSoFar { earliest_within: earliest, ..RunSoFar::at(&start, 0.0, c.horizon) };
+        let at_least = self.run_cost().lower_bound(&run).min(self.penalty);
         if at_least.is_finite() {
             at_least
         } else {
@@ -172,31 +173,51 @@ fn earliest_within(s: &Scenario<f64>, distance: f64, now: f64) -> f64 {
     }
 }
 
-/// A bound (m/s) on how fast the robot and its target close. The robot: its speed limit or its
-/// wheels' (`R w_max`), which the state of a velocity servo or the ideal kinematics keeps and so
-/// do the RK4 stages of a step between two such states (convex combinations of them); not the
-/// torque-driven plant, whose stages may pass the limits within a step. The target: a circle's
-/// or a line's constant speed (a circle's stand-off to the side runs on a circle up to
-/// `|lateral|` wider), a stationary one's 0; `None` for the others. With 0.1 % for rounding.
+/// A bound (m/s) on how fast the robot and its target close ([`robot_speed`], and the target's
+/// speed: a circle's or a line's constant one, a circle's stand-off to the side on a circle up
+/// to `|lateral|` wider, a stationary target's 0; `None` for the others), with 0.1 % for
+/// rounding.
 fn closing_speed(s: &Scenario<f64>) -> Option<f64> {
     use crate::trajectory::AnalyticTrajectory as A;
-    let c = &s.closed_loop;
-    if c.plant_kind.has_torques() {
-        return None;
-    }
-    let radius = c.plant.wheel_radius.max(c.model.wheel_radius);
-    let robot = match (c.limits.motion.v, c.limits.wheel_speed.map(|w| w * radius)) {
-        (Some(v), Some(w)) => v.min(w),
-        (v, w) => v.or(w)?,
-    };
     let target = match &s.reference {
         Reference::Analytic(A::Circle(k)) => k.speed.abs() * (k.radius + s.standoff[1].abs()) / k.radius,
         Reference::Analytic(A::Line(l)) => l.speed.abs(),
         Reference::Analytic(A::Stationary(_)) => 0.0,
         _ => return None,
     };
-    let speed = (robot.abs() + target) * 1.001;
+    let disturbed = !matches!(s.disturbance, crate::sim::Disturbance::None);
+    if disturbed && s.closed_loop.plant_kind.has_torques() {
+        return None;
+    }
+    let speed = (robot_speed(&s.closed_loop)? + target) * 1.001;
     speed.is_finite().then_some(speed)
+}
+
+/// A bound (m/s) on the robot's speed over any integration step: its speed limit or its
+/// wheels' (`R w_max`), or its start's speed if that is higher, which the plant's state keeps
+/// after each step (a velocity servo's and the ideal kinematics' within them; the torque-driven
+/// plant's held within them). A step's RK4 stages lie between two such states for the servo
+/// (`K dt <= 1`) and the ideal kinematics. The torque-driven plant's stages run ahead of its
+/// state by up to `dt a_max`, `a_max = 2 T_max / (R m_eff)` (eq. 8 with the centre of mass on
+/// the axle), so that its position moves by at most `dt (|v| + dt a_max / 2)` in a step; without
+/// a torque limit or with `m_c d != 0`, `None` (and [`closing_speed`] is `None` under a
+/// disturbance, which the plant adds to the limited torques).
+fn robot_speed(c: &crate::closed_loop::LoopConfig<f64>) -> Option<f64> {
+    let radius = c.plant.wheel_radius.max(c.model.wheel_radius);
+    let cap = match (c.limits.motion.v, c.limits.wheel_speed.map(|w| w * radius)) {
+        (Some(v), Some(w)) => v.min(w),
+        (v, w) => v.or(w)?,
+    };
+    let held = cap.abs().max(c.initial.velocity.v.abs());
+    if !c.plant_kind.has_torques() {
+        return Some(held);
+    }
+    let p = &c.plant;
+    if p.platform_mass * p.com_offset != 0.0 {
+        return None;
+    }
+    let a_max = 2.0 * c.limits.torque?.abs() / (p.wheel_radius * p.effective_mass());
+    Some(held + c.dt * a_max * 0.5)
 }
 
 /// The width of an evaluation's batches when it is evaluated alone (the polish's one point at a
@@ -238,6 +259,13 @@ mod tests {
         s
     }
 
+    /// `s` on the torque-driven plant, its wheels' torques within 5 N m.
+    fn torque_limited(mut s: Scenario<f64>) -> Scenario<f64> {
+        s.closed_loop.plant_kind = PlantKind::Dynamic;
+        s.closed_loop.limits.torque = Some(5.0);
+        s
+    }
+
     fn still(x: f64, y: f64) -> Reference<f64> {
         Reference::Analytic(AnalyticTrajectory::Stationary(Stationary { pose: Pose::new(x, y, 0.0) }))
     }
@@ -255,21 +283,29 @@ mod tests {
         let p = s.closed_loop.thresholds.position;
         let by_hand = (10.0 * (1.0 - 1e-9) - core::f64::consts::SQRT_2 * p * (1.0 + 1e-9)) / (0.5 * 1.001);
         assert_eq!(o.before_it_runs(&s), by_hand);
-        // The torque-driven plant's steps may pass its limits: nothing proven.
+        // The torque-driven plant's stages may pass its limits by what its torques allow: with
+        // no torque limit nothing is proven, with one its `dt a_max / 2` more.
         let mut dynamic = s.clone();
         dynamic.closed_loop.plant_kind = PlantKind::Dynamic;
         assert_eq!(o.before_it_runs(&dynamic), 0.0);
+        dynamic.closed_loop.limits.torque = Some(1.0);
+        let r = &dynamic.closed_loop.plant;
+        let a_max = 2.0 * 1.0 / (r.wheel_radius * r.effective_mass());
+        let speed = (0.5 + 1e-3 * a_max * 0.5) * 1.001;
+        let by_hand = (10.0 * (1.0 - 1e-9) - core::f64::consts::SQRT_2 * p * (1.0 + 1e-9)) / speed;
+        assert_eq!(o.before_it_runs(&dynamic), by_hand);
+        // Not with its centre of mass off the axle, nor under a disturbance.
+        let mut offset = dynamic.clone();
+        offset.closed_loop.plant.com_offset = 0.05;
+        assert_eq!(closing_speed(&offset), None);
+        let mut disturbed = dynamic;
+        disturbed.disturbance = crate::sim::Disturbance::Constant { right: 0.1, left: 0.1 };
+        assert_eq!(closing_speed(&disturbed), None);
         // Neither for a reference whose speed is not bounded.
         let mut eight = s;
-        eight.reference =
-            Reference::Analytic(AnalyticTrajectory::FigureEight(crate::trajectory::FigureEight {
-                center_x: 0.0,
-                center_y: 0.0,
-                a: 4.0,
-                b: 3.0,
-                rate: 0.5,
-                phase: 0.0,
-            }));
+        let lemniscate =
+            crate::trajectory::Lemniscate { center_x: 0.0, center_y: 0.0, a: 4.0, rate: 0.5, phase: 0.0 };
+        eight.reference = Reference::Analytic(AnalyticTrajectory::Lemniscate(lemniscate));
         assert_eq!(closing_speed(&eight), None);
     }
 
@@ -284,6 +320,7 @@ mod tests {
             (servo(Pose::new(6.0, 2.0, 3.1), circle(0.4)), [0.0, 0.0]),
             (servo(Pose::new(-3.0, 1.0, 0.0), circle(-0.3)), [0.0, 0.5]),
             (servo(Pose::new(2.0, -2.0, 1.0), still(0.0, 0.0)), [0.0, 0.0]),
+            (torque_limited(servo(Pose::new(-2.0, 3.0, 0.5), still(0.0, 0.0))), [0.0, 0.0]),
         ];
         for (mut s, standoff) in cases {
             s.standoff = standoff;

@@ -40,6 +40,27 @@ pub enum Metric {
     PeakAngularAccel,
 }
 
+/// A run so far, as far as it bounds its metrics' final values ([`Metric::lower_bound`]).
+#[derive(Clone, Copy, Debug)]
+pub struct RunSoFar<'a> {
+    /// The metrics at `now`.
+    pub metrics: &'a Metrics<f64>,
+    /// The time (s) the metrics are at.
+    pub now: f64,
+    /// The run's horizon (s), which stands in for a convergence that does not happen.
+    pub horizon: f64,
+    /// The earliest time (s) the error can be within its thresholds, at least `now`.
+    pub earliest_within: f64,
+}
+
+impl<'a> RunSoFar<'a> {
+    /// The run at `now` (s) with metrics `metrics` and horizon `horizon` (s), which proves
+    /// nothing of when its error can be within its thresholds.
+    pub fn at(metrics: &'a Metrics<f64>, now: f64, horizon: f64) -> Self {
+        Self { metrics, now, horizon, earliest_within: now }
+    }
+}
+
 impl Metric {
     /// Every metric, in a stable order.
     pub const ALL: [Metric; 15] = [
@@ -65,49 +86,33 @@ impl Metric {
         self.measured(m).unwrap_or(horizon)
     }
 
-    /// A lower bound on the metric's value at the end of a run whose metrics at time `now` (s)
-    /// are `m` (the horizon `horizon`, s): every metric but the convergence times only grows
-    /// as a run goes on (integrals of non-negative terms, total variations, peaks; each step
-    /// adds a non-negative number or takes a maximum, which rounding cannot make smaller), so
-    /// its value so far; a convergence time is at least the time the error last left its
-    /// thresholds, or `now` while it is outside them, and at most the horizon.
+    /// A lower bound on the metric's value at the end of `run`: every metric but the
+    /// convergence times only grows as a run goes on (integrals of non-negative terms, total
+    /// variations, peaks; each step adds a non-negative number or takes a maximum, which
+    /// rounding cannot make smaller), so its value so far; a convergence time is at least the
+    /// time the error last left its thresholds, or while it is outside them the time it can be
+    /// within them (`earliest_within`, at least `now`), and at most the horizon.
     ///
     /// ```
     /// use waylay_core::sim::Metrics;
-    /// use waylay_core::tune::Metric;
+    /// use waylay_core::tune::{Metric, RunSoFar};
     /// let mut m = Metrics::<f64>::default();
     /// m.tracking.itse = 0.5;
-    /// assert_eq!(Metric::ItseTracking.lower_bound(&m, 2.0, 10.0), 0.5);
-    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&m, 2.0, 10.0), 2.0);
+    /// let run = RunSoFar::at(&m, 2.0, 10.0);
+    /// assert_eq!(Metric::ItseTracking.lower_bound(&run), 0.5);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&run), 2.0);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&RunSoFar { earliest_within: 3.5, ..run }), 3.5);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&RunSoFar { earliest_within: 12.0, ..run }), 10.0);
     /// m.tracking.convergence_time = Some(1.5);
-    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&m, 2.0, 10.0), 1.5);
+    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&RunSoFar::at(&m, 2.0, 10.0)), 1.5);
     /// ```
-    pub fn lower_bound(&self, m: &Metrics<f64>, now: f64, horizon: f64) -> f64 {
-        self.lower_bound_reaching(m, now, horizon, now)
-    }
-
-    /// [`Metric::lower_bound`] knowing that the error cannot be within its thresholds before
-    /// `earliest_within` (s, at least `now`): a convergence time outside them is at least that.
-    ///
-    /// ```
-    /// use waylay_core::sim::Metrics;
-    /// use waylay_core::tune::Metric;
-    /// let m = Metrics::<f64>::default();
-    /// assert_eq!(Metric::ConvergenceTracking.lower_bound_reaching(&m, 2.0, 10.0, 3.5), 3.5);
-    /// assert_eq!(Metric::ConvergenceTracking.lower_bound_reaching(&m, 2.0, 10.0, 12.0), 10.0);
-    /// ```
-    pub fn lower_bound_reaching(
-        &self,
-        m: &Metrics<f64>,
-        now: f64,
-        horizon: f64,
-        earliest_within: f64,
-    ) -> f64 {
+    pub fn lower_bound(&self, run: &RunSoFar) -> f64 {
         match self {
             Self::ConvergenceTracking | Self::ConvergenceControl => {
-                self.measured(m).unwrap_or(now.max(earliest_within)).min(horizon)
+                let outside = run.now.max(run.earliest_within);
+                self.measured(run.metrics).unwrap_or(outside).min(run.horizon)
             }
-            _ => self.value(m, horizon),
+            _ => self.value(run.metrics, run.horizon),
         }
     }
 

@@ -32,7 +32,7 @@ pub use cost::{Constraint, Cost};
 pub use executor::{Outcome, Phase, StartError, TuneObserver, Tuning};
 pub use gains::{cvar, default_params, Aggregate, GainObjective, TunedParam};
 pub use landscape::{landscape, Landscape};
-pub use metric::Metric;
+pub use metric::{Metric, RunSoFar};
 pub use objective::{Bounded, Objective};
 pub use options::{
     Bounds, Evolution, InertiaRule, InitialDesign, Mutation, Optimizer, SwarmOptions, TuneError,

@@ -281,6 +281,16 @@ fn servo_chase(
     cost: waylay_core::tune::Cost,
     aggregate: Aggregate,
 ) -> GainObjective {
+    chase(starts, cost, aggregate, None)
+}
+
+/// [`servo_chase`], or with `torque_limit` (N m) the same robot on the torque-driven plant.
+fn chase(
+    starts: &[(f64, f64, f64)],
+    cost: waylay_core::tune::Cost,
+    aggregate: Aggregate,
+    torque_limit: Option<f64>,
+) -> GainObjective {
     use waylay_core::closed_loop::PlantKind;
     use waylay_core::trajectory::{AnalyticTrajectory, Circle};
     let cases = starts
@@ -297,6 +307,9 @@ fn servo_chase(
             c.limits.motion.w = Some(2.0);
             c.command_bound = Some(CommandBound { v: 50.0, w: 200.0 });
             c.initial.pose = waylay_core::Pose { x, y, theta };
+            if torque_limit.is_some() {
+                (c.plant_kind, c.limits.torque) = (PlantKind::Dynamic, torque_limit);
+            }
             s
         })
         .collect();
@@ -325,6 +338,11 @@ fn evaluations_stopped_by_what_their_starts_prove_leave_the_swarm_bit_identical(
             stopped += bounded_is_whole(&objective, (k * 2 + seed) as u64, *optimizer);
         }
         assert!(objective.simulated_seconds().1 > 0.0, "{}", aggregate.name());
+    }
+    // The torque-driven plant, its torques within 5 N m: its stages run ahead of its state.
+    let dynamic = chase(&starts, cost.clone(), Aggregate::Cvar, Some(5.0));
+    for (seed, optimizer) in optimizers.iter().enumerate() {
+        stopped += bounded_is_whole(&dynamic, 7 + seed as u64, *optimizer);
     }
     assert!(stopped > 20, "only {stopped} evaluations stopped early");
 }

@@ -101,7 +101,6 @@ pub const KEYS: &[Key] = &[
     INITIAL_VELOCITY,
 ];
 
-/// What `[robot]` says.
 /// The key of each parameter of Table 1.
 pub(crate) fn key_of(r: RobotField) -> &'static Key {
     match r {
@@ -115,6 +114,7 @@ pub(crate) fn key_of(r: RobotField) -> &'static Key {
     }
 }
 
+/// What `[robot]` says.
 pub(crate) struct Robot {
     pub(crate) model: RobotParams<f64>,
     pub(crate) limits: Limits<f64>,
