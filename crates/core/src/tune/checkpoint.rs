@@ -84,6 +84,12 @@ impl Counters {
 /// (with its fraction for CVaR), penalty and optimizer options, as validated (so a comment or a
 /// reordered key in a scenario file does not change it).
 pub fn fingerprint(objective: &GainObjective, options: &SwarmOptions) -> String {
+    fingerprint_with(objective, options, objective.aggregate() == Aggregate::Cvar)
+}
+
+/// [`fingerprint`], with the CVaR's fraction or without it: earlier versions left it out, and a
+/// checkpoint of theirs is refused with a message that says so.
+fn fingerprint_with(objective: &GainObjective, options: &SwarmOptions, fraction: bool) -> String {
     use core::fmt::Write;
     let mut h = Hasher::default();
     let _ = write!(
@@ -96,7 +102,7 @@ pub fn fingerprint(objective: &GainObjective, options: &SwarmOptions) -> String 
         objective.penalty,
         options
     );
-    if objective.aggregate() == Aggregate::Cvar {
+    if fraction {
         let _ = write!(h, "{:?}", objective.cvar_fraction);
     }
     h.finish()
@@ -139,8 +145,14 @@ impl Checkpoint {
         let c: Self = serde_json::from_str(text).map_err(bad)?;
         if c.problem_fingerprint != fingerprint(objective, options) {
             return Err(TuneError::new(
-                "the checkpoint was made for another tuning problem than this scenario describes (its \
-                 scenario, tune.params, cost or tune.swarm differ); resume with the scenario it was made from",
+                if c.problem_fingerprint == fingerprint_with(objective, options, false) {
+                    "the checkpoint was written by an earlier waylay, which did not record a CVaR tuning's \
+                 cvar_fraction: whether it was made with this one cannot be told; start the tune again"
+                } else {
+                    "the checkpoint was made for another tuning problem than this scenario describes (its \
+                 scenario, tune.params, cost, aggregate, cvar_fraction or tune.swarm differ); resume with \
+                 the scenario it was made from"
+                },
             ));
         }
         c.swarm.verify(options, &objective.bounds())?;
@@ -163,5 +175,46 @@ impl Checkpoint {
             v.get("format").is_some_and(serde_json::Value::is_u64)
                 && v.get("problem_fingerprint").is_some_and(serde_json::Value::is_string)
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closed_loop::LoopConfig;
+    use crate::sim::Scenario;
+    use crate::tune::{Metric, TunedParam, Tuning};
+    use std::string::ToString;
+
+    fn cvar(fraction: f64) -> GainObjective {
+        let mut s = Scenario::<f64>::paper();
+        s.closed_loop = LoopConfig { horizon: 0.5, ..LoopConfig::paper() };
+        let p = TunedParam { name: "g1".into(), min: 0.1, max: 100.0 };
+        let mut o =
+            GainObjective::new(std::vec![s], std::vec![p], Metric::ItseControl, Aggregate::Cvar).unwrap();
+        o.cvar_fraction = fraction;
+        o
+    }
+
+    /// A CVaR checkpoint fingerprinted without its fraction, as earlier versions wrote them, is
+    /// refused as theirs; one of another fraction as another problem; its own resumes.
+    #[test]
+    fn a_cvar_checkpoint_without_its_fraction_is_refused_as_an_earlier_version_s() {
+        let o = cvar(0.5);
+        let options =
+            SwarmOptions { swarm_size: Some(4), max_iterations: Some(2), ..SwarmOptions::default() };
+        let mut t = Tuning::start(&o, options.clone(), None, 1).unwrap();
+        let _ = t.advance(&o, 1, &mut ());
+        let own = t.checkpoint(&o);
+        let earlier =
+            Checkpoint { problem_fingerprint: fingerprint_with(&o, &options, false), ..own.clone() };
+        let read = |c: Checkpoint, o: &GainObjective| {
+            Checkpoint::read(&c.to_sealed_json().unwrap(), o, &options).err().map(|e| e.to_string())
+        };
+        let why = read(earlier, &o).unwrap();
+        assert!(why.contains("written by an earlier waylay") && why.contains("cvar_fraction"), "{why}");
+        let why = read(own.clone(), &cvar(0.25)).unwrap();
+        assert!(why.contains("another tuning problem"), "{why}");
+        assert_eq!(read(own, &o), None);
     }
 }
