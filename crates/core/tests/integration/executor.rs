@@ -28,6 +28,14 @@ fn options() -> SwarmOptions {
 const POLISH: Option<PolishOptions> =
     Some(PolishOptions { max_evaluations: 24, tolerance: 1e-9, initial_step: 0.05, smallest_step: 1e-3 });
 
+/// The mean objective with a cancel flag, unset.
+fn cancellable() -> (GainObjective, Arc<AtomicBool>) {
+    let mut o = objective(Aggregate::Mean);
+    let flag = Arc::new(AtomicBool::new(false));
+    o.set_cancel(Arc::clone(&flag));
+    (o, flag)
+}
+
 fn whole() -> Outcome {
     let o = objective(Aggregate::Mean);
     let mut t = Tuning::start(&o, options(), POLISH, 3).unwrap();
@@ -73,9 +81,7 @@ fn the_optimizer_stops_then_the_polish_runs_and_never_ends_above_it() {
 
 #[test]
 fn a_tuning_cancelled_between_iterations_resumes_from_its_checkpoint_to_the_whole_outcome() {
-    let mut o = objective(Aggregate::Mean);
-    let flag = Arc::new(AtomicBool::new(false));
-    o.set_cancel(Arc::clone(&flag));
+    let (o, flag) = cancellable();
     let mut t = Tuning::start(&o, options(), POLISH, 3).unwrap();
     let Ok(()) = t.run(&o, &mut |t: &Tuning, _: &GainObjective| {
         flag.store(t.swarm().iteration() == 2, Ordering::Relaxed);
@@ -93,9 +99,7 @@ fn a_tuning_cancelled_between_iterations_resumes_from_its_checkpoint_to_the_whol
 
 #[test]
 fn an_interrupted_polish_leaves_the_optimizer_s_result_and_its_checkpoint_polishes_again() {
-    let mut o = objective(Aggregate::Mean);
-    let flag = Arc::new(AtomicBool::new(false));
-    o.set_cancel(Arc::clone(&flag));
+    let (o, flag) = cancellable();
     let mut t = Tuning::start(&o, options(), POLISH, 3).unwrap();
     assert_eq!(t.advance(&o, usize::MAX, &mut ()), Ok(Phase::Polishing));
     flag.store(true, Ordering::Relaxed);
