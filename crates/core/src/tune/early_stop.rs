@@ -1,16 +1,17 @@
 //! Evaluations that stop when they cannot win. An evaluation under a bound runs its cases one
 //! after the other (the swarm's members run in parallel); the finished cases' costs, the
 //! running case's partial cost and, for the cases still to run, what their start alone proves
-//! (0, or a convergence no sooner than the robot can reach its target) make a lower bound on
-//! the evaluation's cost, and once it reaches the bound the evaluation stops. The answer is exact, not a guess: each number is at
-//! most the cost its case will end with ([`Cost::lower_bound`](super::Cost::lower_bound), or the
-//! failure penalty), and the aggregates only grow with each case's cost, in floating point too
-//! (a mean in a fixed order, a maximum, the sum of the sorted worst). The cases run in a fixed
-//! order (the hardest first) and each decision reads only them, so which evaluations stop does
-//! not depend on the threads either.
+//! (0, or what the robot's [`Approach`] to its target proves) make a lower bound on the
+//! evaluation's cost, and once it reaches the bound the evaluation stops. The answer is exact,
+//! not a guess: each number is at most the cost its case will end with
+//! ([`Cost::lower_bound`](super::Cost::lower_bound), or the failure penalty), and the
+//! aggregates only grow with each case's cost, in floating point too (a mean in a fixed order,
+//! a maximum, the sum of the sorted worst). The cases run in a fixed order (the hardest first)
+//! and each decision reads only them, so which evaluations stop does not depend on the threads
+//! either.
 
 use super::gains::{Case, GainObjective};
-use super::{Bounded, Objective, RunSoFar};
+use super::{Approach, Bounded, Objective, RunSoFar};
 use crate::sim::{Metrics, Reference, Scenario, Simulation};
 use crate::Parameters;
 use std::vec::Vec;
@@ -115,8 +116,10 @@ impl GainObjective {
     fn proven_by(&self, before: &[f64], i: usize, sim: &Simulation<f64>, horizon: f64, bound: f64) -> bool {
         let now = sim.time_now();
         let m = sim.metrics();
-        let earliest = earliest_within(sim.scenario(), m.final_distance, now);
-        let run = RunSoFar { earliest_within: earliest, ..RunSoFar::at(&m, now, horizon) };
+        let approach = sim
+            .last_record()
+            .and_then(|r| approach(sim.scenario(), r.time, r.tracking_error.x.hypot(r.tracking_error.y)));
+        let run = RunSoFar { approach, ..RunSoFar::at(&m, now, horizon) };
         let at_least = self.run_cost().lower_bound(&run).min(self.penalty);
         if !at_least.is_finite() {
             return false;
@@ -134,8 +137,9 @@ impl GainObjective {
 }
 
 impl GainObjective {
-    /// What a case's start alone proves of its cost: its metrics all 0 but a convergence no
-    /// sooner than the robot can reach its target ([`earliest_within`]).
+    /// What a case's start alone proves of its cost: its metrics all 0 but what its
+    /// [`Approach`] proves, a convergence no sooner than the robot can reach its target and an
+    /// ITSE or ISE of at least the distance it must close.
     fn before_it_runs(&self, s: &Scenario<f64>) -> f64 {
         use crate::trajectory::Trajectory;
         let c = &s.closed_loop;
@@ -147,8 +151,7 @@ impl GainObjective {
         };
         let target = path.sample(0.0).pose;
         let distance = (target.x - c.initial.pose.x).hypot(target.y - c.initial.pose.y);
-        let earliest = earliest_within(s, distance, 0.0);
-        let run = RunSoFar { earliest_within: earliest, ..RunSoFar::at(&start, 0.0, c.horizon) };
+        let run = RunSoFar { approach: approach(s, 0.0, distance), ..RunSoFar::at(&start, 0.0, c.horizon) };
         let at_least = self.run_cost().lower_bound(&run).min(self.penalty);
         if at_least.is_finite() {
             at_least
@@ -158,19 +161,13 @@ impl GainObjective {
     }
 }
 
-/// The earliest time (s) the error of `s`'s robot, `distance` (m) from its target at `now` (s),
-/// can be within its position thresholds (`|x_e|, |y_e| <= p`: within `sqrt(2) p` of the
-/// target), given how fast the two can close ([`closing_speed`]); `now` where that is unbounded.
-fn earliest_within(s: &Scenario<f64>, distance: f64, now: f64) -> f64 {
-    let Some(speed) = closing_speed(s) else { return now };
-    // The margins absorb rounding: the bound must hold for the computed distances.
-    let gap = distance * (1.0 - 1e-9)
-        - core::f64::consts::SQRT_2 * s.closed_loop.thresholds.position * (1.0 + 1e-9);
-    if gap > 0.0 && speed > 0.0 && gap.is_finite() {
-        now + gap / speed
-    } else {
-        now
-    }
+/// The approach of `s`'s robot, `distance` (m) from its target at the sample of time `at` (s):
+/// how fast the two can close ([`closing_speed`]), the run's step and the thresholds' reach
+/// (`|x_e|, |y_e| <= p`: within `sqrt(2) p` of the target); `None` where the speed is unbounded.
+fn approach(s: &Scenario<f64>, at: f64, distance: f64) -> Option<Approach> {
+    let c = &s.closed_loop;
+    let within = core::f64::consts::SQRT_2 * c.thresholds.position;
+    Some(Approach { at, distance, closing_speed: closing_speed(s)?, step: c.dt, within })
 }
 
 /// A bound (m/s) on how fast the robot and its target close ([`robot_speed`], and the target's
@@ -281,7 +278,8 @@ mod tests {
         )
         .unwrap();
         let p = s.closed_loop.thresholds.position;
-        let by_hand = (10.0 * (1.0 - 1e-9) - core::f64::consts::SQRT_2 * p * (1.0 + 1e-9)) / (0.5 * 1.001);
+        let gap = 10.0 * (1.0 - 1e-6) - core::f64::consts::SQRT_2 * p * (1.0 + 1e-6);
+        let by_hand = gap / (0.5 * 1.001);
         assert_eq!(o.before_it_runs(&s), by_hand);
         // The torque-driven plant's stages may pass its limits by what its torques allow: with
         // no torque limit nothing is proven, with one its `dt a_max / 2` more.
@@ -292,7 +290,7 @@ mod tests {
         let r = &dynamic.closed_loop.plant;
         let a_max = 2.0 * 1.0 / (r.wheel_radius * r.effective_mass());
         let speed = (0.5 + 1e-3 * a_max * 0.5) * 1.001;
-        let by_hand = (10.0 * (1.0 - 1e-9) - core::f64::consts::SQRT_2 * p * (1.0 + 1e-9)) / speed;
+        let by_hand = gap / speed;
         assert_eq!(o.before_it_runs(&dynamic), by_hand);
         // Not with its centre of mass off the axle, nor under a disturbance.
         let mut offset = dynamic.clone();
@@ -309,9 +307,10 @@ mod tests {
         assert_eq!(closing_speed(&eight), None);
     }
 
-    /// The bound holds on the runs themselves: from every sample, the error is first within its
-    /// thresholds no sooner than `earliest_within` says, for robots and targets that approach,
-    /// chase and circle.
+    /// The bounds hold on the runs themselves: from every sample, the error is first within its
+    /// thresholds no sooner than the approach's earliest time, and the ITSE and ISE the samples
+    /// after it add are at least what the approach proves, for robots and targets that
+    /// approach, chase and circle.
     #[test]
     fn no_run_is_within_its_thresholds_sooner_than_the_earliest_time() {
         let circle =
@@ -321,28 +320,40 @@ mod tests {
             (servo(Pose::new(-3.0, 1.0, 0.0), circle(-0.3)), [0.0, 0.5]),
             (servo(Pose::new(2.0, -2.0, 1.0), still(0.0, 0.0)), [0.0, 0.0]),
             (torque_limited(servo(Pose::new(-2.0, 3.0, 0.5), still(0.0, 0.0))), [0.0, 0.0]),
+            // Straight at it at its top speed: the bounds are nearly reached.
+            (servo(Pose::new(-3.0, 0.0, 0.0), still(0.0, 0.0)), [0.0, 0.0]),
         ];
         for (mut s, standoff) in cases {
             s.standoff = standoff;
             // The bound is on the position alone: no heading threshold.
             s.closed_loop.thresholds.heading = 4.0;
-            let mut samples: std::vec::Vec<(f64, f64, bool)> = std::vec::Vec::new();
+            let mut samples: std::vec::Vec<(f64, f64, f64, bool)> = std::vec::Vec::new();
             let p = s.closed_loop.thresholds;
             let mut watch = |r: &StepRecord<f64>| {
                 let e = &r.tracking_error;
                 let within = e.x.abs() <= p.position && e.y.abs() <= p.position && e.theta.abs() <= p.heading;
-                samples.push((r.time, e.x.hypot(e.y), within));
+                samples.push((r.time, e.x.hypot(e.y), e.norm_sq(), within));
             };
             let sim = Simulation::new(s.clone()).unwrap();
             let _ = sim.run(&mut watch).unwrap();
-            let mut first_within = f64::INFINITY;
-            let mut reached = false;
-            for &(t, d, within) in samples.iter().rev() {
+            let (mut first_within, mut reached) = (f64::INFINITY, false);
+            let (mut itse_after, mut ise_after) = (0.0, 0.0);
+            let mut next: Option<(f64, f64)> = None;
+            for &(t, d, n, within) in samples.iter().rev() {
                 if within {
-                    first_within = t;
-                    reached = true;
+                    (first_within, reached) = (t, true);
                 }
-                assert!(earliest_within(&s, d, t) <= first_within, "at {t} s, {d} m away");
+                // What the metrics add after sample t: the intervals from it on.
+                if let Some((t1, n1)) = next {
+                    itse_after += (t * n + t1 * n1) * 0.5 * (t1 - t);
+                    ise_after += (n + n1) * 0.5 * (t1 - t);
+                }
+                next = Some((t, n));
+                let a = approach(&s, t, d).unwrap();
+                assert!(a.earliest_within() <= first_within, "at {t} s, {d} m away");
+                let horizon = s.closed_loop.horizon;
+                assert!(a.squared_error_ahead(horizon, true) <= itse_after, "ITSE at {t} s, {d} m away");
+                assert!(a.squared_error_ahead(horizon, false) <= ise_after, "ISE at {t} s, {d} m away");
             }
             assert!(reached, "the robot reaches its target within the horizon: {:?}", samples.last());
         }

@@ -1,5 +1,6 @@
 //! Which number of a run is the cost.
 
+use super::Approach;
 use crate::sim::Metrics;
 use serde::{Deserialize, Serialize};
 
@@ -43,21 +44,30 @@ pub enum Metric {
 /// A run so far, as far as it bounds its metrics' final values ([`Metric::lower_bound`]).
 #[derive(Clone, Copy, Debug)]
 pub struct RunSoFar<'a> {
-    /// The metrics at `now`.
+    /// The metrics up to the latest sample.
     pub metrics: &'a Metrics<f64>,
-    /// The time (s) the metrics are at.
+    /// The time (s) of the next sample.
     pub now: f64,
     /// The run's horizon (s), which stands in for a convergence that does not happen.
     pub horizon: f64,
-    /// The earliest time (s) the error can be within its thresholds, at least `now`.
-    pub earliest_within: f64,
+    /// What the robot's approach to its target proves, when its speed and the target's are
+    /// bounded.
+    pub approach: Option<Approach>,
 }
 
 impl<'a> RunSoFar<'a> {
-    /// The run at `now` (s) with metrics `metrics` and horizon `horizon` (s), which proves
-    /// nothing of when its error can be within its thresholds.
+    /// The run with metrics `metrics`, its next sample at `now` (s) and its horizon `horizon`
+    /// (s), with nothing known of its approach.
     pub fn at(metrics: &'a Metrics<f64>, now: f64, horizon: f64) -> Self {
-        Self { metrics, now, horizon, earliest_within: now }
+        Self { metrics, now, horizon, approach: None }
+    }
+
+    /// The integral metric so far, `so_far`, plus what the approach proves of the samples to
+    /// come ([`Approach::squared_error_ahead`]), less the rounding of the sums to come.
+    fn squared_error(&self, so_far: f64, time_weighted: bool) -> f64 {
+        let Some(a) = self.approach else { return so_far };
+        let ahead = a.squared_error_ahead(self.horizon, time_weighted);
+        so_far.max((so_far + ahead) * (1.0 - 1e-6))
     }
 }
 
@@ -89,30 +99,38 @@ impl Metric {
     /// A lower bound on the metric's value at the end of `run`: every metric but the
     /// convergence times only grows as a run goes on (integrals of non-negative terms, total
     /// variations, peaks; each step adds a non-negative number or takes a maximum, which
-    /// rounding cannot make smaller), so its value so far; a convergence time is at least the
-    /// time the error last left its thresholds, or while it is outside them the time it can be
-    /// within them (`earliest_within`, at least `now`), and at most the horizon.
+    /// rounding cannot make smaller), so its value so far, and an ITSE or ISE also what the
+    /// approach proves of the samples to come; a convergence time is at least the time the
+    /// error last left its thresholds, or while it is outside them the next sample's time and
+    /// the earliest the approach allows ([`Approach::earliest_within`]), and at most the
+    /// horizon.
     ///
     /// ```
     /// use waylay_core::sim::Metrics;
-    /// use waylay_core::tune::{Metric, RunSoFar};
+    /// use waylay_core::tune::{Approach, Metric, RunSoFar};
     /// let mut m = Metrics::<f64>::default();
     /// m.tracking.itse = 0.5;
     /// let run = RunSoFar::at(&m, 2.0, 10.0);
     /// assert_eq!(Metric::ItseTracking.lower_bound(&run), 0.5);
     /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&run), 2.0);
-    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&RunSoFar { earliest_within: 3.5, ..run }), 3.5);
-    /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&RunSoFar { earliest_within: 12.0, ..run }), 10.0);
+    /// // 3 m away at 1.999 s, closing at 1 m/s at most: within 1 m no sooner than 3.999 s.
+    /// let approach = Approach { at: 1.999, distance: 3.0, closing_speed: 1.0, step: 1e-3, within: 1.0 };
+    /// let closing = RunSoFar { approach: Some(approach), ..run };
+    /// assert!((Metric::ConvergenceTracking.lower_bound(&closing) - 3.999).abs() < 1e-5);
+    /// assert!(Metric::ItseTracking.lower_bound(&closing) > 0.5 + 9.0);
     /// m.tracking.convergence_time = Some(1.5);
     /// assert_eq!(Metric::ConvergenceTracking.lower_bound(&RunSoFar::at(&m, 2.0, 10.0)), 1.5);
     /// ```
     pub fn lower_bound(&self, run: &RunSoFar) -> f64 {
+        let so_far = self.value(run.metrics, run.horizon);
         match self {
             Self::ConvergenceTracking | Self::ConvergenceControl => {
-                let outside = run.now.max(run.earliest_within);
+                let outside = run.approach.map_or(run.now, |a| a.earliest_within().max(run.now));
                 self.measured(run.metrics).unwrap_or(outside).min(run.horizon)
             }
-            _ => self.value(run.metrics, run.horizon),
+            Self::ItseTracking | Self::ItseControl => run.squared_error(so_far, true),
+            Self::IseTracking => run.squared_error(so_far, false),
+            _ => so_far,
         }
     }
 

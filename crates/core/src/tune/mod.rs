@@ -12,6 +12,7 @@
 //! assert!(result.best_cost < 1e-6);
 //! ```
 
+mod approach;
 mod checkpoint;
 mod clock;
 mod cost;
@@ -27,6 +28,7 @@ mod polish;
 mod report;
 mod swarm;
 
+pub use approach::Approach;
 pub use checkpoint::{fingerprint, Checkpoint, Counters, CHECKPOINT_FORMAT, MAX_CHECKPOINT_BYTES};
 pub use cost::{Constraint, Cost};
 pub use executor::{Outcome, Phase, StartError, TuneObserver, Tuning};

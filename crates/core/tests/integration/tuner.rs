@@ -341,8 +341,13 @@ fn evaluations_stopped_by_what_their_starts_prove_leave_the_swarm_bit_identical(
     }
     // The torque-driven plant, its torques within 5 N m: its stages run ahead of its state.
     let dynamic = chase(&starts, cost.clone(), Aggregate::Cvar, Some(5.0));
+    // An ITSE alone, and an ISE: what the approach proves of the samples to come.
+    let itse = servo_chase(&starts, Cost::from(Metric::ItseTracking), Aggregate::Cvar);
+    let ise = servo_chase(&starts, Cost::from(Metric::IseTracking), Aggregate::Worst);
     for (seed, optimizer) in optimizers.iter().enumerate() {
         stopped += bounded_is_whole(&dynamic, 7 + seed as u64, *optimizer);
+        stopped += bounded_is_whole(&itse, 9 + seed as u64, *optimizer);
+        stopped += bounded_is_whole(&ise, 11 + seed as u64, *optimizer);
     }
     assert!(stopped > 20, "only {stopped} evaluations stopped early");
 }
