@@ -68,13 +68,12 @@ impl Tuner {
 
     /// Best cost so far (the polish's once it ran: never above the optimizer's).
     pub fn best_cost(&self) -> f64 {
-        self.tuning.polished().map_or(self.tuning.swarm().best_cost(), |p| p.cost)
+        self.tuning.best().1
     }
 
     /// Best position so far, one value per tuned parameter.
     pub fn best_position(&self) -> Vec<f64> {
-        let optimizer = || self.tuning.swarm().best_position().to_vec();
-        self.tuning.polished().map_or_else(optimizer, |p| p.position.clone())
+        self.tuning.best().0.to_vec()
     }
 
     /// The tuned parameters' names.

@@ -143,18 +143,7 @@ impl Checkpoint {
             )));
         }
         let c: Self = serde_json::from_str(text).map_err(bad)?;
-        if c.problem_fingerprint != fingerprint(objective, options) {
-            return Err(TuneError::new(
-                if c.problem_fingerprint == fingerprint_with(objective, options, false) {
-                    "the checkpoint was written by an earlier waylay, which did not record a CVaR tuning's \
-                 cvar_fraction: whether it was made with this one cannot be told; start the tune again"
-                } else {
-                    "the checkpoint was made for another tuning problem than this scenario describes (its \
-                 scenario, tune.params, cost, aggregate, cvar_fraction or tune.swarm differ); resume with \
-                 the scenario it was made from"
-                },
-            ));
-        }
+        c.check_problem(objective, options)?;
         c.swarm.verify(options, &objective.bounds())?;
         if !(c.seconds.is_finite() && c.seconds >= 0.0 && c.counters.consistent()) {
             return Err(TuneError::new("the checkpoint's counters are not consistent"));
@@ -166,6 +155,27 @@ impl Checkpoint {
             ));
         }
         Ok(c)
+    }
+
+    /// The fingerprint of the tuning problem of `objective` with `options`, which must be the
+    /// one this checkpoint was made for: another is refused, with why.
+    pub fn check_problem(
+        &self,
+        objective: &GainObjective,
+        options: &SwarmOptions,
+    ) -> Result<String, TuneError> {
+        let own = fingerprint(objective, options);
+        if self.problem_fingerprint == own {
+            return Ok(own);
+        }
+        Err(TuneError::new(if self.problem_fingerprint == fingerprint_with(objective, options, false) {
+            "the checkpoint was written by an earlier waylay, which did not record a CVaR tuning's \
+             cvar_fraction: whether it was made with this one cannot be told; start the tune again"
+        } else {
+            "the checkpoint was made for another tuning problem than this scenario describes (its \
+             scenario, tune.params, cost, aggregate, cvar_fraction or tune.swarm differ); resume with the \
+             scenario it was made from"
+        }))
     }
 
     /// Whether `text` is a checkpoint waylay wrote, of any tuning problem (what a checkpoint

@@ -130,10 +130,7 @@ impl Tuning {
         polish: Option<PolishOptions>,
         checkpoint: Checkpoint,
     ) -> Result<Self, TuneError> {
-        let fingerprint = fingerprint(objective, options);
-        if checkpoint.problem_fingerprint != fingerprint {
-            return Err(TuneError::new("the checkpoint was made for another tuning problem"));
-        }
+        let fingerprint = checkpoint.check_problem(objective, options)?;
         let mut swarm = checkpoint.swarm;
         swarm.resume();
         let before = (checkpoint.counters, checkpoint.seconds);
@@ -187,6 +184,15 @@ impl Tuning {
     /// The polish, once it ran to its end.
     pub fn polished(&self) -> Option<&PolishResult> {
         self.polished.as_ref()
+    }
+
+    /// The best point so far and its cost: the polish's once it ran (never above the
+    /// optimizer's), else the optimizer's.
+    pub fn best(&self) -> (&[f64], f64) {
+        match &self.polished {
+            Some(p) => (&p.position, p.cost),
+            None => (self.swarm.best_position(), self.swarm.best_cost()),
+        }
     }
 
     /// The optimizer's seed.
@@ -298,14 +304,11 @@ impl Tuning {
         if self.polish_cut {
             result.stop_reason = StopReason::Cancelled;
         }
-        let (position, cost) = match &self.polished {
-            Some(p) => (p.position.clone(), p.cost),
-            None => (result.best_position.clone(), result.best_cost),
-        };
+        let (position, cost) = self.best();
         Outcome {
             result,
             polished: self.polished.clone(),
-            position,
+            position: position.to_vec(),
             cost,
             counters: self.before.0.plus(objective),
             seconds: self.seconds(),
