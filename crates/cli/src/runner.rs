@@ -119,8 +119,8 @@ pub struct Tuned {
     pub report: TuneReport,
     /// The scenario with the tuned gains.
     pub scenario: Scenario<f64>,
-    /// The checkpoint of the state kept (for an interrupted run's).
-    pub checkpoint: Checkpoint,
+    /// An interrupted tuning's checkpoint, of the state kept; `None` when it ended.
+    pub checkpoint: Option<Checkpoint>,
 }
 
 /// Progress on stderr, hidden when it is not a terminal or when quiet.
@@ -301,7 +301,8 @@ pub fn conclude(
         mean_history: o.result.mean_history.clone(),
         ..describe(file, scenario, objective)
     };
-    let checkpoint = tuning.checkpoint(objective);
+    let cut = o.result.stop_reason == StopReason::Cancelled;
+    let checkpoint = cut.then(|| tuning.checkpoint(objective));
     Tuned { scenario: objective.apply(scenario, &o.position), result: o.result, report, checkpoint }
 }
 

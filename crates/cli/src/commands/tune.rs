@@ -8,7 +8,7 @@ use crate::output::{check_replaceable, read_bounded, write_atomic, write_new, Ou
 use crate::runner::{progress_bar, tune_scenario, Start, TuneReport};
 use crate::say;
 use std::path::{Path, PathBuf};
-use waylay_core::tune::{Checkpoint, GainObjective, StopReason, Tuning, MAX_CHECKPOINT_BYTES};
+use waylay_core::tune::{Checkpoint, GainObjective, Tuning, MAX_CHECKPOINT_BYTES};
 use waylay_scenario::{edit, load_str, ScenarioFile};
 
 /// `waylay tune`'s own arguments.
@@ -163,8 +163,8 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
     let bar = progress_bar(0, args.quiet, "tuning");
     let tuned = tune_scenario(&file, &file.scenario, &objective, start, &bar, &mut each)?;
     let report = &tuned.report;
-    if report.stop_reason == StopReason::Cancelled {
-        let text = sealed(tuned.checkpoint.clone())?;
+    if let Some(c) = &tuned.checkpoint {
+        let text = sealed(c.clone())?;
         let saved = match &args.checkpoint {
             Some(p) => write_atomic(p, text.as_bytes()).map(|()| p.clone()),
             None => write_new(&fallback_checkpoint(args), text.as_bytes()),
