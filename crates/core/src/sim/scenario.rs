@@ -246,11 +246,7 @@ impl<T: Real> Scenario<T> {
         if m.v.is_none() && m.w.is_none() {
             return Ok(());
         }
-        let path = crate::trajectory::Standoff {
-            path: &self.reference,
-            delay: self.standoff_delay(),
-            lateral: self.standoff[1],
-        };
+        let path = self.standoff_path();
         let (mut v, mut w) = ((T::ZERO, T::ZERO), (T::ZERO, T::ZERO));
         for k in 0..=200u32 {
             let t = self.closed_loop.horizon * T::lit(f64::from(k) / 200.0);
@@ -351,6 +347,15 @@ impl<T: Real> Scenario<T> {
             }
         }
         Ok(())
+    }
+
+    /// The path the robot is to hold: the reference seen from the stand-off.
+    pub fn standoff_path(&self) -> crate::trajectory::Standoff<&Reference<T>, T> {
+        crate::trajectory::Standoff {
+            path: &self.reference,
+            delay: self.standoff_delay(),
+            lateral: self.standoff[1],
+        }
     }
 
     /// The delay (s) that puts the stand-off's distance behind the target along its path.

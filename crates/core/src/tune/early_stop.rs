@@ -144,12 +144,7 @@ impl GainObjective {
         use crate::trajectory::Trajectory;
         let c = &s.closed_loop;
         let start = Metrics { has_torques: c.plant_kind.has_torques(), ..Metrics::default() };
-        let path = crate::trajectory::Standoff {
-            path: &s.reference,
-            delay: s.standoff_delay(),
-            lateral: s.standoff[1],
-        };
-        let target = path.sample(0.0).pose;
+        let target = s.standoff_path().sample(0.0).pose;
         let distance = (target.x - c.initial.pose.x).hypot(target.y - c.initial.pose.y);
         let run = RunSoFar { approach: approach(s, 0.0, distance), ..RunSoFar::at(&start, 0.0, c.horizon) };
         let at_least = self.run_cost().lower_bound(&run).min(self.penalty);
