@@ -82,11 +82,11 @@ pub(crate) const VELOCITY_GAIN_W: Key = opt_num(
     Accepted::Positive,
     "K_w of the angular-speed loop; default: velocity_gain",
 );
-pub(crate) const MASS_SCALE: Key =
+const MASS_SCALE: Key =
     num("mass_scale", "", 1.0, Accepted::Positive, "plant mass (and platform mass) over the model's");
-pub(crate) const INERTIA_SCALE: Key =
+const INERTIA_SCALE: Key =
     num("inertia_scale", "", 1.0, Accepted::Positive, "plant inertia over the model's");
-pub(crate) const WHEEL_RADIUS_SCALE: Key =
+const WHEEL_RADIUS_SCALE: Key =
     num("wheel_radius_scale", "", 1.0, Accepted::Positive, "plant wheel radius over the model's");
 pub(crate) const NOISE_POSITION_STD: Key =
     num("noise_position_std", "m", 0.0, Accepted::NonNegative, "standard deviation of the measured x and y");

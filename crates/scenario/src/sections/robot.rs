@@ -7,28 +7,27 @@ use waylay_core::closed_loop::Limits;
 use waylay_core::spec::Num;
 use waylay_core::{paper, Accepted, CommandLimits, Pose, RobotField, RobotParams, Velocity};
 
-pub(crate) const HALF_TRACK: Key =
+const HALF_TRACK: Key =
     num("half_track", "m", paper::ROBOT.half_track, Accepted::Positive, "half the track width L (Table 1)");
-pub(crate) const WHEEL_RADIUS: Key =
+const WHEEL_RADIUS: Key =
     num("wheel_radius", "m", paper::ROBOT.wheel_radius, Accepted::Positive, "wheel radius R (Table 1)");
-pub(crate) const MASS: Key =
-    num("mass", "kg", paper::ROBOT.mass, Accepted::Positive, "total mass m (Table 1)");
-pub(crate) const PLATFORM_MASS: Key = opt_num(
+const MASS: Key = num("mass", "kg", paper::ROBOT.mass, Accepted::Positive, "total mass m (Table 1)");
+const PLATFORM_MASS: Key = opt_num(
     "platform_mass",
     "kg",
     Accepted::Positive,
     "mass without wheels and actuators m_c of eq. 8; default: mass",
 );
-pub(crate) const INERTIA: Key =
+const INERTIA: Key =
     num("inertia", "kg m^2", paper::ROBOT.inertia, Accepted::Positive, "total moment of inertia I (Table 1)");
-pub(crate) const WHEEL_INERTIA: Key = num(
+const WHEEL_INERTIA: Key = num(
     "wheel_inertia",
     "kg m^2",
     0.0,
     Accepted::NonNegative,
     "moment of inertia of each wheel I_w of eq. 8 (the paper: 0)",
 );
-pub(crate) const COM_OFFSET: Key = num(
+const COM_OFFSET: Key = num(
     "com_offset",
     "m",
     0.0,
