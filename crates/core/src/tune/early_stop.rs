@@ -6,11 +6,13 @@
 //! not a guess: each number is at most the cost its case will end with
 //! ([`Cost::lower_bound`](super::Cost::lower_bound), or the failure penalty), and the
 //! aggregates only grow with each case's cost, in floating point too (a mean in a fixed order,
-//! a maximum, the sum of the sorted worst). The cases run in a fixed order (the hardest first)
-//! and each decision reads only them, so which evaluations stop does not depend on the threads
-//! either.
+//! a maximum, the sum of the sorted worst). The cases run in the order the bound's holder
+//! found costliest, as kept before the iteration began
+//! ([`CaseOrders`](super::case_order::CaseOrders)), else the hardest first, and each decision
+//! reads only them, so which evaluations stop does not depend on the threads either.
 
-use super::gains::{Case, GainObjective};
+use super::case_order::costliest_first;
+use super::gains::{map_cases, Case, GainObjective};
 use super::{Approach, Bounded, Objective, RunSoFar};
 use crate::sim::{Metrics, Reference, Scenario, Simulation};
 use crate::Parameters;
@@ -23,7 +25,8 @@ impl GainObjective {
         self.run_cost().grows_with_its_metrics() && self.penalty >= 0.0
     }
 
-    /// The cases in the order a bounded evaluation runs them: the costliest first at the
+    /// The cases in the order a bounded evaluation runs them when its bound's holder's order is
+    /// not kept (the initial population's, a polish's): the costliest first at the
     /// scenarios' own parameters (ties in their order), so that the cases most likely to prove
     /// an evaluation above its bound come first. A function of the scenarios alone, computed
     /// once: every evaluation, thread and resumed tune has the same (those few runs are not
@@ -46,11 +49,7 @@ impl GainObjective {
                     self.scenario_cost(s, &x).unwrap_or(self.penalty)
                 })
                 .collect();
-            let mut order: Vec<usize> = (0..own.len()).collect();
-            order.sort_by(|&a, &b| {
-                own.get(b).copied().unwrap_or(0.0).total_cmp(&own.get(a).copied().unwrap_or(0.0))
-            });
-            order
+            costliest_first(&own)
         })
     }
 
@@ -71,7 +70,8 @@ impl GainObjective {
             self.skip(cases.iter());
             return Bounded::NotBelow;
         }
-        let order = self.hardest_first();
+        let kept = self.case_orders.for_bound(bound);
+        let order = kept.as_deref().unwrap_or_else(|| self.hardest_first());
         let batches: Vec<&[usize]> = order.chunks(width.max(1)).collect();
         for (k, batch) in batches.iter().enumerate() {
             let before = lower.clone();
@@ -99,7 +99,39 @@ impl GainObjective {
             }
         }
         // Every case ran to its end: `lower` holds their costs, as `cost` would have them.
-        Bounded::Cost(self.aggregate_of(&mut lower))
+        Bounded::Cost(self.record_cases(lower))
+    }
+
+    /// The cost of an evaluation whose cases all ran, `costs` in their order, recorded for the
+    /// order its cases run in should it become a member's best
+    /// ([`CaseOrders`](super::case_order::CaseOrders)).
+    pub(super) fn record_cases(&self, costs: Vec<f64>) -> f64 {
+        let cost = self.aggregate_of(&mut costs.clone());
+        if self.can_bound() && costs.len() > 1 {
+            self.case_orders.record(cost, &costs);
+        }
+        cost
+    }
+
+    /// Keeps the case orders of the members' bests for the next iteration
+    /// ([`Objective::before_bounded`]). A best whose order is not known (a resumed tuning's, or
+    /// one whose evaluation was not recorded) is evaluated again, its runs not counted, as
+    /// `hardest_first`'s are not, and its order kept under its bound: a resumed tuning then
+    /// stops what an uninterrupted one does.
+    pub(super) fn keep_case_orders(&self, holders: &[Vec<f64>], bounds: &[f64]) {
+        if !self.can_bound() || self.scenarios().len() < 2 {
+            return;
+        }
+        let unknown = self.case_orders.keep(bounds);
+        if unknown.is_empty() {
+            return;
+        }
+        for i in unknown {
+            let (Some(x), Some(&bound)) = (holders.get(i), bounds.get(i)) else { continue };
+            let costs = map_cases(self.scenarios(), |_, s| self.scenario_cost(s, x).unwrap_or(self.penalty));
+            self.case_orders.record(bound, &costs);
+        }
+        let _ = self.case_orders.keep(bounds);
     }
 
     /// Counts `cases` as runs stopped before they started, their whole horizons skipped.
@@ -260,6 +292,48 @@ mod tests {
 
     fn still(x: f64, y: f64) -> Reference<f64> {
         Reference::Analytic(AnalyticTrajectory::Stationary(Stationary { pose: Pose::new(x, y, 0.0) }))
+    }
+
+    /// An evaluation under a member's best's cost runs first the case that best found
+    /// costliest, whatever the scenarios' own order: the point itself, evaluated again under
+    /// its own cost, is proven no lower within that case and skips the other whole.
+    #[test]
+    fn a_bounded_evaluation_runs_first_the_case_its_bounds_holder_found_costliest() {
+        let mut cases = std::vec![
+            servo(Pose::new(0.0, 0.0, 0.0), still(1.0, 1.0)),
+            servo(Pose::new(0.0, 0.0, 0.0), still(4.0, 3.0)),
+        ];
+        // Converged once within the position threshold, whatever the heading.
+        cases.iter_mut().for_each(|s| s.closed_loop.thresholds.heading = 4.0);
+        let horizon = cases[0].closed_loop.horizon;
+        let objective = || {
+            let p = std::vec![TunedParam { name: "g1".into(), min: 1.0, max: 50.0 }];
+            GainObjective::new(cases.clone(), p, Metric::ConvergenceTracking, Aggregate::Worst).unwrap()
+        };
+        let x = [13.0];
+        let per_case: Vec<f64> = cases.iter().map(|s| objective().scenario_cost(s, &x).unwrap()).collect();
+        let costliest = costliest_first(&per_case);
+        // The scenarios' own order, made the other way round.
+        let reversed: Vec<usize> = costliest.iter().rev().copied().collect();
+        let skipped = |keep: bool| {
+            let o = objective();
+            let _ = o.case_order.set(reversed.clone());
+            let cost = o.cost(&x);
+            assert_eq!(cost, per_case[costliest[0]]);
+            if keep {
+                o.before_bounded(&[x.to_vec()], &[cost]);
+                assert_eq!(o.case_orders.for_bound(cost), Some(costliest.clone()));
+            }
+            let before = o.simulated_seconds().1;
+            assert_eq!(o.cost_below(&x, cost), Bounded::NotBelow);
+            o.simulated_seconds().1 - before
+        };
+        assert!(
+            per_case[costliest[0]] > per_case[costliest[1]] && per_case[costliest[0]] < horizon,
+            "{per_case:?}"
+        );
+        assert!(skipped(true) >= horizon, "{}", skipped(true));
+        assert!(skipped(false) < horizon, "{}", skipped(false));
     }
 
     #[test]

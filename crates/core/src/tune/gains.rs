@@ -115,8 +115,11 @@ pub struct GainObjective {
     runs: AtomicU64,
     failures: AtomicU64,
     stopped: StopCounts,
-    /// The order bounded evaluations run the cases in (`early_stop.rs`).
+    /// The order bounded evaluations run the cases in when their bound's holder's is not known
+    /// (`early_stop.rs`).
     pub(super) case_order: std::sync::OnceLock<Vec<usize>>,
+    /// The orders of the members' bests (`case_order.rs`).
+    pub(super) case_orders: super::case_order::CaseOrders,
     cancel: Option<Arc<AtomicBool>>,
 }
 
@@ -171,6 +174,7 @@ impl GainObjective {
             failures: AtomicU64::new(0),
             stopped: StopCounts::default(),
             case_order: std::sync::OnceLock::new(),
+            case_orders: Default::default(),
             cancel: None,
         })
     }
@@ -191,6 +195,7 @@ impl GainObjective {
             failures: AtomicU64::new(0),
             stopped: StopCounts::default(),
             case_order: std::sync::OnceLock::new(),
+            case_orders: Default::default(),
             cancel: None,
         }
     }
@@ -421,17 +426,17 @@ pub(super) fn map_cases<R: Send>(
 
 /// The browser's module has one thread, and rayon's ordered collect would add 28 KB to it.
 #[cfg(target_arch = "wasm32")]
-fn map_cases(cases: &[Scenario<f64>], f: impl Fn(usize, &Scenario<f64>) -> f64) -> Vec<f64> {
+pub(super) fn map_cases(cases: &[Scenario<f64>], f: impl Fn(usize, &Scenario<f64>) -> f64) -> Vec<f64> {
     cases.iter().enumerate().map(|(i, s)| f(i, s)).collect()
 }
 
 impl Objective for GainObjective {
     fn cost(&self, x: &[f64]) -> f64 {
-        let mut costs = map_cases(&self.scenarios, |_, s| {
+        let costs = map_cases(&self.scenarios, |_, s| {
             self.account(s.closed_loop.horizon, s.closed_loop.horizon);
             self.count(self.run_case(s, x, |_| false))
         });
-        self.aggregate_of(&mut costs)
+        self.record_cases(costs)
     }
 
     fn cost_below(&self, x: &[f64], bound: f64) -> super::Bounded {
@@ -440,5 +445,9 @@ impl Objective for GainObjective {
 
     fn cost_below_alone(&self, x: &[f64], bound: f64) -> super::Bounded {
         self.cost_within(x, bound, super::early_stop::ALONE)
+    }
+
+    fn before_bounded(&self, holders: &[Vec<f64>], bounds: &[f64]) {
+        self.keep_case_orders(holders, bounds);
     }
 }

@@ -13,6 +13,7 @@
 //! ```
 
 mod approach;
+mod case_order;
 mod checkpoint;
 mod clock;
 mod cost;

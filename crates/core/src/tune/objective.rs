@@ -1,5 +1,7 @@
 //! The cost function the swarm minimizes.
 
+use std::vec::Vec;
+
 /// What an evaluation under a bound found: the cost, or the proof that it is no lower than the
 /// bound (the run stopped as soon as its partial cost showed it, and its cost was not computed).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +31,14 @@ pub trait Objective: Sync {
     /// time (nothing else keeps the threads busy meanwhile). The default is `cost_below`.
     fn cost_below_alone(&self, x: &[f64], bound: f64) -> Bounded {
         self.cost_below(x, bound)
+    }
+
+    /// Called before each iteration's evaluations, from one thread: the bounds they will get
+    /// (`bounds[i]`, the cost of the point `holders[i]`, a member's best). An objective may
+    /// prepare from them how it evaluates under each; nothing it does here may change a cost.
+    /// The default does nothing.
+    fn before_bounded(&self, holders: &[Vec<f64>], bounds: &[f64]) {
+        let _ = (holders, bounds);
     }
 }
 

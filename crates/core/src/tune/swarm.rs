@@ -303,6 +303,7 @@ impl Swarm {
             return self.stopped;
         }
         self.ask();
+        objective.before_bounded(&self.p, &self.pf);
         let f = evaluate_below(objective, &self.x, &self.pf);
         self.told(&f)
     }

@@ -1,0 +1,139 @@
+//! The order a bounded evaluation runs its cases in: the order in which the point holding its
+//! bound (the member's best) found them costliest. A candidate near a member's best tends to
+//! do worst where that best did, so its worst cases, the ones that prove it above the bound
+//! soonest under a CVaR, a maximum or a mean, run first.
+//!
+//! The orders are known between iterations only: a full evaluation records its cases' costs
+//! under its cost's bits ([`CaseOrders::record`]), and before the next iteration
+//! [`CaseOrders::keep`] keeps those of the members' bests (the bounds that iteration's
+//! evaluations get) and drops the rest. Evaluations read only what was kept before their
+//! iteration began, so the order, and which evaluations stop, do not depend on the threads or
+//! on which evaluation finished first; and a resumed tuning, which recomputes its members'
+//! bests' orders, stops the evaluations an uninterrupted one does. (Save where two members'
+//! bests have the very same cost but not the same cases' costs: they share one order, the
+//! one kept first, which a resumed tuning may choose otherwise. Which evaluations stop may
+//! then differ; a cost never does.)
+
+use std::sync::Mutex;
+use std::vec::Vec;
+
+/// The cases' costs of recent full evaluations, and the orders kept for the members' bests.
+#[derive(Debug, Default)]
+pub(super) struct CaseOrders {
+    /// The costs' bits and their case orders, kept for the current iteration.
+    kept: Mutex<Vec<(u64, Vec<usize>)>>,
+    /// The costs' bits and the cases' costs of the evaluations that ran to their end since.
+    recorded: Mutex<Vec<(u64, Vec<f64>)>>,
+}
+
+/// At most this many evaluations are recorded between two [`CaseOrders::keep`]s, which bounds
+/// the memory of an objective evaluated without iterations (a swarm's members, each recording
+/// once per iteration, stay far below it).
+const MAX_RECORDED: usize = 1 << 16;
+
+impl CaseOrders {
+    /// Records an evaluation that ran every case: its cost (or the bound it holds), and its
+    /// cases' costs in their order.
+    pub(super) fn record(&self, cost: f64, cases: &[f64]) {
+        if let Ok(mut r) = self.recorded.lock() {
+            if r.len() < MAX_RECORDED {
+                r.push((cost.to_bits(), cases.to_vec()));
+            }
+        }
+    }
+
+    /// The order kept for an evaluation under `bound`, if its holder's is known.
+    pub(super) fn for_bound(&self, bound: f64) -> Option<Vec<usize>> {
+        let kept = self.kept.lock().ok()?;
+        kept.iter().find(|(k, _)| *k == bound.to_bits()).map(|(_, o)| o.clone())
+    }
+
+    /// Keeps the orders of `bounds` (the members' bests' costs) for the next iteration: one
+    /// already kept, else one recorded since (of two recorded with the same cost, the one whose
+    /// cases' costs compare lower, so the choice does not depend on which was recorded first);
+    /// returns the indices of the bounds with neither, whose holders `recall` then evaluates.
+    pub(super) fn keep(&self, bounds: &[f64]) -> Vec<usize> {
+        let (Ok(mut kept), Ok(mut recorded)) = (self.kept.lock(), self.recorded.lock()) else {
+            return Vec::new();
+        };
+        let mut next: Vec<(u64, Vec<usize>)> = Vec::with_capacity(bounds.len());
+        let mut unknown = Vec::new();
+        for (i, b) in bounds.iter().enumerate() {
+            let bits = b.to_bits();
+            if next.iter().any(|(k, _)| *k == bits) {
+                continue;
+            }
+            let old = kept.iter().position(|(k, _)| *k == bits).map(|j| kept.swap_remove(j).1);
+            let new = || lowest_recorded(&recorded, bits).map(costliest_first);
+            match old.or_else(new) {
+                Some(order) => next.push((bits, order)),
+                None => unknown.push(i),
+            }
+        }
+        *kept = next;
+        recorded.clear();
+        unknown
+    }
+}
+
+/// Of the evaluations recorded with the cost `bits`, the cases' costs that compare lowest.
+fn lowest_recorded(recorded: &[(u64, Vec<f64>)], bits: u64) -> Option<&[f64]> {
+    let same = recorded.iter().filter(|(k, _)| *k == bits).map(|(_, c)| c.as_slice());
+    same.min_by(|a, b| lexicographic(a, b))
+}
+
+fn lexicographic(a: &[f64], b: &[f64]) -> core::cmp::Ordering {
+    a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(a.len().cmp(&b.len()))
+}
+
+/// The cases' indices, the costliest first (ties in their order).
+pub(super) fn costliest_first(cases: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..cases.len()).collect();
+    order.sort_by(|&a, &b| {
+        let cost = |i: usize| cases.get(i).copied().unwrap_or(0.0);
+        cost(b).total_cmp(&cost(a))
+    });
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_costliest_case_comes_first_and_ties_keep_their_order() {
+        assert_eq!(costliest_first(&[1.0, 5.0, 2.0, 5.0, 0.0]), std::vec![1, 3, 2, 0, 4]);
+    }
+
+    #[test]
+    fn only_the_bounds_kept_are_known_and_only_after_keep() {
+        let o = CaseOrders::default();
+        o.record(3.0, &[1.0, 3.0, 2.0]);
+        o.record(4.0, &[4.0, 0.0, 1.0]);
+        // Recorded in this iteration: not yet read.
+        assert_eq!(o.for_bound(3.0), None);
+        assert_eq!(o.keep(&[3.0, 7.0]), std::vec![1]);
+        assert_eq!(o.for_bound(3.0), Some(std::vec![1, 2, 0]));
+        // 4 was no member's best: dropped, and a later keep cannot find it.
+        assert_eq!(o.for_bound(4.0), None);
+        assert_eq!(o.keep(&[4.0, 3.0]), std::vec![0]);
+        // A kept order stays while its bound does, whatever is recorded with the same cost.
+        o.record(3.0, &[9.0, 0.0, 0.0]);
+        assert_eq!(o.keep(&[3.0]), Vec::<usize>::new());
+        assert_eq!(o.for_bound(3.0), Some(std::vec![1, 2, 0]));
+    }
+
+    #[test]
+    fn of_two_evaluations_of_one_cost_the_same_is_kept_in_either_order() {
+        let kept = |first: &[f64], second: &[f64]| {
+            let o = CaseOrders::default();
+            o.record(2.0, first);
+            o.record(2.0, second);
+            let _ = o.keep(&[2.0]);
+            o.for_bound(2.0)
+        };
+        let (a, b) = ([1.0, 2.0, 3.0], [1.0, 3.0, 2.0]);
+        assert_eq!(kept(&a, &b), Some(std::vec![2, 1, 0]));
+        assert_eq!(kept(&b, &a), Some(std::vec![2, 1, 0]));
+    }
+}
