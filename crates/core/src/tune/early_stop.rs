@@ -336,6 +336,59 @@ mod tests {
         assert!(skipped(false) < horizon, "{}", skipped(false));
     }
 
+    /// A tuning resumed from its checkpoint stops the evaluations an uninterrupted one does:
+    /// it evaluates its members' bests again for their orders, which here differ from the
+    /// scenarios' own (set the other way round).
+    #[test]
+    fn a_resumed_tuning_stops_what_an_uninterrupted_one_does() {
+        use crate::tune::{Checkpoint, SwarmOptions, Tuning};
+        use std::sync::atomic::{AtomicBool, Ordering};
+        use std::sync::Arc;
+        let mut cases = std::vec![
+            servo(Pose::new(0.0, 0.0, 0.0), still(0.5, 0.5)),
+            servo(Pose::new(0.0, 0.0, 0.0), still(2.0, 1.5)),
+        ];
+        for s in &mut cases {
+            s.closed_loop.thresholds.heading = 4.0;
+            s.closed_loop.horizon = 8.0;
+        }
+        let flag = Arc::new(AtomicBool::new(false));
+        let objective = || {
+            let p = |n: &str| TunedParam { name: n.into(), min: 1.0, max: 50.0 };
+            let mut o = GainObjective::new(
+                cases.clone(),
+                std::vec![p("g1"), p("g2")],
+                Metric::ConvergenceTracking,
+                Aggregate::Worst,
+            )
+            .unwrap();
+            let _ = o.case_order.set(std::vec![0, 1]);
+            o.set_cancel(Arc::clone(&flag));
+            o
+        };
+        let options =
+            SwarmOptions { swarm_size: Some(8), max_iterations: Some(5), ..SwarmOptions::default() };
+        let (whole, cut) = (objective(), objective());
+        let mut t = Tuning::start(&whole, options.clone(), None, 4).unwrap();
+        let Ok(()) = t.run(&whole, &mut ());
+        let whole = t.outcome(&whole);
+        assert!(whole.counters.stopped_runs > 0);
+        let mut t = Tuning::start(&cut, options.clone(), None, 4).unwrap();
+        let Ok(()) = t.run(&cut, &mut |t: &Tuning, _: &GainObjective| {
+            flag.store(t.swarm().iteration() == 2, Ordering::Relaxed);
+            Ok::<(), core::convert::Infallible>(())
+        });
+        let json = t.checkpoint(&cut).to_sealed_json().unwrap();
+        flag.store(false, Ordering::Relaxed);
+        let fresh = objective();
+        let checkpoint = Checkpoint::read(&json, &fresh, &options).unwrap();
+        let mut t = Tuning::resume(&fresh, &options, None, checkpoint).unwrap();
+        let Ok(()) = t.run(&fresh, &mut ());
+        let resumed = t.outcome(&fresh);
+        assert_eq!((resumed.cost.to_bits(), &resumed.position), (whole.cost.to_bits(), &whole.position));
+        assert_eq!(resumed.counters, whole.counters);
+    }
+
     #[test]
     fn a_start_far_from_its_target_proves_a_late_convergence_before_it_runs() {
         let s = servo(Pose::new(0.0, 0.0, 0.0), still(6.0, 8.0));
