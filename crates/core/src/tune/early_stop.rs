@@ -342,7 +342,7 @@ mod tests {
     #[test]
     fn a_resumed_tuning_stops_what_an_uninterrupted_one_does() {
         use crate::tune::{Checkpoint, SwarmOptions, Tuning};
-        use std::sync::atomic::{AtomicBool, Ordering};
+        use core::sync::atomic::{AtomicBool, Ordering};
         use std::sync::Arc;
         let mut cases = std::vec![
             servo(Pose::new(0.0, 0.0, 0.0), still(0.5, 0.5)),
