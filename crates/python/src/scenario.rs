@@ -51,7 +51,8 @@ impl Scenario {
 
     /// The objective `cost` evaluates with, shared by every `Scenario` of the same text in this
     /// process (an executor's worker receives a new `Scenario` with each task): it orders its
-    /// cases once ([`GainObjective`]'s bounded evaluations run the hardest first).
+    /// cases once ([`GainObjective`]'s bounded evaluations outside a tuning's iterations run the
+    /// hardest first).
     fn shared_objective(&self, py: Python<'_>) -> PyResult<Shared> {
         let mut cache = OBJECTIVES.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Some((_, shared)) = cache.iter().find(|(text, _)| *text == self.file.source) {

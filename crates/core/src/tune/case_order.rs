@@ -14,6 +14,7 @@
 //! one kept first, which a resumed tuning may choose otherwise. Which evaluations stop may
 //! then differ; a cost never does.)
 
+use core::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::vec::Vec;
 
@@ -24,17 +25,22 @@ pub(super) struct CaseOrders {
     kept: Mutex<Vec<(u64, Vec<usize>)>>,
     /// The costs' bits and the cases' costs of the evaluations that ran to their end since.
     recorded: Mutex<Vec<(u64, Vec<f64>)>>,
+    /// Whether iterations keep orders ([`CaseOrders::keep`] was called): an objective
+    /// evaluated without them (ask and tell from outside) records nothing.
+    iterated: AtomicBool,
 }
 
-/// At most this many evaluations are recorded between two [`CaseOrders::keep`]s, which bounds
-/// the memory of an objective evaluated without iterations (a swarm's members, each recording
-/// once per iteration, stay far below it).
-const MAX_RECORDED: usize = 1 << 16;
+/// At most this many evaluations are recorded between two [`CaseOrders::keep`]s: more than
+/// the largest population (10,000), each of whose members records at most once an iteration.
+const MAX_RECORDED: usize = 1 << 14;
 
 impl CaseOrders {
     /// Records an evaluation that ran every case: its cost (or the bound it holds), and its
     /// cases' costs in their order.
     pub(super) fn record(&self, cost: f64, cases: &[f64]) {
+        if !self.iterated.load(Ordering::Relaxed) {
+            return;
+        }
         if let Ok(mut r) = self.recorded.lock() {
             if r.len() < MAX_RECORDED {
                 r.push((cost.to_bits(), cases.to_vec()));
@@ -53,6 +59,7 @@ impl CaseOrders {
     /// cases' costs compare lower, so the choice does not depend on which was recorded first);
     /// returns the indices of the bounds with neither, whose holders `recall` then evaluates.
     pub(super) fn keep(&self, bounds: &[f64]) -> Vec<usize> {
+        self.iterated.store(true, Ordering::Relaxed);
         let (Ok(mut kept), Ok(mut recorded)) = (self.kept.lock(), self.recorded.lock()) else {
             return Vec::new();
         };
@@ -106,8 +113,16 @@ mod tests {
     }
 
     #[test]
+    fn nothing_is_recorded_before_the_first_keep() {
+        let o = CaseOrders::default();
+        o.record(3.0, &[1.0, 3.0, 2.0]);
+        assert_eq!(o.keep(&[3.0]), std::vec![0]);
+    }
+
+    #[test]
     fn only_the_bounds_kept_are_known_and_only_after_keep() {
         let o = CaseOrders::default();
+        let _ = o.keep(&[]);
         o.record(3.0, &[1.0, 3.0, 2.0]);
         o.record(4.0, &[4.0, 0.0, 1.0]);
         // Recorded in this iteration: not yet read.
@@ -127,6 +142,7 @@ mod tests {
     fn of_two_evaluations_of_one_cost_the_same_is_kept_in_either_order() {
         let kept = |first: &[f64], second: &[f64]| {
             let o = CaseOrders::default();
+            let _ = o.keep(&[]);
             o.record(2.0, first);
             o.record(2.0, second);
             let _ = o.keep(&[2.0]);

@@ -34,9 +34,9 @@ pub trait Objective: Sync {
     }
 
     /// Called before each iteration's evaluations, from one thread: the bounds they will get
-    /// (`bounds[i]`, the cost of the point `holders[i]`, a member's best). An objective may
-    /// prepare from them how it evaluates under each; nothing it does here may change a cost.
-    /// The default does nothing.
+    /// (`bounds[i]`, the cost of the point `holders[i]`, a member's best; none before the
+    /// initial population's). An objective may prepare from them how it evaluates under each;
+    /// nothing it does here may change a cost. The default does nothing.
     fn before_bounded(&self, holders: &[Vec<f64>], bounds: &[f64]) {
         let _ = (holders, bounds);
     }

@@ -210,6 +210,8 @@ impl Swarm {
         objective: &(impl Objective + ?Sized),
     ) -> Result<Self, TuneError> {
         let initial = Self::initial(options, bounds, seed)?;
+        // Iteration 0: no bounds yet, and iterations to follow.
+        objective.before_bounded(&[], &[]);
         let f = evaluate(objective, initial.positions());
         initial.tell(&f)
     }
