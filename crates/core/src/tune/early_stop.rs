@@ -8,10 +8,10 @@
 //! aggregates only grow with each case's cost, in floating point too (a mean in a fixed order,
 //! a maximum, the sum of the sorted worst). The cases run in the order the bound's holder
 //! found costliest, as kept before the iteration began
-//! ([`CaseOrders`](super::case_order::CaseOrders)), else the hardest first, and each decision
+//! ([`CaseOrders`]), else the hardest first, and each decision
 //! reads only them, so which evaluations stop does not depend on the threads either.
 
-use super::case_order::costliest_first;
+use super::case_order::{costliest_first, CaseOrders};
 use super::gains::{map_cases, Case, GainObjective};
 use super::{Approach, Bounded, Objective, RunSoFar};
 use crate::sim::{Metrics, Reference, Scenario, Simulation};
@@ -53,13 +53,14 @@ impl GainObjective {
         })
     }
 
-    /// [`Objective::cost_below`] (`width` 1: the swarm's members keep the threads busy) and
-    /// [`Objective::cost_below_alone`] (`width` [`ALONE`]): the cost, or `NotBelow` once the
-    /// cases' costs so far prove it at least `bound`. The cases run in batches of `width`, in
-    /// parallel within a batch; a running case's decision reads the batches before its own and
-    /// its own partial cost, never a sibling's, so which evaluations stop is the same whatever
-    /// the threads.
-    pub(super) fn cost_within(&self, x: &[f64], bound: f64, width: usize) -> Bounded {
+    /// [`Objective::cost_below`] (one case at a time: the swarm's members keep the threads
+    /// busy) and, `alone`, [`Objective::cost_below_alone`] (batches of [`ALONE`] cases): the
+    /// cost, or `NotBelow` once the cases' costs so far prove it at least `bound`. The cases run
+    /// in parallel within a batch; a running case's decision reads the batches before its own
+    /// and its own partial cost, never a sibling's, so which evaluations stop is the same
+    /// whatever the threads. A point evaluated alone (the polish's) also finds its bound's
+    /// holder among the evaluations since the last iteration, which ran one after the other.
+    pub(super) fn cost_within(&self, x: &[f64], bound: f64, alone: bool) -> Bounded {
         if !(bound.is_finite() && self.can_bound()) {
             return Bounded::Cost(self.cost(x));
         }
@@ -70,9 +71,9 @@ impl GainObjective {
             self.skip(cases.iter());
             return Bounded::NotBelow;
         }
-        let kept = self.case_orders.for_bound(bound);
+        let kept = self.case_orders.for_bound(bound, alone);
         let order = kept.as_deref().unwrap_or_else(|| self.hardest_first());
-        let batches: Vec<&[usize]> = order.chunks(width.max(1)).collect();
+        let batches: Vec<&[usize]> = order.chunks(if alone { ALONE } else { 1 }).collect();
         for (k, batch) in batches.iter().enumerate() {
             let before = lower.clone();
             let outcomes = map_indices(batch, |i| {
@@ -104,12 +105,13 @@ impl GainObjective {
 
     /// The cost of an evaluation whose cases all ran, `costs` in their order, recorded for the
     /// order its cases run in should it become a member's best
-    /// ([`CaseOrders`](super::case_order::CaseOrders)).
-    pub(super) fn record_cases(&self, costs: Vec<f64>) -> f64 {
-        let cost = self.aggregate_of(&mut costs.clone());
-        if self.can_bound() && costs.len() > 1 {
-            self.case_orders.record(cost, &costs);
+    /// ([`CaseOrders`]).
+    pub(super) fn record_cases(&self, mut costs: Vec<f64>) -> f64 {
+        if !(CaseOrders::KEPT && self.can_bound() && costs.len() > 1) {
+            return self.aggregate_of(&mut costs);
         }
+        let cost = self.aggregate_of(&mut costs.clone());
+        self.case_orders.record(cost, &costs);
         cost
     }
 
@@ -119,7 +121,7 @@ impl GainObjective {
     /// `hardest_first`'s are not, and its order kept under its bound: a resumed tuning then
     /// stops what an uninterrupted one does.
     pub(super) fn keep_case_orders(&self, holders: &[Vec<f64>], bounds: &[f64]) {
-        if !self.can_bound() || self.scenarios().len() < 2 {
+        if !(CaseOrders::KEPT && self.can_bound() && self.scenarios().len() > 1) {
             return;
         }
         let unknown = self.case_orders.keep(bounds);
@@ -322,7 +324,7 @@ mod tests {
             assert_eq!(cost, per_case[costliest[0]]);
             if keep {
                 o.before_bounded(&[x.to_vec()], &[cost]);
-                assert_eq!(o.case_orders.for_bound(cost), Some(costliest.clone()));
+                assert_eq!(o.case_orders.for_bound(cost, false), Some(costliest.clone()));
             }
             let before = o.simulated_seconds().1;
             assert_eq!(o.cost_below(&x, cost), Bounded::NotBelow);

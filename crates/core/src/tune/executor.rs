@@ -269,6 +269,8 @@ impl Tuning {
         let Some(opts) = self.polish else { return };
         if !objective.cancelled() {
             let (best, cost) = (self.swarm.best_position(), self.swarm.best_cost());
+            // The polish's first trials are bounded by its start's cost.
+            super::Objective::before_bounded(objective, &[best.to_vec()], &[cost]);
             let p = polish(objective, &objective.bounds(), best, cost, opts);
             if !objective.cancelled() {
                 self.polished = Some(p);

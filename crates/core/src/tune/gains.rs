@@ -440,11 +440,11 @@ impl Objective for GainObjective {
     }
 
     fn cost_below(&self, x: &[f64], bound: f64) -> super::Bounded {
-        self.cost_within(x, bound, 1)
+        self.cost_within(x, bound, false)
     }
 
     fn cost_below_alone(&self, x: &[f64], bound: f64) -> super::Bounded {
-        self.cost_within(x, bound, super::early_stop::ALONE)
+        self.cost_within(x, bound, true)
     }
 
     fn before_bounded(&self, holders: &[Vec<f64>], bounds: &[f64]) {
