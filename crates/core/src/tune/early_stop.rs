@@ -26,7 +26,8 @@ impl GainObjective {
     }
 
     /// The cases in the order a bounded evaluation runs them when its bound's holder's order is
-    /// not kept (the initial population's, a polish's): the costliest first at the
+    /// not known (an objective no iterations keep orders for: ask and tell from outside, the
+    /// browser's module): the costliest first at the
     /// scenarios' own parameters (ties in their order), so that the cases most likely to prove
     /// an evaluation above its bound come first. A function of the scenarios alone, computed
     /// once: every evaluation, thread and resumed tune has the same (those few runs are not
