@@ -1,7 +1,8 @@
 //! Nothing of the user's is lost: `--out` replaces only a folder that holds exactly what waylay
 //! wrote there, `--checkpoint` only a checkpoint waylay wrote, and neither follows a link nor
-//! writes into a device, a FIFO or the scenario. Each case is refused before any work, with
-//! exit code 2, and leaves what was there as it was.
+//! writes into a device, a FIFO or the scenario. Each case is refused before any work (or, for
+//! a file put at the checkpoint while a tune runs, at its next checkpoint), with exit code 2,
+//! and leaves what was there as it was.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -132,6 +133,43 @@ fn checkpoints_replace_only_checkpoints() {
         let o = waylay(&["tune", s_arg, "--quiet", "--checkpoint", ck.to_str().unwrap()]);
         assert!(o.status.success(), "{}", stderr(&o));
     }
+}
+
+/// A file the user puts where `--checkpoint` points while the tune runs is theirs: the next
+/// checkpoint does not replace it, and the tune stops saying why.
+#[test]
+fn a_file_put_at_the_checkpoint_during_a_tune_is_kept() {
+    let (dir, s) = scratch();
+    // Iterations of 4 twenty-second runs, long beside the instant of a checkpoint's rename.
+    let long = std::fs::read_to_string(&s).unwrap().replace("max_iterations = 2", "max_iterations = 100000")
+        + "max_stall_iterations = 100000\n";
+    let long = long.replace("horizon = 2.0", "horizon = 20.0");
+    std::fs::write(&s, long).unwrap();
+    let ck = dir.path().join("ck.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+        .args(["tune", s.to_str().unwrap(), "--quiet", "--checkpoint", ck.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !ck.exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // In one rename, as an editor saves: the path never names nothing.
+    let mine = dir.path().join("mine.json");
+    std::fs::write(&mine, "{\"mine\": true}").unwrap();
+    std::fs::rename(&mine, &ck).unwrap();
+    // Its next iteration ends it; one that ran on would replace the file at each.
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    let o = child.wait_with_output().unwrap();
+    refused(&o, "--checkpoint");
+    assert!(stderr(&o).contains("was not written by waylay"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&ck).unwrap(), "{\"mine\": true}");
 }
 
 #[test]

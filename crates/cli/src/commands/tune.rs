@@ -4,7 +4,7 @@
 use crate::error::{CliError, CliResult};
 use crate::export::{figures, json};
 use crate::invocation::Invocation;
-use crate::output::{check_replaceable, read_bounded, write_atomic, write_new, OutDir};
+use crate::output::{check_replaceable, read_bounded, write_atomic, write_atomic_checked, write_new, OutDir};
 use crate::runner::{progress_bar, tune_scenario, Start, TuneReport};
 use crate::say;
 use std::path::{Path, PathBuf};
@@ -150,14 +150,12 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
     ];
     let output = inv.output(args.out.as_deref(), inputs.into_iter().flatten())?;
     if let Some(p) = &args.checkpoint {
-        check_replaceable(p, "--checkpoint", path, MAX_CHECKPOINT_BYTES, |head| {
-            std::str::from_utf8(head).is_ok_and(Checkpoint::is_checkpoint)
-        })?;
+        check_checkpoint(p, path)?;
     }
     let dir = output.prepare()?;
     objective.set_cancel(crate::interrupt::cancel_flag());
     let mut each = |tuning: &Tuning| match &args.checkpoint {
-        Some(p) => write_atomic(p, sealed(tuning.checkpoint(&objective))?.as_bytes()),
+        Some(p) => replace_checkpoint(p, path, &sealed(tuning.checkpoint(&objective))?),
         None => Ok(()),
     };
     let bar = progress_bar(0, args.quiet, "tuning");
@@ -166,9 +164,9 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
     if let Some(c) = &tuned.checkpoint {
         let text = sealed(c.clone())?;
         let saved = match &args.checkpoint {
-            Some(p) => write_atomic(p, text.as_bytes()).map(|()| p.clone()),
-            None => write_new(&fallback_checkpoint(args), text.as_bytes()),
-        }?;
+            Some(p) if replace_checkpoint(p, path, &text).is_ok() => p.clone(),
+            _ => write_new(&fallback_checkpoint(args), text.as_bytes())?,
+        };
         let saved = saved.display();
         let seed = args.seed.map(|s| format!(" --seed {s}")).unwrap_or_default();
         return Err(CliError::Run(format!(
@@ -188,8 +186,24 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
     }
 }
 
-/// Where Ctrl-C saves the state without `--checkpoint`: where the user will find it (or, when
-/// that name is taken, the first free one after it: nothing is replaced).
+/// Whether `--checkpoint` `path` may be written: nothing is there, or a checkpoint waylay wrote
+/// (and not the scenario, a link, a device or a FIFO).
+fn check_checkpoint(path: &Path, scenario: &Path) -> CliResult<()> {
+    check_replaceable(path, "--checkpoint", scenario, MAX_CHECKPOINT_BYTES, |head| {
+        std::str::from_utf8(head).is_ok_and(Checkpoint::is_checkpoint)
+    })
+}
+
+/// Writes the checkpoint `text` to `path`, checked again at each write: a tune runs for
+/// minutes, and a file the user puts there meanwhile is theirs, kept (the tune stops, saying
+/// why; Ctrl-C's state goes to the fallback name instead).
+fn replace_checkpoint(path: &Path, scenario: &Path, text: &str) -> CliResult<()> {
+    write_atomic_checked(path, text.as_bytes(), || check_checkpoint(path, scenario))
+}
+
+/// Where Ctrl-C saves the state without `--checkpoint`, or when a file of the user's now stands
+/// there: where the user will find it (or, when that name is taken, the first free one after
+/// it: nothing is replaced).
 fn fallback_checkpoint(args: &TuneArgs) -> PathBuf {
     args.out.as_ref().map_or_else(
         || PathBuf::from("waylay-tune-checkpoint.json"),

@@ -81,8 +81,19 @@ fn staged(path: &Path, bytes: &[u8]) -> CliResult<tempfile::NamedTempFile> {
 /// mode `0666` less the umask. What `path` names, if anything, must be a regular file: a link,
 /// a device, a FIFO or a folder there is an error, and is left as it is.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
+    write_atomic_checked(path, bytes, || Ok(()))
+}
+
+/// [`write_atomic`], `check` run once the bytes are written and synced beside `path`, just
+/// before the rename: what it finds at `path` then holds but for the rename's own instant.
+pub fn write_atomic_checked(
+    path: &Path,
+    bytes: &[u8],
+    check: impl FnOnce() -> CliResult<()>,
+) -> CliResult<()> {
     file::refuse_special(path).map_err(|why| CliError::Run(format!("{}: {why}", path.display())))?;
     let tmp = staged(path, bytes)?;
+    check()?;
     tmp.persist(path).map_err(|e| CliError::io(path, e.error))?;
     Ok(())
 }
