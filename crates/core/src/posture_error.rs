@@ -32,7 +32,20 @@ impl<T: Real> PostureError<T> {
     /// ```
     #[inline]
     pub fn new(robot: &Pose<T>, x_d: T, y_d: T, theta_d: T) -> Self {
-        let (s, c) = robot.theta.sin_cos();
+        Self::with_sin_cos(robot, robot.theta.sin_cos(), x_d, y_d, theta_d)
+    }
+
+    /// [`PostureError::new`] with `(sin theta, cos theta)` of the robot's heading already
+    /// computed (eq. 4's rotation; the closed loop shares them with its RK4's first stage).
+    ///
+    /// ```
+    /// use waylay_core::{Pose, PostureError, Real};
+    /// let robot = Pose::new(0.5_f64, -1.0, 2.0);
+    /// let e = PostureError::with_sin_cos(&robot, Real::sin_cos(robot.theta), 1.0, 2.0, 0.3);
+    /// assert_eq!(e, PostureError::new(&robot, 1.0, 2.0, 0.3));
+    /// ```
+    #[inline]
+    pub fn with_sin_cos(robot: &Pose<T>, (s, c): (T, T), x_d: T, y_d: T, theta_d: T) -> Self {
         let dx = x_d - robot.x;
         let dy = y_d - robot.y;
         Self { x: c * dx + s * dy, y: -s * dx + c * dy, theta: wrap_angle(theta_d - robot.theta) }

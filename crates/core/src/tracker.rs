@@ -82,10 +82,25 @@ impl<T: Real> Tracker<T> {
         lookahead: Option<Lookahead<'_, T>>,
         dt: T,
     ) -> Tick<T> {
+        self.tick_with_sin_cos(robot, robot.theta.sin_cos(), velocity, target, lookahead, dt)
+    }
+
+    /// [`Tracker::tick_ahead`] with `(sin theta, cos theta)` of the robot's heading already
+    /// computed (the closed loop shares them with its plant's RK4).
+    #[inline]
+    pub(crate) fn tick_with_sin_cos(
+        &mut self,
+        robot: &Pose<T>,
+        sin_cos: (T, T),
+        velocity: Velocity<T>,
+        target: &TargetState<T>,
+        lookahead: Option<Lookahead<'_, T>>,
+        dt: T,
+    ) -> Tick<T> {
         let with_rate = self.rate_source == RateSource::Heading;
         let input = HeadingInput { robot: *robot, robot_velocity: velocity, target: *target, lookahead };
         let heading = self.strategy.update(&input, with_rate);
-        let error = PostureError::new(robot, target.pose.x, target.pose.y, heading.theta);
+        let error = PostureError::with_sin_cos(robot, sin_cos, target.pose.x, target.pose.y, heading.theta);
         let w_d = match self.rate_source {
             RateSource::Reference => target.w,
             RateSource::Heading => heading.rate.unwrap_or(target.w),

@@ -297,23 +297,35 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     }
 
     /// Integrates the plant from this sample to the next (RK4 over `dt`) and holds its state
-    /// within the robot's limits; `driven` are the limits the driver applied at this step.
-    fn integrate(&mut self, driven: LimitFlags) -> Result<(), SimError> {
+    /// within the robot's limits; `driven` are the limits the driver applied at this step, and
+    /// `sin_cos` are the sine and cosine of the robot's heading now.
+    fn integrate(&mut self, driven: LimitFlags, sin_cos: (T, T)) -> Result<(), SimError> {
         let cfg = &self.config;
         let (next, reached) = match cfg.plant_kind {
             PlantKind::Dynamic => {
-                let next = self.state.rk4_step(&cfg.plant, self.applied, cfg.dt);
+                let derivative = |s: &DynamicState<T>| s.derivative(&cfg.plant, self.applied);
+                let k1 = self.state.derivative_with(sin_cos, &cfg.plant, self.applied);
+                let next = self.state.rk4_from(cfg.dt, k1, derivative);
                 let (velocity, reached) =
                     hold_state(self.state.velocity, next.velocity, &cfg.limits, &cfg.plant, cfg.dt);
                 (DynamicState { velocity, ..next }, reached)
             }
             PlantKind::Kinematic => {
-                let pose = self.state.pose.rk4_step(self.state.velocity, cfg.dt);
+                let pose = self.state.pose.rk4_step_with(sin_cos, self.state.velocity, cfg.dt);
                 (DynamicState { pose, ..self.state }, LimitFlags::default())
             }
             PlantKind::Servo => {
                 let (target, _) = self.tracker.dynamic.limit_command(self.driver);
-                servo_step(&self.state, target, &cfg.velocity_loop, &cfg.limits, &cfg.plant, cfg.dt)
+                let s = &self.state;
+                plant::servo_step_with(
+                    s,
+                    sin_cos,
+                    target,
+                    &cfg.velocity_loop,
+                    &cfg.limits,
+                    &cfg.plant,
+                    cfg.dt,
+                )
             }
         };
         self.state = next;
@@ -432,12 +444,15 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let target = self.reference.sample(t);
         let tick_now = self.next_is_control_tick();
         let period = self.config.control_period();
+        // The heading's sine and cosine, for the posture error on the true pose and RK4's first
+        // stage both: the pose does not move before the integration.
+        let sin_cos = self.state.pose.theta.sin_cos();
         let fail = |quantity| SimError::NonFinite { time: t.to_f64(), quantity };
         if !(target.pose.is_finite() && target.v.is_finite() && target.w.is_finite()) {
             return Err(fail("reference"));
         }
         if tick_now {
-            self.control_tick(t, &target, measured, outside, period)?;
+            self.control_tick(t, &target, measured, outside, period, sin_cos)?;
         } else {
             self.loop_velocity = self.state.velocity;
         }
@@ -449,20 +464,20 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         }
         // When the controller saw the true pose at this tick, its control error is the record's.
         let own_error = tick_now && measured.is_none() && outside.is_none();
-        self.record_sample(k, t, target, tick_now, own_error, period);
+        self.record_sample(k, t, target, (tick_now, own_error), period, sin_cos);
         observer.observe(&self.record);
         if k >= self.steps {
             self.finished = true;
             return Ok(false);
         }
-        self.integrate(driven)?;
+        self.integrate(driven, sin_cos)?;
         self.step = k + 1;
         Ok(true)
     }
 
     /// A control tick at `t`: the tracker's command for what the sensors show (or the command
     /// from outside), checked finite and within the command bound, passed through the latency
-    /// and held.
+    /// and held. `sin_cos` are those of the true heading.
     #[inline(always)]
     fn control_tick(
         &mut self,
@@ -471,6 +486,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         measured: Option<Measurement<T>>,
         outside: Option<Velocity<T>>,
         period: T,
+        sin_cos: (T, T),
     ) -> Result<(), SimError> {
         let seen = measured.map_or(self.state.pose, |m| m.pose);
         let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
@@ -478,7 +494,15 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let tick = match outside {
             None => {
                 let ahead = Lookahead { path: &self.reference, now: t, period };
-                self.tracker.tick_ahead(&seen, velocity, &target_seen, Some(ahead), period)
+                let seen_sin_cos = measured.map_or(sin_cos, |m| m.pose.theta.sin_cos());
+                self.tracker.tick_with_sin_cos(
+                    &seen,
+                    seen_sin_cos,
+                    velocity,
+                    &target_seen,
+                    Some(ahead),
+                    period,
+                )
             }
             Some(command) => self.outside_tick(command, velocity),
         };
@@ -502,16 +526,17 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     }
 
     /// The sample of step `k` at `t`, into the record and the metrics: the errors on the true
-    /// pose (the tick's own control error when `own_error`, else this loop's heading's).
+    /// pose (the tick's own control error when `own_error`, else this loop's heading's, with
+    /// `sin_cos` of the true heading).
     #[inline(always)]
     fn record_sample(
         &mut self,
         k: usize,
         t: T,
         target: TargetState<T>,
-        tick_now: bool,
-        own_error: bool,
+        (tick_now, own_error): (bool, bool),
         period: T,
+        sin_cos: (T, T),
     ) {
         let control_error = if own_error {
             self.held.error
@@ -522,7 +547,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                 target,
                 lookahead: Some(Lookahead { path: &self.reference, now: t, period }),
             });
-            PostureError::new(&self.state.pose, target.pose.x, target.pose.y, h.theta)
+            PostureError::with_sin_cos(&self.state.pose, sin_cos, target.pose.x, target.pose.y, h.theta)
         };
         let tracking_error =
             PostureError { theta: wrap_angle(target.pose.theta - self.state.pose.theta), ..control_error };

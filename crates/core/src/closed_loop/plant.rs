@@ -3,7 +3,7 @@
 //! velocity servo's lag) and the limits the robot's own state cannot pass.
 
 use super::Limits;
-use crate::{CommandLimits, DynamicState, Real, RobotParams, Velocity, VelocityLoop};
+use crate::{CommandLimits, DynamicState, Pose, Real, RobotParams, Velocity, VelocityLoop};
 
 /// Which of the robot's limits acted in one integration step, a bit each; the metrics count each
 /// ([`super::LimitCounts`]).
@@ -126,14 +126,30 @@ pub fn servo_step<T: Real>(
     robot: &RobotParams<T>,
     h: T,
 ) -> (DynamicState<T>, LimitFlags) {
+    servo_step_with(state, state.pose.theta.sin_cos(), command, servo, limits, robot, h)
+}
+
+/// [`servo_step`] with `(sin theta, cos theta)` of the state's heading already computed.
+pub(crate) fn servo_step_with<T: Real>(
+    state: &DynamicState<T>,
+    sin_cos: (T, T),
+    command: Velocity<T>,
+    servo: &VelocityLoop<T>,
+    limits: &Limits<T>,
+    robot: &RobotParams<T>,
+    h: T,
+) -> (DynamicState<T>, LimitFlags) {
     let (target, target_flags) = limit_velocity(command, limits, robot);
     let rate = |u: Velocity<T>| {
         let lag = Velocity::new(servo.k_v * (target.v - u.v), servo.k_w * (target.w - u.w));
         limit_acceleration(lag, &limits.motion)
     };
-    let (_, accel_flags) = rate(state.velocity);
-    let next = state
-        .rk4_with(h, |s| DynamicState { pose: s.pose.derivative(s.velocity), velocity: rate(s.velocity).0 });
+    let (first_rate, accel_flags) = rate(state.velocity);
+    let k1 = DynamicState { pose: Pose::derivative_with(sin_cos, state.velocity), velocity: first_rate };
+    let next = state.rk4_from(h, k1, |s| DynamicState {
+        pose: s.pose.derivative(s.velocity),
+        velocity: rate(s.velocity).0,
+    });
     let (velocity, state_flags) = hold_state(state.velocity, next.velocity, limits, robot, h);
     (DynamicState { velocity, ..next }, target_flags.union(accel_flags).union(state_flags))
 }

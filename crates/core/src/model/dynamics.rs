@@ -108,8 +108,20 @@ impl<T: Real> DynamicState<T> {
     /// ```
     #[inline]
     pub fn derivative(&self, params: &RobotParams<T>, tau: Torques<T>) -> DynamicState<T> {
+        self.derivative_with(self.pose.theta.sin_cos(), params, tau)
+    }
+
+    /// [`DynamicState::derivative`] with `(sin theta, cos theta)` of its heading already computed
+    /// ([`Pose::derivative_with`]).
+    #[inline]
+    pub fn derivative_with(
+        &self,
+        sin_cos: (T, T),
+        params: &RobotParams<T>,
+        tau: Torques<T>,
+    ) -> DynamicState<T> {
         DynamicState {
-            pose: self.pose.derivative(self.velocity),
+            pose: Pose::derivative_with(sin_cos, self.velocity),
             velocity: params.acceleration(self.velocity, tau),
         }
     }
@@ -145,8 +157,19 @@ impl<T: Real> DynamicState<T> {
     /// derivative is `f` (its `pose` holding `(x', y', theta')`, its `velocity` `(v', w')`).
     #[inline]
     pub fn rk4_with(&self, h: T, f: impl Fn(&DynamicState<T>) -> DynamicState<T>) -> DynamicState<T> {
+        self.rk4_from(h, f(self), f)
+    }
+
+    /// [`DynamicState::rk4_with`] from its first stage `k1 = f(self)` already computed (with
+    /// the sine and cosine of the heading a closed-loop step shares with its posture error).
+    #[inline]
+    pub fn rk4_from(
+        &self,
+        h: T,
+        k1: DynamicState<T>,
+        f: impl Fn(&DynamicState<T>) -> DynamicState<T>,
+    ) -> DynamicState<T> {
         let half = h * T::HALF;
-        let k1 = f(self);
         let k2 = f(&self.add_scaled(&k1, half));
         let k3 = f(&self.add_scaled(&k2, half));
         let k4 = f(&self.add_scaled(&k3, h));
@@ -183,12 +206,20 @@ impl<T: Real> Pose<T> {
     /// ```
     #[inline]
     pub fn rk4_step(&self, u: Velocity<T>, h: T) -> Pose<T> {
+        self.rk4_step_with(self.theta.sin_cos(), u, h)
+    }
+
+    /// [`Pose::rk4_step`] with `(sin theta, cos theta)` of this pose already computed.
+    #[inline]
+    pub fn rk4_step_with(&self, sin_cos: (T, T), u: Velocity<T>, h: T) -> Pose<T> {
         let half = h * T::HALF;
         let stage =
             |p: &Pose<T>, d: &Pose<T>, s: T| Pose::new(p.x + s * d.x, p.y + s * d.y, p.theta + s * d.theta);
-        let k1 = self.derivative(u);
+        let k1 = Self::derivative_with(sin_cos, u);
         let k2 = stage(self, &k1, half).derivative(u);
-        let k3 = stage(self, &k2, half).derivative(u);
+        // The derivative depends on the heading alone, and the second and third stages' headings
+        // are the same, `theta + h w / 2`: so are their derivatives.
+        let k3 = k2;
         let k4 = stage(self, &k3, h).derivative(u);
         let sixth = h / T::lit(6.0);
         Pose::new(

@@ -37,7 +37,21 @@ impl<T: Real> Pose<T> {
     /// ```
     #[inline]
     pub fn derivative(&self, u: Velocity<T>) -> Pose<T> {
-        let (s, c) = self.theta.sin_cos();
+        Self::derivative_with(self.theta.sin_cos(), u)
+    }
+
+    /// [`Pose::derivative`] from `(sin theta, cos theta)` already computed: a closed-loop step
+    /// needs them for its posture error (eq. 4) and its RK4's first stage both, and computes
+    /// them once.
+    ///
+    /// ```
+    /// use waylay_core::{Pose, Real, Velocity};
+    /// let p = Pose::new(1.0_f64, 2.0, 0.7);
+    /// let u = Velocity::new(2.0, 0.5);
+    /// assert_eq!(Pose::derivative_with(Real::sin_cos(p.theta), u), p.derivative(u));
+    /// ```
+    #[inline]
+    pub fn derivative_with((s, c): (T, T), u: Velocity<T>) -> Pose<T> {
         Pose { x: u.v * c, y: u.v * s, theta: u.w }
     }
 
