@@ -13,11 +13,12 @@ use crate::Real;
 /// ```
 #[inline]
 pub fn wrap_angle<T: Real>(a: T) -> T {
+    // Most angles a step wraps are already in range: one comparison answers them (a NaN fails it).
+    if a.abs() <= T::PI {
+        return a;
+    }
     if !a.is_finite() {
         return T::lit(f64::NAN);
-    }
-    if a >= -T::PI && a <= T::PI {
-        return a;
     }
     // Within one turn of the range, a -+ TAU is exact (Sterbenz: TAU/2 <= |a| <= 2 TAU) and
     // equals the IEEE remainder below; beyond, the remainder is exact and lies in

@@ -33,11 +33,8 @@ impl LimitFlags {
     /// These flags, with `other`'s added when `on`.
     #[inline]
     pub fn with(self, other: Self, on: bool) -> Self {
-        if on {
-            Self(self.0 | other.0)
-        } else {
-            self
-        }
+        // Without a branch: a step sets several flags, each on a condition.
+        Self(self.0 | (other.0 & u8::from(on).wrapping_neg()))
     }
 
     /// The flags of both.
