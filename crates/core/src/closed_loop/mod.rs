@@ -491,7 +491,9 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let seen = measured.map_or(self.state.pose, |m| m.pose);
         let velocity = measured.and_then(|m| m.velocity).unwrap_or(self.state.velocity);
         let target_seen = measured.and_then(|m| m.target).unwrap_or(*target);
-        let tick = match outside {
+        // Held at once, before its checks: a tick that fails them ends the step with an error,
+        // and the step's next attempt computes its tick again before anything reads it.
+        self.held = match outside {
             None => {
                 let ahead = Lookahead { path: &self.reference, now: t, period };
                 let seen_sin_cos = measured.map_or(sin_cos, |m| m.pose.theta.sin_cos());
@@ -506,7 +508,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             }
             Some(command) => self.outside_tick(command, velocity),
         };
-        let cmd = tick.torque.command;
+        let cmd = self.held.torque.command;
         if !cmd.is_finite() {
             return Err(SimError::NonFinite { time: t.to_f64(), quantity: "command" });
         }
@@ -518,10 +520,10 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                 }
             }
         }
-        self.driver = self.latency.pass(tick.control.command);
+        let (control, saturated) = (self.held.control, self.held.torque.torque_saturated);
+        self.driver = self.latency.pass(control.command);
         self.loop_velocity = velocity;
-        self.metrics.add_flags(tick.control.guarded, tick.control.fallback, tick.torque.torque_saturated);
-        self.held = tick;
+        self.metrics.add_flags(control.guarded, control.fallback, saturated);
         Ok(())
     }
 
