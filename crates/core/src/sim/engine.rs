@@ -231,6 +231,11 @@ impl<T: Real> Simulation<T> {
     /// the filter when there is one; the encoders' velocity; the sensed target.
     fn measure(&mut self) -> Option<Measurement<T>> {
         let s = &self.scenario;
+        // Without sensors (the paper's run) the controller sees the truth, and nothing is drawn.
+        if s.noise.is_none() && s.target_sensing.is_none() && self.encoders.is_none() && self.filter.is_none()
+        {
+            return None;
+        }
         let period = s.closed_loop.control_period();
         let pose = self.run.state().pose;
         let noisy = s.noise.map(|n| {
