@@ -28,8 +28,42 @@ fn controllers(g1: f64, g2: f64, a: f64, bd: f64) -> [Controller<f64>; 4] {
     ]
 }
 
+/// The classical RK4 step of the unicycle (eq. 1) with its four stages each computed in full,
+/// as a textbook writes it.
+fn textbook_rk4(p: Pose<f64>, u: Velocity<f64>, h: f64) -> Pose<f64> {
+    let stage =
+        |q: &Pose<f64>, d: &Pose<f64>, s: f64| Pose::new(q.x + s * d.x, q.y + s * d.y, q.theta + s * d.theta);
+    let k1 = p.derivative(u);
+    let k2 = stage(&p, &k1, h * 0.5).derivative(u);
+    let k3 = stage(&p, &k2, h * 0.5).derivative(u);
+    let k4 = stage(&p, &k3, h).derivative(u);
+    let sixth = h / 6.0;
+    let combine = |a: f64, b: f64, c: f64, d: f64| sixth * (a + 2.0 * (b + c) + d);
+    Pose::new(
+        p.x + combine(k1.x, k2.x, k3.x, k4.x),
+        p.y + combine(k1.y, k2.y, k3.y, k4.y),
+        p.theta + combine(k1.theta, k2.theta, k3.theta, k4.theta),
+    )
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// The kinematic plant's step takes its third stage's derivative from its second's, and its
+    /// first from a sine and cosine computed beforehand: the same bits as the textbook's four.
+    #[test]
+    fn the_kinematic_rk4_step_is_the_textbook_one_bit_for_bit(
+        x in -50.0f64..50.0, y in -50.0f64..50.0, th in -40.0f64..40.0,
+        v in -5.0f64..5.0, w in -10.0f64..10.0, h in 1e-5f64..0.1,
+    ) {
+        let (p, u) = (Pose::new(x, y, th), Velocity::new(v, w));
+        let expected = textbook_rk4(p, u, h);
+        for got in [p.rk4_step(u, h), p.rk4_step_with(waylay_core::Real::sin_cos(th), u, h)] {
+            prop_assert_eq!(got.x.to_bits(), expected.x.to_bits());
+            prop_assert_eq!(got.y.to_bits(), expected.y.to_bits());
+            prop_assert_eq!(got.theta.to_bits(), expected.theta.to_bits());
+        }
+    }
 
     #[test]
     fn wrapped_angle_is_in_range(a in -1e12f64..1e12) {
