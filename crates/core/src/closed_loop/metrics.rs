@@ -195,16 +195,18 @@ impl<T: Real> MetricsAccumulator<T> {
         }
         let m = &mut self.metrics;
         let real = &mut m.real;
-        real.wheel_speed = real.wheel_speed.max(r.wheels.right.abs()).max(r.wheels.left.abs());
-        real.v = real.v.max(r.velocity.v.abs());
-        real.w = real.w.max(r.velocity.w.abs());
+        raise(&mut real.wheel_speed, r.wheels.right.abs());
+        raise(&mut real.wheel_speed, r.wheels.left.abs());
+        raise(&mut real.v, r.velocity.v.abs());
+        raise(&mut real.w, r.velocity.w.abs());
         if r.control_tick {
             self.add_tick(r);
         }
         let m = &mut self.metrics;
-        m.peak_torque = m.peak_torque.max(r.torques.right.abs()).max(r.torques.left.abs());
-        m.peak_v = m.peak_v.max(r.command.v.abs());
-        m.peak_w = m.peak_w.max(r.command.w.abs());
+        raise(&mut m.peak_torque, r.torques.right.abs());
+        raise(&mut m.peak_torque, r.torques.left.abs());
+        raise(&mut m.peak_v, r.command.v.abs());
+        raise(&mut m.peak_w, r.command.w.abs());
         if m.reached_at.is_none() {
             let d_sq = r.tracking_error.x.sq() + r.tracking_error.y.sq();
             if d_sq <= self.thresholds.reach_radius.sq() {
@@ -318,7 +320,16 @@ fn add_interval<T: Real>(m: &mut Metrics<T>, p: &Previous<T>, now: &Previous<T>,
         + trap((tq.left * p.wheels.left).abs(), (tq.left * r.wheels.left).abs());
     m.steps += 1;
     if h > T::ZERO {
-        m.real.accel = m.real.accel.max(((r.velocity.v - p.velocity.v) / h).abs());
-        m.real.alpha = m.real.alpha.max(((r.velocity.w - p.velocity.w) / h).abs());
+        raise(&mut m.real.accel, ((r.velocity.v - p.velocity.v) / h).abs());
+        raise(&mut m.real.alpha, ((r.velocity.w - p.velocity.w) / h).abs());
+    }
+}
+
+/// Raises the peak `peak` (never NaN: it starts at 0 and only takes larger values) to `x` when
+/// `x` is larger, as `peak.max(x)` does, a NaN `x` leaving it.
+#[inline(always)]
+fn raise<T: Real>(peak: &mut T, x: T) {
+    if x > *peak {
+        *peak = x;
     }
 }
