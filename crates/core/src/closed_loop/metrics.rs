@@ -154,7 +154,6 @@ pub struct MetricsAccumulator<T> {
     prev: Option<Previous<T>>,
     prev_command: Option<(T, T)>,
     last_violation: [Option<T>; 2],
-    last_time: Option<T>,
 }
 
 impl<T: Real> MetricsAccumulator<T> {
@@ -168,7 +167,6 @@ impl<T: Real> MetricsAccumulator<T> {
             prev: None,
             prev_command: None,
             last_violation: [None, None],
-            last_time: None,
         }
     }
 
@@ -222,7 +220,6 @@ impl<T: Real> MetricsAccumulator<T> {
             self.last_violation[1] = Some(r.time);
         }
         self.prev = Some(now);
-        self.last_time = Some(r.time);
     }
 
     /// A control tick's command: its total variation, and whether the heading found no
@@ -259,7 +256,7 @@ impl<T: Real> MetricsAccumulator<T> {
     /// The metrics so far (convergence times as if the run ended at the last sample).
     pub fn metrics(&self) -> Metrics<T> {
         let mut m = self.metrics;
-        let conv = |violation: Option<T>| match (violation, self.last_time) {
+        let conv = |violation: Option<T>| match (violation, self.prev.map(|p| p.time)) {
             (None, Some(_)) => Some(T::ZERO),
             // The first sample after the last violation.
             (Some(v), Some(l)) if v < l => Some(v + self.dt),

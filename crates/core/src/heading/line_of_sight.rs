@@ -68,7 +68,8 @@ pub fn smoothstep_blend<T: Real>(
     target: &super::TargetState<T>,
     eps: T,
 ) -> (T, Option<T>, bool) {
-    if !(eps > T::ZERO) || !eps.is_finite() || !(bearing.distance < eps) {
+    // Farther than the radius first: that answers most calls.
+    if !(bearing.distance < eps) || !(eps > T::ZERO) || !eps.is_finite() {
         return (wrap_angle(raw_theta), raw_rate, false);
     }
     let a = bearing.distance / eps;
