@@ -29,8 +29,20 @@ pub fn wrap_angle<T: Real>(a: T) -> T {
     } else if a < -T::PI && a > -three_pi {
         a + T::TAU
     } else {
-        remainder_of_turns(a)
+        within_two_turns(a).unwrap_or_else(|| remainder_of_turns(a))
     }
+}
+
+/// The remainder of an angle about two turns from the range (a robot's heading after its first
+/// turn, less a desired one), bit for bit: `a -+ 2 TAU` is exact (`2 TAU` is, and Sterbenz holds
+/// for `TAU <= |a| <= 4 TAU`), and where it lies strictly within (-pi, pi) the nearest whole
+/// number of turns is 2, so it is the IEEE remainder. `None` elsewhere, and for a zero, whose
+/// sign the remainder takes from `a`.
+#[inline]
+fn within_two_turns<T: Real>(a: T) -> Option<T> {
+    let two_turns = T::TWO * T::TAU;
+    let r = if a > T::ZERO { a - two_turns } else { a + two_turns };
+    (r > -T::PI && r < T::PI && r != T::ZERO).then_some(r)
 }
 
 /// The IEEE remainder of `a` by `TAU`, bit for bit, without libm's general `remainder` for the
@@ -95,7 +107,29 @@ mod tests {
         }
     }
 
+    #[test]
+    fn two_turns_and_their_edges_are_the_remainders() {
+        let tau = 2.0 * PI;
+        for a in [3.0 * PI, 5.0 * PI, 2.0 * tau, -2.0 * tau, -3.0 * PI, -5.0 * PI, 12.5, -12.5] {
+            for a in [a, f64::from_bits(a.to_bits() + 1), f64::from_bits(a.to_bits() - 1)] {
+                assert_eq!(wrap_angle(a).to_bits(), libm::remainder(a, tau).to_bits(), "{a}");
+                let b = a as f32;
+                let rb = libm::remainderf(b, 2.0 * core::f32::consts::PI);
+                assert_eq!(wrap_angle(b).to_bits(), rb.to_bits(), "{b}");
+            }
+        }
+    }
+
     proptest::proptest! {
+        /// Within two and a half turns (a robot's heading after its first turns), the remainder
+        /// bit for bit, in f64 and f32.
+        #[test]
+        fn two_turns_wrap_to_the_ieee_remainder(a in -5.0 * PI..5.0 * PI, b in -16.0f32..16.0) {
+            proptest::prop_assert_eq!(wrap_angle(a).to_bits(), libm::remainder(a, 2.0 * PI).to_bits());
+            let tau = 2.0 * core::f32::consts::PI;
+            proptest::prop_assert_eq!(wrap_angle(b).to_bits(), libm::remainderf(b, tau).to_bits());
+        }
+
         /// The turns a run makes wrap to libm's remainder, bit for bit, in f64 and f32.
         #[test]
         fn wrapping_is_the_ieee_remainder(a in -1e4f64..1e4, b in -1e4f32..1e4) {

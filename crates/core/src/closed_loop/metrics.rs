@@ -39,6 +39,10 @@ impl LimitCounts {
     /// Counts the flags of one step.
     #[inline]
     pub fn add(&mut self, f: LimitFlags) {
+        // Most steps of most runs hit no limit (the paper's none).
+        if f.is_empty() {
+            return;
+        }
         self.torque += u64::from(f.contains(LimitFlags::TORQUE));
         self.wheel_speed += u64::from(f.contains(LimitFlags::WHEEL_SPEED));
         self.v += u64::from(f.contains(LimitFlags::SPEED));

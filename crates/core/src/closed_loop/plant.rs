@@ -42,6 +42,18 @@ impl LimitFlags {
     pub fn union(self, other: Self) -> Self {
         Self(self.0 | other.0)
     }
+
+    /// Whether no flag is set (no limit acted).
+    ///
+    /// ```
+    /// use waylay_core::closed_loop::LimitFlags;
+    /// assert!(LimitFlags::default().is_empty());
+    /// assert!(!LimitFlags::default().with(LimitFlags::SPEED, true).is_empty());
+    /// ```
+    #[inline]
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
 }
 
 use crate::model::within;
