@@ -204,6 +204,9 @@ pub struct ClosedLoop<T: Real, R> {
     step: usize,
     /// [`LoopConfig::steps`], worked out once.
     steps: usize,
+    /// The index of the next control tick's sample (a multiple of `control_every`): one
+    /// comparison a step instead of a division.
+    next_tick: usize,
     held: Tick<T>,
     commanded: Torques<T>,
     applied: Torques<T>,
@@ -234,6 +237,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             reference,
             tracker,
             step: 0,
+            next_tick: 0,
             steps: config.steps(),
             held: Tick::default(),
             commanded: Torques::default(),
@@ -275,8 +279,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
     }
     /// Whether the next sample is a control tick (noise is drawn only for those).
     pub fn next_is_control_tick(&self) -> bool {
-        let every = (self.config.control_every as usize).max(1);
-        self.step.is_multiple_of(every) && self.step < self.steps
+        self.step == self.next_tick && self.step < self.steps
     }
     /// The metrics so far.
     pub fn metrics(&self) -> Metrics<T> {
@@ -471,6 +474,9 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             return Ok(false);
         }
         self.integrate(driven, sin_cos)?;
+        if tick_now {
+            self.next_tick = k + (self.config.control_every as usize).max(1);
+        }
         self.step = k + 1;
         Ok(true)
     }
