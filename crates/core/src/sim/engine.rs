@@ -35,6 +35,9 @@ pub struct Simulation<T: Real> {
     target_rng: ChaCha8Rng,
     target_estimate: TargetEstimate<T>,
     seen: Option<Measurement<T>>,
+    /// Whether anything stands between the controller and the truth (noise, encoders, a
+    /// filter, target sensing), worked out once.
+    sensed: bool,
 }
 
 /// The estimator's state in a run: the filter, its encoder noise and the ticks taken.
@@ -64,7 +67,12 @@ impl<T: Real> Simulation<T> {
         });
         let [_, lateral] = scenario.standoff;
         let path = Standoff { path: scenario.reference.clone(), delay: scenario.standoff_delay(), lateral };
+        let sensed = scenario.noise.is_some()
+            || scenario.target_sensing.is_some()
+            || scenario.encoder_counts.is_some()
+            || filter.is_some();
         Ok(Self {
+            sensed,
             run: ClosedLoop::new(config, path),
             filter,
             encoders: scenario.encoder_counts.map(Encoders::new),
@@ -230,12 +238,11 @@ impl<T: Real> Simulation<T> {
     /// What the controller sees at this tick, or `None` for the truth: the noisy pose, through
     /// the filter when there is one; the encoders' velocity; the sensed target.
     fn measure(&mut self) -> Option<Measurement<T>> {
-        let s = &self.scenario;
         // Without sensors (the paper's run) the controller sees the truth, and nothing is drawn.
-        if s.noise.is_none() && s.target_sensing.is_none() && self.encoders.is_none() && self.filter.is_none()
-        {
+        if !self.sensed {
             return None;
         }
+        let s = &self.scenario;
         let period = s.closed_loop.control_period();
         let pose = self.run.state().pose;
         let noisy = s.noise.map(|n| {
