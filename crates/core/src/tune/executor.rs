@@ -269,7 +269,8 @@ impl Tuning {
         let Some(opts) = self.polish else { return };
         if !objective.cancelled() {
             let (best, cost) = (self.swarm.best_position(), self.swarm.best_cost());
-            // The polish's first trials are bounded by its start's cost.
+            // The polish finds its simplex's holders among the evaluations recorded from here on,
+            // but its start was evaluated before them: its order is kept here.
             super::Objective::before_bounded(objective, &[best.to_vec()], &[cost]);
             let p = polish(objective, &objective.bounds(), best, cost, opts);
             if !objective.cancelled() {

@@ -163,9 +163,6 @@ fn nelder_mead(
         if (worst.1 - best.1).abs() <= opts.tolerance * best.1.abs().max(1e-300) {
             break;
         }
-        // The trials' bounds are the simplex's costs, held by its points.
-        let (holders, costs): (Vec<Vec<f64>>, Vec<f64>) = simplex.iter().cloned().unzip();
-        objective.before_bounded(&holders, &costs);
         match replacement(&f, &simplex, bounds, &best, &worst, second) {
             Some(p) => {
                 if let Some(last) = simplex.last_mut() {
