@@ -283,3 +283,106 @@ fn a_signal_during_a_sweep_or_a_landscape_leaves_nothing_behind() {
         assert_eq!(names(dir.path()), ["s.toml", "sweep.toml"], "{signal}: nothing is left beside");
     }
 }
+
+/// A folder `name` in `dir` holding half a trace, and the mark of a folder waylay is building
+/// or removing if `marked`: what a killed run leaves beside its output.
+fn leftover(dir: &Path, name: &str, marked: bool) -> PathBuf {
+    let d = dir.join(name);
+    std::fs::create_dir(&d).unwrap();
+    std::fs::write(d.join("trace.csv"), "half\n").unwrap();
+    if marked {
+        std::fs::write(d.join(".waylay-staging"), "").unwrap();
+    }
+    d
+}
+
+#[test]
+fn a_run_clears_only_its_own_outputs_leftovers() {
+    let (dir, s) = scratch();
+    // `run-2` is being built by another run, which holds its lock; its folder's name starts
+    // with `run`'s prefix.
+    let lock = std::fs::File::create(dir.path().join(".run-2.waylay-lock")).unwrap();
+    lock.lock().unwrap();
+    leftover(dir.path(), ".waylay-partial-run-2-abcdef", true);
+    // What a killed run for `run` left, and the results a failed swap kept (unmarked).
+    leftover(dir.path(), ".waylay-partial-run-Zz09ab", true);
+    leftover(dir.path(), ".waylay-partial-run-keptit", false);
+    let out = dir.path().join("run");
+    let o = waylay(&["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let expected =
+        [".run-2.waylay-lock", ".waylay-partial-run-2-abcdef", ".waylay-partial-run-keptit", "run", "s.toml"];
+    assert_eq!(names(dir.path()), expected);
+    assert!(!out.join(".waylay-staging").exists(), "the output is unmarked once in place");
+}
+
+#[test]
+fn an_output_killed_before_it_was_unmarked_is_still_waylays() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("run");
+    let args = ["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    assert!(waylay(&args).status.success());
+    // Killed after the swap, before the mark went: the manifest lists the mark.
+    std::fs::write(out.join(".waylay-staging"), "").unwrap();
+    // Killed while removing the output it replaced: that one sits in a marked folder.
+    leftover(dir.path(), ".waylay-partial-run-old123", true);
+    let o = waylay(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(names(dir.path()), ["run", "s.toml"]);
+    assert!(!out.join(".waylay-staging").exists());
+}
+
+/// Whether a folder beside `out` that a run for it builds, and that was not there `before`,
+/// holds every file of `all`.
+fn built_beside(out: &Path, before: &[String], all: &[String]) -> bool {
+    let prefix = format!(".waylay-partial-{}-", out.file_name().unwrap().to_string_lossy());
+    let parent = out.parent().unwrap();
+    names(parent).iter().filter(|n| n.starts_with(&prefix) && !before.contains(n)).any(|n| {
+        let inside = names(&parent.join(n));
+        all.iter().all(|f| inside.contains(f))
+    })
+}
+
+#[test]
+#[ignore = "slow tier: twenty runs of a 19 MB output, each killed at another moment (35 s here)"]
+fn a_run_killed_at_any_moment_leaves_its_output_whole() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("run");
+    let set = ["--set", "simulation.horizon=300", "--set", "simulation.trace_decimation=10"];
+    let args: Vec<&str> = ["simulate", s.to_str().unwrap()]
+        .into_iter()
+        .chain(set)
+        .chain(["--out", out.to_str().unwrap()])
+        .collect();
+    let started = std::time::Instant::now();
+    assert!(waylay(&args).status.success());
+    let whole = started.elapsed();
+    let contents = |d: &Path| -> Vec<(String, Vec<u8>)> {
+        let kept = names(d).into_iter().filter(|n| n != ".waylay-staging");
+        kept.map(|n| (n.clone(), std::fs::read(d.join(&n)).unwrap())).collect()
+    };
+    let first = contents(&out);
+    let files: Vec<String> = first.iter().map(|(n, _)| n.clone()).filter(|n| n != ".waylay-output").collect();
+    // Killed at moments spread over a run, and just after its files are all written, while
+    // the manifest hashes them and the folders are swapped and removed.
+    let spread = (1..=10u32).map(|k| (false, whole.mul_f64(f64::from(k) / 10.0)));
+    let at_the_end = (0..10u64).map(|k| (true, std::time::Duration::from_millis(10 * k)));
+    for (after_files, wait) in spread.chain(at_the_end) {
+        let before = names(dir.path());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        while after_files && !built_beside(&out, &before, &files) && child.try_wait().unwrap().is_none() {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        std::thread::sleep(wait);
+        let _ = child.kill();
+        let _ = child.wait();
+        assert!(contents(&out) == first, "killed {wait:?} after start or its files: the output is not whole");
+    }
+    assert!(waylay(&args).status.success());
+    assert_eq!(names(dir.path()), ["run", "s.toml"], "what the killed runs left went with the next");
+}

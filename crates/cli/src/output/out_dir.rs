@@ -19,6 +19,9 @@ pub struct OutDir {
     target: PathBuf,
     staging: Option<tempfile::TempDir>,
     lock: Option<(File, PathBuf)>,
+    /// The name prefix of what this target's runs build beside it, which [`clear_leftovers`]
+    /// clears once marked.
+    leftovers: String,
 }
 
 /// Why `target` cannot take the results, if it cannot: it must be absent, an empty folder, or
@@ -68,11 +71,23 @@ fn take_lock(path: &Path) -> Result<File, String> {
     Ok(file)
 }
 
-/// Removes what killed runs left under `prefix` in `parent`: folders that carry the staging mark.
+/// The length of the random part of a temporary folder's name, after its target's prefix.
+const SUFFIX: usize = 6;
+
+/// Whether `name` is a temporary folder of the target whose folders are named `prefix` and
+/// [`SUFFIX`] letters or digits: `tb3-10hz`'s (`.waylay-partial-tb3-10hz-` and its own six)
+/// are not `tb3`'s, though they start with `tb3`'s prefix.
+fn is_one_of(name: &str, prefix: &str) -> bool {
+    name.strip_prefix(prefix)
+        .is_some_and(|rest| rest.len() == SUFFIX && rest.bytes().all(|b| b.is_ascii_alphanumeric()))
+}
+
+/// Removes what killed runs left under `prefix` in `parent`: folders of this target that carry
+/// the mark.
 fn clear_leftovers(parent: &Path, prefix: &str) {
     let Ok(entries) = std::fs::read_dir(parent) else { return };
     for e in entries.flatten() {
-        let ours = e.file_name().to_string_lossy().starts_with(prefix)
+        let ours = is_one_of(&e.file_name().to_string_lossy(), prefix)
             && e.file_type().is_ok_and(|t| t.is_dir())
             && std::fs::symlink_metadata(e.path().join(STAGING_MARK)).is_ok_and(|m| m.is_file());
         if ours {
@@ -101,13 +116,14 @@ impl OutDir {
         clear_leftovers(&parent, &prefix);
         let staging = tempfile::Builder::new()
             .prefix(&prefix)
+            .rand_bytes(SUFFIX)
             .tempdir_in(&parent)
             .map_err(|e| bad(format!("cannot write beside it: {e}")))?;
-        std::fs::write(staging.path().join(STAGING_MARK), b"")
-            .map_err(|e| bad(format!("cannot write: {e}")))?;
+        mark(staging.path()).map_err(|e| bad(format!("cannot write: {e}")))?;
         crate::interrupt::remove_on_interrupt(staging.path());
         crate::interrupt::remove_on_interrupt(&lock_path);
-        Ok(Self { target: target.to_path_buf(), staging: Some(staging), lock: Some((lock, lock_path)) })
+        let (target, staging, lock) = (target.to_path_buf(), Some(staging), Some((lock, lock_path)));
+        Ok(Self { target, staging, lock, leftovers: prefix })
     }
 
     /// Refuses (exit 2) a file the command reads or keeps that lies inside `target`, which is
@@ -150,12 +166,15 @@ impl OutDir {
     pub fn commit(mut self) -> CliResult<()> {
         let Some(staging) = self.staging.take() else { return Ok(()) };
         let built = staging.path().to_path_buf();
-        let io = |e: std::io::Error| CliError::io(&built, e);
-        std::fs::remove_file(built.join(STAGING_MARK)).map_err(io)?;
-        manifest::record(&built).map_err(io)?;
+        // The mark stays, listed in the manifest, until the folder is in place: a run killed at
+        // any moment leaves the target whole and beside it only marked folders, which the next
+        // run for the target clears.
+        manifest::record(&built).map_err(|e| CliError::io(&built, e))?;
         let built = staging.keep();
         crate::interrupt::keep(&built);
         if let Some(why) = refusal(&self.target) {
+            // Unmarked, the results stay where the message says they are.
+            let _ = std::fs::remove_file(built.join(STAGING_MARK));
             return Err(CliError::Run(format!(
                 "--out {}: {why}; it was left as it is, and the results are in {}",
                 self.target.display(),
@@ -163,19 +182,63 @@ impl OutDir {
             )));
         }
         if std::fs::symlink_metadata(&self.target).is_ok() {
-            let old = tempfile::Builder::new()
-                .prefix(TEMP_PREFIX)
-                .tempdir_in(parent_of(&self.target))
-                .map_err(|e| CliError::io(&self.target, e))?
-                .keep();
-            std::fs::rename(&self.target, old.join("old")).map_err(|e| CliError::io(&self.target, e))?;
-            std::fs::rename(&built, &self.target).map_err(|e| CliError::io(&self.target, e))?;
-            let _ = std::fs::remove_dir_all(&old);
+            self.replace_with(&built)?;
         } else {
             std::fs::rename(&built, &self.target).map_err(|e| CliError::io(&self.target, e))?;
         }
+        let _ = std::fs::remove_file(self.target.join(STAGING_MARK));
         Ok(())
     }
+
+    /// Puts `built` in the place of the earlier output at the target, then removes that one.
+    /// Where the system exchanges two names at once (Linux's `renameat2`, macOS's
+    /// `renameatx_np`), the target names a whole output at every instant; elsewhere the earlier
+    /// one first moves into a marked folder beside it. Either way the earlier output is marked
+    /// before it is removed, so that a run killed while removing a large one leaves only what
+    /// the next run for this target clears.
+    fn replace_with(&self, built: &Path) -> CliResult<()> {
+        let retired = match exchange(built, &self.target) {
+            Ok(()) => built.to_path_buf(),
+            Err(_) => self.move_aside(built)?,
+        };
+        let _ = mark(&retired);
+        let _ = std::fs::remove_dir_all(&retired);
+        Ok(())
+    }
+
+    /// Without an exchange: the earlier output moves into a marked folder beside the target,
+    /// and `built` takes its place. Returns that folder.
+    fn move_aside(&self, built: &Path) -> CliResult<PathBuf> {
+        let err = |e: std::io::Error| CliError::io(&self.target, e);
+        let aside = tempfile::Builder::new()
+            .prefix(&self.leftovers)
+            .rand_bytes(SUFFIX)
+            .tempdir_in(parent_of(&self.target))
+            .map_err(err)?
+            .keep();
+        mark(&aside).map_err(err)?;
+        std::fs::rename(&self.target, aside.join("old")).map_err(err)?;
+        std::fs::rename(built, &self.target).map_err(err)?;
+        Ok(aside)
+    }
+}
+
+/// Marks `dir` as a folder waylay is building or removing ([`clear_leftovers`]).
+fn mark(dir: &Path) -> std::io::Result<()> {
+    std::fs::write(dir.join(STAGING_MARK), b"")
+}
+
+/// Exchanges the names `a` and `b` at once, both of which exist.
+#[cfg(any(target_os = "linux", target_os = "android", target_vendor = "apple"))]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE).map_err(std::io::Error::from)
+}
+
+/// No atomic exchange on this system: [`OutDir::replace_with`] moves the earlier output aside.
+#[cfg(not(any(target_os = "linux", target_os = "android", target_vendor = "apple")))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::ErrorKind::Unsupported.into())
 }
 
 impl Drop for OutDir {
@@ -198,4 +261,49 @@ pub fn is_intact_output(dir: &Path) -> bool {
 /// Rewrites the manifest of an intact output folder after a command added to it.
 pub fn rerecord(dir: &Path) -> CliResult<()> {
     manifest::record(dir).map_err(|e| CliError::io(dir, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A folder at `path` holding `name`, as waylay writes one.
+    fn output(path: &Path, name: &str) {
+        std::fs::create_dir_all(path).unwrap();
+        std::fs::write(path.join(name), name).unwrap();
+        manifest::record(path).unwrap();
+    }
+
+    #[test]
+    fn a_targets_folders_are_its_prefix_and_six_letters_or_digits() {
+        let run = ".waylay-partial-run-";
+        assert!(is_one_of(".waylay-partial-run-aZ09xy", run));
+        // `run-2`'s, `run-abcdef`'s and names tempfile does not make are not `run`'s.
+        for other in [
+            ".waylay-partial-run-2-aZ09xy",
+            ".waylay-partial-run-abcdef-aZ09xy",
+            ".waylay-partial-run-aZ09x",
+            ".waylay-partial-run-aZ.09x",
+        ] {
+            assert!(!is_one_of(other, run), "{other}");
+        }
+    }
+
+    /// Where names cannot be exchanged at once, the earlier output waits in a marked folder of
+    /// the target's, which the next run clears should this one be killed before removing it.
+    #[test]
+    fn moved_aside_the_earlier_output_is_marked_and_the_new_one_in_place() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("run");
+        output(&target, "old.csv");
+        let out = OutDir::prepare(&target).unwrap();
+        let built = dir.path().join("built");
+        output(&built, "new.csv");
+        let aside = out.move_aside(&built).unwrap();
+        assert!(target.join("new.csv").exists() && !built.exists());
+        assert!(aside.join("old/old.csv").exists() && aside.join(STAGING_MARK).is_file());
+        assert!(is_one_of(&aside.file_name().unwrap().to_string_lossy(), &out.leftovers));
+        clear_leftovers(dir.path(), &out.leftovers);
+        assert!(!aside.exists());
+    }
 }
