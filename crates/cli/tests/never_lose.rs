@@ -386,3 +386,51 @@ fn a_run_killed_at_any_moment_leaves_its_output_whole() {
     assert!(waylay(&args).status.success());
     assert_eq!(names(dir.path()), ["run", "s.toml"], "what the killed runs left went with the next");
 }
+
+#[test]
+#[ignore = "slow tier: twenty plots into a 6 MB output, each killed at another moment (55 s here)"]
+fn a_plot_killed_at_any_moment_leaves_its_folder_waylays() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("run");
+    let set = ["--set", "simulation.horizon=100", "--set", "simulation.trace_decimation=10"];
+    let args: Vec<&str> = ["simulate", s.to_str().unwrap()]
+        .into_iter()
+        .chain(set)
+        .chain(["--out", out.to_str().unwrap()])
+        .collect();
+    assert!(waylay(&args).status.success());
+    let trace = out.join("trace.csv");
+    let plot = ["plot", trace.to_str().unwrap()];
+    let started = std::time::Instant::now();
+    assert!(waylay(&plot).status.success());
+    let whole = started.elapsed();
+    assert!(waylay(&args).status.success(), "simulate replaces a folder plot added to");
+    let figures: Vec<String> = ["xy.svg", "errors.svg", "controls.svg"].map(String::from).to_vec();
+    // Killed at moments spread over a plot, and just after its figures are all drawn beside,
+    // while the manifest widens, the figures move in and the manifest is written again.
+    let spread = (1..=10u32).map(|k| (false, whole.mul_f64(f64::from(k) / 10.0)));
+    let at_the_end = (0..10u64).map(|k| (true, std::time::Duration::from_millis(5 * k)));
+    let xy = || std::os::unix::fs::MetadataExt::ino(&std::fs::metadata(out.join("xy.svg")).unwrap());
+    for (after_figures, wait) in spread.chain(at_the_end) {
+        // simulate's figures, which the plot's differ from (they mark the convergence).
+        assert!(waylay(&args).status.success());
+        let (before, first) = (names(dir.path()), xy());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+            .args(plot)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Drawn beside, or (were they written in place) the first one in.
+        let drawn = || built_beside(&out, &before, &figures) || xy() != first;
+        while after_figures && !drawn() && child.try_wait().unwrap().is_none() {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        std::thread::sleep(wait);
+        let _ = child.kill();
+        let _ = child.wait();
+        let o = waylay(&plot);
+        assert!(o.status.success(), "killed {wait:?} after start or its figures: {}", stderr(&o));
+    }
+    assert_eq!(names(dir.path()), ["run", "s.toml"], "what the killed plots left went with the next");
+}

@@ -4,7 +4,7 @@ use crate::error::{CliError, CliResult};
 use crate::export::csv::TraceTable;
 use crate::export::figures::{run_figure_names, run_figures, Format, Run};
 use crate::invocation::Invocation;
-use crate::output::{is_intact_output, rerecord};
+use crate::output::{is_intact_output, OutDir};
 use crate::say;
 use std::path::{Path, PathBuf};
 
@@ -39,11 +39,18 @@ pub fn run(inv: &Invocation, args: &PlotArgs) -> CliResult<()> {
     if dir.is_none() && !in_output {
         refuse_to_replace(&into, format)?;
     }
-    let figures = run_figures(&into, format, "", &title, &[run])?;
+    // Into the trace's own waylay output: built beside it, locked, then added in place.
+    let adding = match in_output {
+        true => Some(OutDir::prepare(&into.canonicalize().map_err(|e| CliError::io(&into, e))?)?),
+        false => None,
+    };
+    let root = adding.as_ref().map_or_else(|| into.clone(), OutDir::root);
+    let figures = run_figures(&root, format, "", &title, &[run])?;
     if let Some(d) = dir {
         d.commit()?;
-    } else if in_output {
-        rerecord(&into)?;
+    }
+    if let Some(a) = adding {
+        a.add_to_target()?;
     }
     for f in figures {
         say!("wrote {}", shown.join(f).display());

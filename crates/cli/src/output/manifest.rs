@@ -68,7 +68,12 @@ fn walk(dir: &Path) -> std::io::Result<Vec<(String, std::fs::FileType, PathBuf)>
 
 /// Writes the manifest of `dir`, which waylay has just filled: every regular file in it.
 pub fn record(dir: &Path) -> std::io::Result<()> {
-    let mut text = format!("{HEADER}\n");
+    std::fs::write(dir.join(MANIFEST), text_of(dir, HEADER)?)
+}
+
+/// `head` and a line for every regular file below `dir`: the text of its manifest.
+fn text_of(dir: &Path, head: &str) -> std::io::Result<String> {
+    let mut text = format!("{head}\n");
     for (rel, kind, path) in walk(dir)? {
         if !kind.is_file() {
             return Err(std::io::Error::other(format!("{rel} is not a regular file")));
@@ -76,7 +81,29 @@ pub fn record(dir: &Path) -> std::io::Result<()> {
         let (size, sha256) = sha256_of(&path)?;
         let _ = writeln!(text, "{sha256} {size} {rel}");
     }
-    std::fs::write(dir.join(MANIFEST), text)
+    Ok(text)
+}
+
+/// Writes `text` as the manifest of `dir` in one rename, from the file `via` on the same file
+/// system outside `dir`: a run killed meanwhile leaves the old manifest or the new, whole.
+fn put(dir: &Path, text: &str, via: &Path) -> std::io::Result<()> {
+    std::fs::write(via, text)?;
+    std::fs::rename(via, dir.join(MANIFEST))
+}
+
+/// Lists in the manifest of the intact output `dir` the files below `incoming` too, under the
+/// same names, beside the versions it lists: while they move in one by one, `dir` holds only
+/// what its manifest lists. `via` as for [`put`].
+pub fn widen(dir: &Path, incoming: &Path, via: &Path) -> std::io::Result<()> {
+    let old = std::fs::read_to_string(dir.join(MANIFEST))?;
+    let new = text_of(incoming, HEADER)?;
+    let added = new.lines().skip(1).filter(|l| !l.ends_with(&format!(" {MANIFEST}")));
+    put(dir, &added.fold(old, |t, l| t + l + "\n"), via)
+}
+
+/// [`record`] for a folder in place, in one rename from `via` ([`put`]).
+pub fn rerecord(dir: &Path, via: &Path) -> std::io::Result<()> {
+    put(dir, &text_of(dir, HEADER)?, via)
 }
 
 fn parse(text: &str) -> Option<Vec<Entry>> {
@@ -112,7 +139,10 @@ fn read(dir: &Path) -> Result<Vec<Entry>, Refusal> {
 /// in it that waylay did not write.
 pub fn verify(dir: &Path) -> Result<(), Refusal> {
     let entries = read(dir)?;
-    let listed = |rel: &str| entries.iter().find(|e| e.path == rel);
+    // A file may be listed twice, as it was and as it will be, while a command replaces it.
+    let listed = |rel: &str, size: u64, sha256: &str| {
+        entries.iter().any(|e| e.path == rel && (e.size, e.sha256.as_str()) == (size, sha256))
+    };
     let found = walk(dir).map_err(|e| format!("cannot be read: {e}"))?;
     for (rel, kind, path) in found {
         if kind.is_symlink() {
@@ -121,11 +151,11 @@ pub fn verify(dir: &Path) -> Result<(), Refusal> {
         if !kind.is_file() {
             return Err(format!("holds {rel}, which is not a regular file"));
         }
-        let Some(entry) = listed(&rel) else {
+        if !entries.iter().any(|e| e.path == rel) {
             return Err(format!("holds {rel}, which waylay did not write"));
-        };
+        }
         let (size, sha256) = sha256_of(&path).map_err(|e| format!("{rel} cannot be read: {e}"))?;
-        if (size, sha256.as_str()) != (entry.size, entry.sha256.as_str()) {
+        if !listed(&rel, size, &sha256) {
             return Err(format!("{rel} was changed after waylay wrote it"));
         }
     }
@@ -178,6 +208,24 @@ mod tests {
         std::fs::write(dir.path().join("important.txt"), "keep").unwrap();
         std::fs::write(dir.path().join(MANIFEST), "written by waylay\n").unwrap();
         assert_eq!(verify(dir.path()), Err(format!("its {MANIFEST} was not written by waylay")));
+    }
+
+    #[test]
+    fn a_file_listed_as_it_was_and_as_it_will_be_verifies_as_either_only() {
+        let dir = filled();
+        let (incoming, via) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+        std::fs::write(incoming.path().join("trace.csv"), "t,x\n0,2\n").unwrap();
+        widen(dir.path(), incoming.path(), &via.path().join("next")).unwrap();
+        assert_eq!(verify(dir.path()), Ok(()), "as it was");
+        std::fs::write(dir.path().join("trace.csv"), "t,x\n0,2\n").unwrap();
+        assert_eq!(verify(dir.path()), Ok(()), "as it will be");
+        std::fs::write(dir.path().join("trace.csv"), "t,x\n0,3\n").unwrap();
+        assert_eq!(verify(dir.path()), Err("trace.csv was changed after waylay wrote it".into()));
+        // Written again, the manifest lists what is there, once.
+        rerecord(dir.path(), &via.path().join("next")).unwrap();
+        let text = std::fs::read_to_string(dir.path().join(MANIFEST)).unwrap();
+        assert_eq!(text.lines().filter(|l| l.ends_with(" trace.csv")).count(), 1);
+        assert_eq!(verify(dir.path()), Ok(()));
     }
 
     #[test]

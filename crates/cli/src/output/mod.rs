@@ -11,7 +11,7 @@ mod out_dir;
 
 pub(crate) use file::refuse_unreadable;
 pub use file::{check_replaceable, write_new};
-pub use out_dir::{is_intact_output, rerecord, OutDir};
+pub use out_dir::{is_intact_output, OutDir};
 
 use crate::error::{CliError, CliResult};
 use std::fs::File;

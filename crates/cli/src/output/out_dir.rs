@@ -221,6 +221,33 @@ impl OutDir {
         std::fs::rename(built, &self.target).map_err(err)?;
         Ok(aside)
     }
+
+    /// For a command that adds files (no folders) to the intact output at the target (`plot`
+    /// beside its trace), in place rather than swapped, since a shell may stand in it: the manifest lists
+    /// both versions of each file replaced, the files built beside move in one rename each,
+    /// then the manifest lists what is there. Each manifest comes by a rename from the marked
+    /// folder beside, so that a run killed at any moment leaves the target a folder that
+    /// verifies, and beside it only what the next run for it clears.
+    pub fn add_to_target(mut self) -> CliResult<()> {
+        let Some(staging) = self.staging.take() else { return Ok(()) };
+        let (built, target) = (staging.path(), self.target.as_path());
+        let io = |e: std::io::Error| CliError::io(target, e);
+        let via = tempfile::Builder::new()
+            .prefix(&self.leftovers)
+            .rand_bytes(SUFFIX)
+            .tempdir_in(parent_of(target))
+            .map_err(io)?;
+        mark(via.path()).map_err(io)?;
+        let next = via.path().join(MANIFEST);
+        manifest::widen(target, built, &next).map_err(io)?;
+        for e in std::fs::read_dir(built).map_err(io)? {
+            let name = e.map_err(io)?.file_name();
+            if name != STAGING_MARK {
+                std::fs::rename(built.join(&name), target.join(&name)).map_err(io)?;
+            }
+        }
+        manifest::rerecord(target, &next).map_err(io)
+    }
 }
 
 /// Marks `dir` as a folder waylay is building or removing ([`clear_leftovers`]).
@@ -256,11 +283,6 @@ impl Drop for OutDir {
 /// one in place, as `plot` beside its trace).
 pub fn is_intact_output(dir: &Path) -> bool {
     std::fs::symlink_metadata(dir.join(MANIFEST)).is_ok() && manifest::verify(dir).is_ok()
-}
-
-/// Rewrites the manifest of an intact output folder after a command added to it.
-pub fn rerecord(dir: &Path) -> CliResult<()> {
-    manifest::record(dir).map_err(|e| CliError::io(dir, e))
 }
 
 #[cfg(test)]
