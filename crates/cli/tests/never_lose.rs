@@ -343,17 +343,42 @@ fn built_beside(out: &Path, before: &[String], all: &[String]) -> bool {
     })
 }
 
+/// `simulate` of the scenario `s` over `horizon` seconds into `out`, a row every 10 steps.
+fn simulate_long(s: &Path, horizon: u32, out: &Path) -> Vec<String> {
+    let set = [
+        "--set".into(),
+        format!("simulation.horizon={horizon}"),
+        "--set".into(),
+        "simulation.trace_decimation=10".into(),
+    ];
+    let (s, out) = (s.display().to_string(), out.display().to_string());
+    ["simulate".into(), s].into_iter().chain(set).chain(["--out".into(), out]).collect()
+}
+
+/// Runs waylay with `args` and kills it `wait` after it starts or, if `ready` is given, after
+/// `ready()` first holds (or it has ended).
+fn killed(args: &[&str], ready: Option<&dyn Fn() -> bool>, wait: std::time::Duration) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    while ready.is_some_and(|r| !r()) && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    std::thread::sleep(wait);
+    let _ = child.kill();
+    let _ = child.wait();
+}
+
 #[test]
 #[ignore = "slow tier: twenty runs of a 19 MB output, each killed at another moment (35 s here)"]
 fn a_run_killed_at_any_moment_leaves_its_output_whole() {
     let (dir, s) = scratch();
     let out = dir.path().join("run");
-    let set = ["--set", "simulation.horizon=300", "--set", "simulation.trace_decimation=10"];
-    let args: Vec<&str> = ["simulate", s.to_str().unwrap()]
-        .into_iter()
-        .chain(set)
-        .chain(["--out", out.to_str().unwrap()])
-        .collect();
+    let owned = simulate_long(&s, 300, &out);
+    let args: Vec<&str> = owned.iter().map(String::as_str).collect();
     let started = std::time::Instant::now();
     assert!(waylay(&args).status.success());
     let whole = started.elapsed();
@@ -369,18 +394,8 @@ fn a_run_killed_at_any_moment_leaves_its_output_whole() {
     let at_the_end = (0..10u64).map(|k| (true, std::time::Duration::from_millis(10 * k)));
     for (after_files, wait) in spread.chain(at_the_end) {
         let before = names(dir.path());
-        let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
-            .args(&args)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        while after_files && !built_beside(&out, &before, &files) && child.try_wait().unwrap().is_none() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-        }
-        std::thread::sleep(wait);
-        let _ = child.kill();
-        let _ = child.wait();
+        let ready = || built_beside(&out, &before, &files);
+        killed(&args, after_files.then_some(&ready as &dyn Fn() -> bool), wait);
         assert!(contents(&out) == first, "killed {wait:?} after start or its files: the output is not whole");
     }
     assert!(waylay(&args).status.success());
@@ -392,12 +407,8 @@ fn a_run_killed_at_any_moment_leaves_its_output_whole() {
 fn a_plot_killed_at_any_moment_leaves_its_folder_waylays() {
     let (dir, s) = scratch();
     let out = dir.path().join("run");
-    let set = ["--set", "simulation.horizon=100", "--set", "simulation.trace_decimation=10"];
-    let args: Vec<&str> = ["simulate", s.to_str().unwrap()]
-        .into_iter()
-        .chain(set)
-        .chain(["--out", out.to_str().unwrap()])
-        .collect();
+    let owned = simulate_long(&s, 100, &out);
+    let args: Vec<&str> = owned.iter().map(String::as_str).collect();
     assert!(waylay(&args).status.success());
     let trace = out.join("trace.csv");
     let plot = ["plot", trace.to_str().unwrap()];
@@ -415,20 +426,9 @@ fn a_plot_killed_at_any_moment_leaves_its_folder_waylays() {
         // simulate's figures, which the plot's differ from (they mark the convergence).
         assert!(waylay(&args).status.success());
         let (before, first) = (names(dir.path()), xy());
-        let mut child = Command::new(env!("CARGO_BIN_EXE_waylay"))
-            .args(plot)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
         // Drawn beside, or (were they written in place) the first one in.
         let drawn = || built_beside(&out, &before, &figures) || xy() != first;
-        while after_figures && !drawn() && child.try_wait().unwrap().is_none() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-        }
-        std::thread::sleep(wait);
-        let _ = child.kill();
-        let _ = child.wait();
+        killed(&plot, after_figures.then_some(&drawn as &dyn Fn() -> bool), wait);
         let o = waylay(&plot);
         assert!(o.status.success(), "killed {wait:?} after start or its figures: {}", stderr(&o));
     }
