@@ -434,3 +434,18 @@ fn a_plot_killed_at_any_moment_leaves_its_folder_waylays() {
     }
     assert_eq!(names(dir.path()), ["run", "s.toml"], "what the killed plots left went with the next");
 }
+
+#[test]
+fn plot_beside_its_trace_waits_for_a_run_writing_that_folder() {
+    let (dir, s) = scratch();
+    let out = dir.path().join("run");
+    assert!(waylay(&["simulate", s.to_str().unwrap(), "--out", out.to_str().unwrap()]).status.success());
+    let lock = std::fs::File::create(dir.path().join(".run.waylay-lock")).unwrap();
+    lock.lock().unwrap();
+    let figure = std::fs::read(out.join("xy.svg")).unwrap();
+    let o = waylay(&["plot", out.join("trace.csv").to_str().unwrap(), "--png"]);
+    refused(&o, "the trace's folder");
+    assert!(stderr(&o).contains("another waylay run is writing it"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(out.join("xy.svg")).unwrap(), figure);
+    assert!(!out.join("xy.png").exists());
+}

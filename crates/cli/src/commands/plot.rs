@@ -41,7 +41,10 @@ pub fn run(inv: &Invocation, args: &PlotArgs) -> CliResult<()> {
     }
     // Into the trace's own waylay output: built beside it, locked, then added in place.
     let adding = match in_output {
-        true => Some(OutDir::prepare(&into.canonicalize().map_err(|e| CliError::io(&into, e))?)?),
+        true => Some(OutDir::prepare_as(
+            &into.canonicalize().map_err(|e| CliError::io(&into, e))?,
+            "the trace's folder",
+        )?),
         false => None,
     };
     let root = adding.as_ref().map_or_else(|| into.clone(), OutDir::root);

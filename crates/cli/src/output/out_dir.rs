@@ -100,7 +100,13 @@ impl OutDir {
     /// Checks that `target` can take the results, locks it against another run, and starts the
     /// temporary folder. Exit code 2 when it cannot.
     pub fn prepare(target: &Path) -> CliResult<Self> {
-        let bad = |why: String| CliError::Input(format!("--out {}: {why}", target.display()));
+        Self::prepare_as(target, "--out")
+    }
+
+    /// [`OutDir::prepare`], its messages naming `target` as `what` (`--out`, or "the trace's
+    /// folder" for `plot` beside its trace).
+    pub fn prepare_as(target: &Path, what: &str) -> CliResult<Self> {
+        let bad = |why: String| CliError::Input(format!("{what} {}: {why}", target.display()));
         if target.as_os_str().is_empty() {
             return Err(bad("an empty path".into()));
         }
