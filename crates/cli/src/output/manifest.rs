@@ -97,8 +97,7 @@ fn put(dir: &Path, text: &str, via: &Path) -> std::io::Result<()> {
 pub fn widen(dir: &Path, incoming: &Path, via: &Path) -> std::io::Result<()> {
     let old = std::fs::read_to_string(dir.join(MANIFEST))?;
     let new = text_of(incoming, HEADER)?;
-    let added = new.lines().skip(1).filter(|l| !l.ends_with(&format!(" {MANIFEST}")));
-    put(dir, &added.fold(old, |t, l| t + l + "\n"), via)
+    put(dir, &new.lines().skip(1).fold(old, |t, l| t + l + "\n"), via)
 }
 
 /// [`record`] for a folder in place, in one rename from `via` ([`put`]).
