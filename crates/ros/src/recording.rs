@@ -41,10 +41,19 @@ pub fn temporary(path: &Path) -> Result<NamedTempFile, String> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    tempfile::Builder::new()
-        .prefix(".waylay-partial-")
+    let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let tmp = tempfile::Builder::new()
+        .prefix(&format!(".waylay-partial-{name}-"))
         .tempfile_in(&dir)
-        .map_err(|e| format!("--record {}: cannot write in {}: {e}", path.display(), dir.display()))
+        .map_err(|e| format!("--record {}: cannot write in {}: {e}", path.display(), dir.display()))?;
+    // Should the node be killed or lose power, what it had written of the recording stays
+    // under this name: the user is told where.
+    eprintln!(
+        "waylay-ros: recording into {} until the node stops, then {}",
+        tmp.path().display(),
+        path.display()
+    );
+    Ok(tmp)
 }
 
 /// Starts a recording for `path`.
@@ -64,4 +73,24 @@ pub fn persist(tmp: NamedTempFile, path: &Path) -> Result<(), String> {
 /// Finishes the recording and puts it at `path`.
 pub fn finish(r: Recording, path: &Path) -> Result<(), String> {
     persist(r.finish()?, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A recording is written beside its file, under a name that says whose it is, and only
+    /// the rename at the end puts it at the file.
+    #[test]
+    fn a_recording_in_progress_is_named_after_its_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.mcap");
+        let tmp = temporary(&path).unwrap();
+        let name = tmp.path().file_name().unwrap().to_string_lossy().into_owned();
+        assert!(name.starts_with(".waylay-partial-run.mcap-"), "{name}");
+        assert_eq!(tmp.path().parent(), Some(dir.path()));
+        assert!(!path.exists());
+        persist(tmp, &path).unwrap();
+        assert!(path.is_file());
+    }
 }
