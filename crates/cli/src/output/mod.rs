@@ -46,16 +46,16 @@ pub(crate) fn parent_of(path: &Path) -> PathBuf {
     }
 }
 
-/// Writes `bytes` to a temporary file beside `path`, ready to be renamed onto it, with the mode
-/// `0666` less the umask.
-/// An empty temporary file beside `path` (its folder made if need be), mode `0666` less the
-/// umask, for content too large to hold in memory; [`persist`] puts it at `path`.
+/// An empty temporary file beside `path` (its folder made if need be), named after it
+/// (`.waylay-partial-NAME-*`, so that what a killed run leaves says whose it is), mode `0666`
+/// less the umask, for content too large to hold in memory; [`persist`] puts it at `path`.
 pub fn temporary(path: &Path) -> CliResult<tempfile::NamedTempFile> {
     use std::os::unix::fs::PermissionsExt;
     let dir = parent_of(path);
     std::fs::create_dir_all(&dir).map_err(|e| CliError::io(&dir, e))?;
+    let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     tempfile::Builder::new()
-        .prefix(TEMP_PREFIX)
+        .prefix(&format!("{TEMP_PREFIX}{name}-"))
         .permissions(std::fs::Permissions::from_mode(0o666))
         .tempfile_in(&dir)
         .map_err(|e| CliError::io(&dir, e))
