@@ -91,7 +91,7 @@ fn clear_leftovers(parent: &Path, prefix: &str) {
             && e.file_type().is_ok_and(|t| t.is_dir())
             && std::fs::symlink_metadata(e.path().join(STAGING_MARK)).is_ok_and(|m| m.is_file());
         if ours {
-            let _ = std::fs::remove_dir_all(e.path());
+            let _ = remove_marked(&e.path());
         }
     }
 }
@@ -208,7 +208,7 @@ impl OutDir {
             Err(_) => self.move_aside(built)?,
         };
         let _ = mark(&retired);
-        let _ = std::fs::remove_dir_all(&retired);
+        let _ = remove_marked(&retired);
         Ok(())
     }
 
@@ -252,13 +252,37 @@ impl OutDir {
                 std::fs::rename(built.join(&name), target.join(&name)).map_err(io)?;
             }
         }
-        manifest::rerecord(target, &next).map_err(io)
+        manifest::rerecord(target, &next).map_err(io)?;
+        let (built, via) = (staging.keep(), via.keep());
+        let _ = (remove_marked(&built), remove_marked(&via));
+        Ok(())
     }
 }
 
 /// Marks `dir` as a folder waylay is building or removing ([`clear_leftovers`]).
 fn mark(dir: &Path) -> std::io::Result<()> {
     std::fs::write(dir.join(STAGING_MARK), b"")
+}
+
+/// Removes the marked folder `dir`, its mark last: a run killed meanwhile leaves it marked,
+/// where `remove_dir_all` may take the mark first.
+fn remove_marked(dir: &Path) -> std::io::Result<()> {
+    for e in std::fs::read_dir(dir)? {
+        let e = e?;
+        if e.file_name() == STAGING_MARK {
+            continue;
+        }
+        if e.file_type()?.is_dir() {
+            std::fs::remove_dir_all(e.path())?;
+        } else {
+            std::fs::remove_file(e.path())?;
+        }
+    }
+    match std::fs::remove_file(dir.join(STAGING_MARK)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+        _ => {}
+    }
+    std::fs::remove_dir(dir)
 }
 
 /// Exchanges the names `a` and `b` at once, both of which exist.
@@ -276,8 +300,11 @@ fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
 
 impl Drop for OutDir {
     fn drop(&mut self) {
-        // Not committed: the temporary folder goes (TempDir's own drop). The lock file, which
-        // this run holds and which is empty, goes too.
+        // Not committed: the temporary folder goes, its mark last. The lock file, which this
+        // run holds and which is empty, goes too.
+        if let Some(staging) = self.staging.take() {
+            let _ = remove_marked(&staging.keep());
+        }
         if let Some((_, path)) = self.lock.take() {
             let _ = std::fs::remove_file(&path);
             crate::interrupt::keep(&path);
