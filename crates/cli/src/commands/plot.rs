@@ -4,7 +4,7 @@ use crate::error::{CliError, CliResult};
 use crate::export::csv::TraceTable;
 use crate::export::figures::{run_figure_names, run_figures, Format, Run};
 use crate::invocation::Invocation;
-use crate::output::{is_intact_output, OutDir};
+use crate::output::OutDir;
 use crate::say;
 use std::path::{Path, PathBuf};
 
@@ -35,18 +35,14 @@ pub fn run(inv: &Invocation, args: &PlotArgs) -> CliResult<()> {
             (beside.clone(), beside)
         }
     };
-    let in_output = dir.is_none() && is_intact_output(&into);
-    if dir.is_none() && !in_output {
+    // Into the trace's own waylay output: built beside it, locked, then added in place.
+    let adding = match dir {
+        None => OutDir::into_intact(&into, "the trace's folder")?,
+        Some(_) => None,
+    };
+    if dir.is_none() && adding.is_none() {
         refuse_to_replace(&into, format)?;
     }
-    // Into the trace's own waylay output: built beside it, locked, then added in place.
-    let adding = match in_output {
-        true => Some(OutDir::prepare_as(
-            &into.canonicalize().map_err(|e| CliError::io(&into, e))?,
-            "the trace's folder",
-        )?),
-        false => None,
-    };
     let root = adding.as_ref().map_or_else(|| into.clone(), OutDir::root);
     let figures = run_figures(&root, format, "", &title, &[run])?;
     if let Some(d) = dir {

@@ -68,12 +68,12 @@ fn walk(dir: &Path) -> std::io::Result<Vec<(String, std::fs::FileType, PathBuf)>
 
 /// Writes the manifest of `dir`, which waylay has just filled: every regular file in it.
 pub fn record(dir: &Path) -> std::io::Result<()> {
-    std::fs::write(dir.join(MANIFEST), text_of(dir, HEADER)?)
+    std::fs::write(dir.join(MANIFEST), text_of(dir)?)
 }
 
-/// `head` and a line for every regular file below `dir`: the text of its manifest.
-fn text_of(dir: &Path, head: &str) -> std::io::Result<String> {
-    let mut text = format!("{head}\n");
+/// The text of the manifest of `dir`: the header and a line for every regular file below it.
+fn text_of(dir: &Path) -> std::io::Result<String> {
+    let mut text = format!("{HEADER}\n");
     for (rel, kind, path) in walk(dir)? {
         if !kind.is_file() {
             return Err(std::io::Error::other(format!("{rel} is not a regular file")));
@@ -86,23 +86,31 @@ fn text_of(dir: &Path, head: &str) -> std::io::Result<String> {
 
 /// Writes `text` as the manifest of `dir` in one rename, from the file `via` on the same file
 /// system outside `dir`: a run killed meanwhile leaves the old manifest or the new, whole.
-fn put(dir: &Path, text: &str, via: &Path) -> std::io::Result<()> {
+pub fn put(dir: &Path, text: &str, via: &Path) -> std::io::Result<()> {
     std::fs::write(via, text)?;
     std::fs::rename(via, dir.join(MANIFEST))
 }
 
 /// Lists in the manifest of the intact output `dir` the files below `incoming` too, under the
 /// same names, beside the versions it lists: while they move in one by one, `dir` holds only
-/// what its manifest lists. `via` as for [`put`].
-pub fn widen(dir: &Path, incoming: &Path, via: &Path) -> std::io::Result<()> {
+/// what its manifest lists. `via` as for [`put`]. Returns the manifest's text for once they
+/// are in (their lines, and its own for the files they do not replace), for [`put`] then:
+/// what `dir` held before is not hashed again.
+pub fn widen(dir: &Path, incoming: &Path, via: &Path) -> std::io::Result<String> {
     let old = std::fs::read_to_string(dir.join(MANIFEST))?;
-    let new = text_of(incoming, HEADER)?;
-    put(dir, &new.lines().skip(1).fold(old, |t, l| t + l + "\n"), via)
-}
-
-/// [`record`] for a folder in place, in one rename from `via` ([`put`]).
-pub fn rerecord(dir: &Path, via: &Path) -> std::io::Result<()> {
-    put(dir, &text_of(dir, HEADER)?, via)
+    let new = text_of(incoming)?;
+    let new_lines: Vec<&str> = new.lines().skip(1).collect();
+    let paths: Vec<String> = new_lines.iter().filter_map(|l| parse_line(l)).map(|e| e.path).collect();
+    let (mut during, mut after) = (old.clone(), format!("{HEADER}\n"));
+    for line in old.lines().skip(1).filter(|l| parse_line(l).is_some_and(|e| !paths.contains(&e.path))) {
+        after += &format!("{line}\n");
+    }
+    for line in new_lines {
+        during += &format!("{line}\n");
+        after += &format!("{line}\n");
+    }
+    put(dir, &during, via)?;
+    Ok(after)
 }
 
 fn parse(text: &str) -> Option<Vec<Entry>> {
@@ -214,14 +222,15 @@ mod tests {
         let dir = filled();
         let (incoming, via) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
         std::fs::write(incoming.path().join("trace.csv"), "t,x\n0,2\n").unwrap();
-        widen(dir.path(), incoming.path(), &via.path().join("next")).unwrap();
+        let after = widen(dir.path(), incoming.path(), &via.path().join("next")).unwrap();
         assert_eq!(verify(dir.path()), Ok(()), "as it was");
         std::fs::write(dir.path().join("trace.csv"), "t,x\n0,2\n").unwrap();
         assert_eq!(verify(dir.path()), Ok(()), "as it will be");
         std::fs::write(dir.path().join("trace.csv"), "t,x\n0,3\n").unwrap();
         assert_eq!(verify(dir.path()), Err("trace.csv was changed after waylay wrote it".into()));
-        // Written again, the manifest lists what is there, once.
-        rerecord(dir.path(), &via.path().join("next")).unwrap();
+        // Once the incoming version is in, the manifest lists what is there, once.
+        std::fs::write(dir.path().join("trace.csv"), "t,x\n0,2\n").unwrap();
+        put(dir.path(), &after, &via.path().join("next")).unwrap();
         let text = std::fs::read_to_string(dir.path().join(MANIFEST)).unwrap();
         assert_eq!(text.lines().filter(|l| l.ends_with(" trace.csv")).count(), 1);
         assert_eq!(verify(dir.path()), Ok(()));

@@ -11,7 +11,7 @@ mod out_dir;
 
 pub(crate) use file::refuse_unreadable;
 pub use file::{check_replaceable, write_new};
-pub use out_dir::{is_intact_output, OutDir};
+pub use out_dir::OutDir;
 
 use crate::error::{CliError, CliResult};
 use std::fs::File;
@@ -39,6 +39,11 @@ macro_rules! say {
 /// The prefix of every temporary file and folder: what a killed run leaves is recognisable.
 pub const TEMP_PREFIX: &str = ".waylay-partial-";
 
+/// The prefix of the temporary files and folders that become `name`: `.waylay-partial-NAME-`.
+pub(crate) fn temp_prefix(name: &std::ffi::OsStr) -> String {
+    format!("{TEMP_PREFIX}{}-", name.to_string_lossy())
+}
+
 pub(crate) fn parent_of(path: &Path) -> PathBuf {
     match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -53,9 +58,8 @@ pub fn temporary(path: &Path) -> CliResult<tempfile::NamedTempFile> {
     use std::os::unix::fs::PermissionsExt;
     let dir = parent_of(path);
     std::fs::create_dir_all(&dir).map_err(|e| CliError::io(&dir, e))?;
-    let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     tempfile::Builder::new()
-        .prefix(&format!("{TEMP_PREFIX}{name}-"))
+        .prefix(&temp_prefix(path.file_name().unwrap_or_default()))
         .permissions(std::fs::Permissions::from_mode(0o666))
         .tempfile_in(&dir)
         .map_err(|e| CliError::io(&dir, e))

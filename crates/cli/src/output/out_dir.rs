@@ -4,7 +4,7 @@
 //! manifest); a link, a file, or a folder with anything of the user's is refused.
 
 use super::manifest::{self, MANIFEST};
-use super::{parent_of, TEMP_PREFIX};
+use super::{parent_of, temp_prefix};
 use crate::error::{CliError, CliResult};
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -113,12 +113,30 @@ impl OutDir {
         if let Some(why) = refusal(target) {
             return Err(bad(why));
         }
+        Self::begin(target, what)
+    }
+
+    /// For a command that adds to the waylay output `dir` in place ([`OutDir::add_to_target`]):
+    /// `None` when `dir` is not an intact one (no manifest, or something it does not list), else
+    /// it prepared as [`OutDir::prepare_as`] would, without hashing it a second time.
+    pub fn into_intact(dir: &Path, what: &str) -> CliResult<Option<Self>> {
+        if !is_intact_output(dir) {
+            return Ok(None);
+        }
+        let target = dir.canonicalize().map_err(|e| CliError::io(dir, e))?;
+        Self::begin(&target, what).map(Some)
+    }
+
+    /// Locks `target`, a folder that may take the results, clears what killed runs for it
+    /// left, and starts the marked temporary folder beside it.
+    fn begin(target: &Path, what: &str) -> CliResult<Self> {
+        let bad = |why: String| CliError::Input(format!("{what} {}: {why}", target.display()));
         let name = target.file_name().ok_or_else(|| bad("names no folder".into()))?;
         let parent = parent_of(target);
         std::fs::create_dir_all(&parent).map_err(|e| bad(format!("cannot create its parent: {e}")))?;
         let lock_path = parent.join(format!(".{}.waylay-lock", name.to_string_lossy()));
         let lock = take_lock(&lock_path).map_err(bad)?;
-        let prefix = format!("{TEMP_PREFIX}{}-", name.to_string_lossy());
+        let prefix = temp_prefix(name);
         clear_leftovers(&parent, &prefix);
         let staging = tempfile::Builder::new()
             .prefix(&prefix)
@@ -245,14 +263,14 @@ impl OutDir {
             .map_err(io)?;
         mark(via.path()).map_err(io)?;
         let next = via.path().join(MANIFEST);
-        manifest::widen(target, built, &next).map_err(io)?;
+        let after = manifest::widen(target, built, &next).map_err(io)?;
         for e in std::fs::read_dir(built).map_err(io)? {
             let name = e.map_err(io)?.file_name();
             if name != STAGING_MARK {
                 std::fs::rename(built.join(&name), target.join(&name)).map_err(io)?;
             }
         }
-        manifest::rerecord(target, &next).map_err(io)?;
+        manifest::put(target, &after, &next).map_err(io)?;
         let (built, via) = (staging.keep(), via.keep());
         let _ = (remove_marked(&built), remove_marked(&via));
         Ok(())
@@ -312,9 +330,8 @@ impl Drop for OutDir {
     }
 }
 
-/// Whether `dir` is a waylay output folder that holds nothing else (for commands that add to
-/// one in place, as `plot` beside its trace).
-pub fn is_intact_output(dir: &Path) -> bool {
+/// Whether `dir` is a waylay output folder that holds nothing else.
+fn is_intact_output(dir: &Path) -> bool {
     std::fs::symlink_metadata(dir.join(MANIFEST)).is_ok() && manifest::verify(dir).is_ok()
 }
 
