@@ -83,15 +83,22 @@ fn is_one_of(name: &str, prefix: &str) -> bool {
 }
 
 /// Removes what killed runs left under `prefix` in `parent`: folders of this target that carry
-/// the mark.
+/// the mark, and empty ones (a run killed between making a folder and marking it, or between
+/// removing its mark and the folder); the caller holds the target's lock, so no run is
+/// building them.
 fn clear_leftovers(parent: &Path, prefix: &str) {
     let Ok(entries) = std::fs::read_dir(parent) else { return };
     for e in entries.flatten() {
-        let ours = is_one_of(&e.file_name().to_string_lossy(), prefix)
-            && e.file_type().is_ok_and(|t| t.is_dir())
-            && std::fs::symlink_metadata(e.path().join(STAGING_MARK)).is_ok_and(|m| m.is_file());
-        if ours {
+        let ours =
+            is_one_of(&e.file_name().to_string_lossy(), prefix) && e.file_type().is_ok_and(|t| t.is_dir());
+        if !ours {
+            continue;
+        }
+        if std::fs::symlink_metadata(e.path().join(STAGING_MARK)).is_ok_and(|m| m.is_file()) {
             let _ = remove_marked(&e.path());
+        } else {
+            // Only an empty folder goes: `remove_dir` refuses any other.
+            let _ = std::fs::remove_dir(e.path());
         }
     }
 }
@@ -250,19 +257,14 @@ impl OutDir {
     /// beside its trace), in place rather than swapped, since a shell may stand in it: the manifest lists
     /// both versions of each file replaced, the files built beside move in one rename each,
     /// then the manifest lists what is there. Each manifest comes by a rename from the marked
-    /// folder beside, so that a run killed at any moment leaves the target a folder that
-    /// verifies, and beside it only what the next run for it clears.
+    /// folder the files were built in, so that a run killed at any moment leaves the target a
+    /// folder that verifies, and beside it only what the next run for it clears.
     pub fn add_to_target(mut self) -> CliResult<()> {
         let Some(staging) = self.staging.take() else { return Ok(()) };
         let (built, target) = (staging.path(), self.target.as_path());
         let io = |e: std::io::Error| CliError::io(target, e);
-        let via = tempfile::Builder::new()
-            .prefix(&self.leftovers)
-            .rand_bytes(SUFFIX)
-            .tempdir_in(parent_of(target))
-            .map_err(io)?;
-        mark(via.path()).map_err(io)?;
-        let next = via.path().join(MANIFEST);
+        // Each manifest is written in the marked folder, then renamed into the target.
+        let next = built.join(MANIFEST);
         let after = manifest::widen(target, built, &next).map_err(io)?;
         for e in std::fs::read_dir(built).map_err(io)? {
             let name = e.map_err(io)?.file_name();
@@ -271,8 +273,7 @@ impl OutDir {
             }
         }
         manifest::put(target, &after, &next).map_err(io)?;
-        let (built, via) = (staging.keep(), via.keep());
-        let _ = (remove_marked(&built), remove_marked(&via));
+        let _ = remove_marked(&staging.keep());
         Ok(())
     }
 }
