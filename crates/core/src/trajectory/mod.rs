@@ -33,13 +33,18 @@ impl<T: Real, R: Trajectory<T> + ?Sized> Trajectory<T> for &R {
 /// The state of a point moving along a plane curve, from its position `(x, y)` (m) and its
 /// first and second time derivatives: `v = |r'|`, `theta = atan2(y', x')`,
 /// `w = (x' y'' - y' x'') / v^2`, `v' = (x' x'' + y' y'') / v`. Where `v = 0` the heading is
-/// `fallback_heading` and `w = v' = 0`.
+/// `fallback_heading` and `w = v' = 0`; where `v^2` underflows to 0 (`v` below about 1e-154 m/s
+/// in `f64`), `w = 0`: a turn rate is curvature times speed, and no path's curvature makes one
+/// of such a speed count.
 ///
 /// ```
 /// use waylay_core::trajectory::from_derivatives;
 /// // A unit circle at unit speed: v = 1, w = 1.
 /// let s = from_derivatives(1.0_f64, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0);
 /// assert!((s.v - 1.0).abs() < 1e-15 && (s.w - 1.0).abs() < 1e-15);
+/// // The same circle crawled along at 1e-200 m/s.
+/// let s = from_derivatives(1.0_f64, 0.0, 0.0, 1e-200, -1e-200, 0.0, 0.0);
+/// assert!(s.v == 1e-200 && s.w == 0.0 && s.pose.theta.is_finite());
 /// ```
 #[inline]
 pub fn from_derivatives<T: Real>(
@@ -56,7 +61,7 @@ pub fn from_derivatives<T: Real>(
         TargetState {
             pose: Pose::new(x, y, dy.atan2(dx)),
             v,
-            w: (dx * ddy - dy * ddx) / (v * v),
+            w: if v * v > T::ZERO { (dx * ddy - dy * ddx) / (v * v) } else { T::ZERO },
             accel: (dx * ddx + dy * ddy) / v,
         }
     } else {
