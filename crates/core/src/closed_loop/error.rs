@@ -35,6 +35,7 @@ impl fmt::Display for SimError {
                 write!(f, "the {quantity} turned non-finite at t = {time:.4} s")
             }
             Self::CommandBound { time, quantity, value, bound } => {
+                let bound = crate::spec::Num(*bound);
                 write!(f, "{quantity} = {value:.4e} left its bound +-{bound} at t = {time:.4} s")
             }
             Self::Finished => f.write_str("the run has reached its horizon"),
