@@ -19,7 +19,7 @@ const inViewport = () => page.evaluate(() => { const r = document.getElementById
 test('a wrong type is located at its key, in a box visible at 1366x768', async () => {
   await page.evaluate(() => window.scrollTo(0, 0));
   await setToml(page, fast(), 'my-robot.toml');
-  assert.match(await errorText(), /^error: my-robot\.toml:21:6: controller\.g1: "fast" is not accepted: expected a finite number >= 0 \(1\/s\)$/);
+  assert.match(await errorText(), /^error: my-robot\.toml:21:6: controller\.g1: "fast" is not accepted: expected a number in \[0, 1e6\] \(1\/s\)$/);
   assert.equal(await inViewport(), true);
   // The controls that need a valid scenario are disabled, and say so by being disabled.
   for (const id of ['control', 'plant-set', 'compare-set']) assert.equal(await page.$eval(`#${id}`, (e) => e.disabled), true, id);

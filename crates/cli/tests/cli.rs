@@ -316,7 +316,8 @@ fn bad_input_exits_2_naming_line_and_key() {
 fn a_run_that_fails_exits_1() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("diverge.toml");
-    std::fs::write(&f, "[reference]\nkind = \"line\"\nspeed = 1e307\n").unwrap();
+    // A plant a million times lighter than the model the torques are computed for.
+    std::fs::write(&f, "[plant]\nmass_scale = 1e-6\n").unwrap();
     let out = run(&["simulate", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("non-finite at t ="));

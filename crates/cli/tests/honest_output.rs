@@ -1,5 +1,5 @@
-//! What the binary prints is true: a run whose metrics overflow `f64` fails instead of printing
-//! `inf`, `--json` is JSON even when linked C code prints, help to a full disk is an error, and
+//! What the binary prints is true: a run that overflows `f64` fails instead of printing `inf`,
+//! a value that would overflow one is refused before it runs, `--json` is JSON even when linked C code prints, help to a full disk is an error, and
 //! a tune that found only costly positions says so instead of claiming that every run failed.
 
 use serde_json::Value;
@@ -28,40 +28,62 @@ fn edited(dir: &Path, from: &str, to: &str) -> PathBuf {
     p
 }
 
+/// The paper's scenario with a plant a million times lighter than the controller's model: the
+/// torques computed for the model throw it about until its pose overflows.
+fn too_light(dir: &Path) -> PathBuf {
+    let p = dir.join("light.toml");
+    std::fs::write(&p, paper() + "\n[plant]\nmass_scale = 1e-6\n").unwrap();
+    p
+}
+
 #[test]
-fn a_run_whose_metrics_overflow_fails_and_says_which() {
+fn a_run_that_overflows_fails_and_says_which_quantity_and_when() {
     let dir = tempfile::tempdir().unwrap();
-    let cases = [
-        ("g1 = 13.1741", "g1 = 1e300", "the tracking error's integrals turned non-finite"),
-        ("[robot]\n", "[robot]\nmass = 1e300\n", "the torque energy turned non-finite"),
-        ("radius = 4.0", "radius = 1e300", "non-finite"),
-        ("[robot]\n", "[robot]\nwheel_radius = 1e300\n", "non-finite"),
-        ("[robot]\n", "[robot]\ninertia = 1e300\n", "non-finite"),
-        ("[robot]\n", "[robot]\nhalf_track = 1e-300\n", "non-finite"),
-        ("[robot]\n", "[robot]\ninitial_velocity = [1e300, 0.0]\n", "non-finite"),
-        ("initial_pose = [6.0, 2.0", "initial_pose = [1e300, 2.0", "non-finite"),
-    ];
-    for (from, to, message) in cases {
-        let p = edited(dir.path(), from, to);
-        for json in [false, true] {
-            let mut args = vec!["simulate", p.to_str().unwrap()];
-            args.extend(json.then_some("--json"));
-            let o = waylay(&args);
-            assert_eq!(o.status.code(), Some(1), "{to}: {}", stderr(&o));
-            assert!(stderr(&o).contains(message), "{to}: {}", stderr(&o));
-            let out = String::from_utf8_lossy(&o.stdout);
-            assert!(!out.contains("inf") && !out.contains("NaN") && !out.contains("null"), "{to}: {out}");
-        }
+    let p = too_light(dir.path());
+    for json in [false, true] {
+        let mut args = vec!["simulate", p.to_str().unwrap()];
+        args.extend(json.then_some("--json"));
+        let o = waylay(&args);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("the run failed: the pose turned non-finite at t = 0.0650 s"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
     }
 }
 
 #[test]
-fn a_sweep_over_huge_starts_counts_failed_runs_and_draws_its_figures() {
+fn values_beyond_a_physical_magnitude_are_refused_before_any_run() {
+    let dir = tempfile::tempdir().unwrap();
+    // Each of these overflowed a run's first step (a torque R m K (v_c - v), a wheel speed
+    // v / R) or its metrics, and failed without naming the value that did it.
+    let cases = [
+        ("g1 = 13.1741", "g1 = 1e300", "controller.g1: 1e300 is not accepted: expected a number in [0, 1e6] (1/s)"),
+        ("[robot]\n", "[robot]\nmass = 1e300\n", "robot.mass: 1e300 is not accepted: expected a number in [1e-6, 1e6] (kg)"),
+        ("radius = 4.0", "radius = 1e300", "reference.radius: 1e300 is not accepted: expected a number in [1e-6, 1e6] (m)"),
+        ("[robot]\n", "[robot]\nhalf_track = 1e-300\n", "robot.half_track: 1e-300 is not accepted"),
+        ("[robot]\n", "[robot]\ninitial_velocity = [1e300, 0.0]\n", "robot.initial_velocity: [1e300, 0] is not accepted: expected 2 numbers, each a number in [-1e6, 1e6]"),
+        ("initial_pose = [6.0, 2.0", "initial_pose = [1e300, 2.0", "robot.initial_pose: "),
+    ];
+    for (from, to, message) in cases {
+        let p = edited(dir.path(), from, to);
+        let o = waylay(&["simulate", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{to}: {}", stderr(&o));
+        assert!(stderr(&o).contains("s.toml:"), "the line is named: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{to}");
+    }
+}
+
+#[test]
+fn a_sweep_over_plants_too_light_counts_failed_runs_and_draws_its_figures() {
     let dir = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let text = std::fs::read_to_string(root.join("scenarios/sweep-paper-circle.toml")).unwrap();
     let text = text
-        .replace("start_x = [-8.0, 8.0]", "start_x = [-1e300, 1e300]")
+        .replace("mass_scale = [0.8, 1.3]", "mass_scale = [1e-6, 2e-6]")
         .replace("cases = 2000", "cases = 6");
     let p = dir.path().join("sweep.toml");
     std::fs::write(&p, text).unwrap();
@@ -158,13 +180,12 @@ fn small_energies_keep_their_digits() {
 #[test]
 fn compare_and_landscape_on_overflowing_runs_say_so() {
     let dir = tempfile::tempdir().unwrap();
-    let p = edited(dir.path(), "g1 = 13.1741", "g1 = 1e300");
+    let p = too_light(dir.path());
     let o = waylay(&["compare", p.to_str().unwrap(), "--json"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("turned non-finite"), "{}", stderr(&o));
     assert!(o.stdout.is_empty(), "{}", String::from_utf8_lossy(&o.stdout));
 
-    let p = edited(dir.path(), "[robot]\n", "[robot]\nmass = 1e300\n");
     let out = dir.path().join("landscape");
     let o = waylay(&[
         "landscape",

@@ -126,7 +126,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[sweep]\nreferences = [{ kind = \"circle\", radius = -1.0 }]\n", "sweep.references[0].radius", ":2:"),
     ("[sweep]\nbogus = 1\n", "sweep.bogus: unknown key", ":2:1"),
     // Locations: at the value, under its own key.
-    ("[controller]\ng1 = \"fast\"\n", "controller.g1: \"fast\" is not accepted: expected a finite number >= 0 (1/s)", ":2:6"),
+    ("[controller]\ng1 = \"fast\"\n", "controller.g1: \"fast\" is not accepted: expected a number in [0, 1e6] (1/s)", ":2:6"),
     ("[robot]\nmass = nan\ninertia = 3.0\n", "robot.mass: NaN is not accepted", ":2:8"),
     ("[robot]\nmass = 4.5\ninertia = nan\n", "robot.inertia: NaN is not accepted", ":3:11"),
     ("[tune.swarm]\nself_weight = \"a lot\"\n", "tune.swarm.self_weight", ":2:15"),
@@ -139,7 +139,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("name = 5\n", "name: 5 is not accepted", ":1:8"),
     ("name = \"a\\u0007b\"\n", "name: \"a\\u{7}b\" is not accepted", ":1:8"),
     ("[heading]\nstrategy = \"lineofsight\"\n", "heading.strategy: \"lineofsight\" is not accepted: expected one of \"reference\", \"line_of_sight\", \"intercept\", \"pure_pursuit\" or \"proportional_navigation\"", ":2:12"),
-    ("[robot]\nplatform_mass = 9.0\n", "robot.platform_mass: 9 is not accepted: expected 0 < platform_mass <= mass (kg); mass = 4.5 kg", ":2:17"),
+    ("[robot]\nplatform_mass = 9.0\n", "robot.platform_mass: 9 is not accepted: expected at most mass (4.5 kg)", ":2:17"),
     ("[reference]\nkind = \"profile\"\nknots = [[1, 1, 0]]\n", "reference.knots[0].t", ":3:"),
     ("[reference]\nkind = \"profile\"\nknots = [[0, 1, 0], [0, 2, 0]]\n", "reference.knots[1].t", ":3:"),
     ("[reference]\nkind = \"spline\"\nwaypoints = [[0, 0]]\n", "reference.waypoints", ":3:"),
@@ -406,7 +406,7 @@ fn a_tune_in_which_every_run_fails_writes_nothing_and_exits_1() {
     // A command bound no run can keep: every evaluation fails.
     let text = paper().replace("horizon = 10.0", "horizon = 0.5")
         + "\n[tune.swarm]\nmax_iterations = 2\nswarm_size = 4\n";
-    std::fs::write(&f, text.replace("seed = 1", "seed = 1\ncommand_bound_v = 1e-9")).unwrap();
+    std::fs::write(&f, text.replace("seed = 1", "seed = 1\ncommand_bound_v = 1e-6")).unwrap();
     let out = dir.path().join("out");
     let o = run(&["tune", f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));

@@ -42,7 +42,7 @@ def test_bad_scenarios_raise_scenario_error_with_the_clis_message(tmp_path, cli)
     with pytest.raises(waylay.ScenarioError) as e:
         waylay.loads("[robot]\nmass = -4.5\n", name="my.toml")
     assert (e.value.file, e.value.line, e.value.column, e.value.key) == ("my.toml", 2, 8, "robot.mass")
-    assert str(e.value) == "my.toml:2:8: robot.mass: -4.5 is not accepted: expected a finite number > 0 (kg)"
+    assert str(e.value) == "my.toml:2:8: robot.mass: -4.5 is not accepted: expected a number in [1e-6, 1e6] (kg)"
     bad = tmp_path / "bad.toml"
     bad.write_text("[robot]\nmass = -4.5\n")
     out = subprocess.run([cli, "validate", bad], capture_output=True, text=True)

@@ -27,7 +27,8 @@ pub enum Ty {
     },
     /// Exactly `len` numbers, each accepted by the `Accepted`.
     Point(usize, Accepted),
-    /// A list of at most `max` arrays of exactly `len` finite numbers.
+    /// A list of at most `max` arrays of exactly `len` numbers, each in `[-1e6, 1e6]`
+    /// ([`Accepted::SignedMagnitude`]: points, poses, knots).
     Points {
         /// Numbers per entry.
         len: usize,
@@ -111,7 +112,10 @@ impl Key {
             }
             Ty::Point(n, a) => format!("{n} numbers, each {a}{unit}"),
             Ty::Points { len, max } => {
-                format!("a list of at most {max} arrays of {len} finite numbers{unit}")
+                format!(
+                    "a list of at most {max} arrays of {len} numbers, each {}{unit}",
+                    Accepted::SignedMagnitude
+                )
             }
             Ty::Interval(a) => format!("[min, max] with min <= max, each {a}{unit}"),
             Ty::Choices { of, max } => format!("a list of at most {max} distinct names out of {}", list(of)),

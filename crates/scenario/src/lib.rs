@@ -13,7 +13,7 @@
 //! assert_eq!(f.scenario.closed_loop.model.mass, 5.0);
 //! assert_eq!(f.scenario.closed_loop.controller.name(), "backstepping");
 //! let e = waylay_scenario::load_str("my.toml", "[robot]\nmass = -4.5\n").unwrap_err();
-//! assert_eq!(e.to_string(), "my.toml:2:8: robot.mass: -4.5 is not accepted: expected a finite number > 0 (kg)");
+//! assert_eq!(e.to_string(), "my.toml:2:8: robot.mass: -4.5 is not accepted: expected a number in [1e-6, 1e6] (kg)");
 //! ```
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

@@ -7,6 +7,7 @@ use crate::key::{list, Key, Ty};
 use std::cell::RefCell;
 use toml_edit::{Item, TableLike, Value};
 use waylay_core::spec::Num;
+use waylay_core::Accepted;
 
 /// The text being read and the name it is reported under.
 #[derive(Clone, Copy, Debug)]
@@ -356,11 +357,16 @@ impl<'a> Table<'a> {
         let mut out = Vec::with_capacity(a.len());
         for (i, entry) in a.iter().enumerate() {
             let at = entry.span().map(|s| s.start);
-            let xs = self.numbers(key, entry, len, f64::is_finite).map_err(|_| {
+            let signed = Accepted::SignedMagnitude;
+            let xs = self.numbers(key, entry, len, |x| signed.contains(x)).map_err(|_| {
                 self.src.error(
                     at,
                     &format!("{}[{i}]", self.key_path(key.name)),
-                    format!("{} is not accepted: expected {len} finite numbers{}", shown(entry), unit(key)),
+                    format!(
+                        "{} is not accepted: expected {len} numbers, each {signed}{}",
+                        shown(entry),
+                        unit(key)
+                    ),
                 )
             })?;
             out.push(xs.try_into().map_err(|_| self.reject(key, &shown(entry)))?);

@@ -84,10 +84,10 @@ fn json(key: &Key, typical: Option<[f64; 2]>) -> KeyJson {
     use waylay_core::Accepted as A;
     let (kind, min, max, choices) = match key.ty {
         Ty::Num(a) => {
-            let (lo, hi) = match a {
-                A::Finite => (None, None),
-                A::NonNegative | A::Positive => (Some(0.0), None),
-                A::Between(lo, hi) => (Some(lo), Some(hi)),
+            let (lo, hi) = match (a, a.range()) {
+                (_, Some((lo, hi))) => (Some(lo), Some(hi)),
+                (A::NonNegative | A::Positive, None) => (Some(0.0), None),
+                _ => (None, None),
             };
             ("number", lo, hi, vec![])
         }

@@ -81,7 +81,7 @@ fn the_estimator_section_is_read_and_its_keys_refused_without_it() {
         ),
         (
             "[estimator]\nkind = \"ekf\"\ntorque_std = -1\n",
-            "estimator.torque_std: -1 is not accepted: expected a number in [0, 1000000]",
+            "estimator.torque_std: -1 is not accepted: expected a number in [0, 1e6]",
         ),
         (
             "[estimator]\nkind = \"ekf\"\nradius_scale_std = 2\n",

@@ -112,7 +112,7 @@ law_params! {
             "k1",
             "1/s",
             Some(paper::BACKSTEPPING_K[0]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             [0.0, 20.0],
             "k_1 of v_c = k_1 V_x + v_d cos(theta_e), eq. 22 (Table 2)",
         ) => |c| Some(c.k1), |c, v| c.k1 = v;
@@ -120,7 +120,7 @@ law_params! {
             "k2",
             "1/m^2",
             Some(paper::BACKSTEPPING_K[1]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             [0.0, 20.0],
             "k_2 of w_c = w_d + k_2 v_d y_e + k_3 v_d sin(theta_e), eq. 22 (Table 2)",
         ) => |c| Some(c.k2), |c, v| c.k2 = v;
@@ -128,7 +128,7 @@ law_params! {
             "k3",
             "1/m",
             Some(paper::BACKSTEPPING_K[2]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             [0.0, 20.0],
             "k_3 of eq. 22 (Table 2)",
         ) => |c| Some(c.k3), |c, v| c.k3 = v;
@@ -136,7 +136,7 @@ law_params! {
             "a",
             "1/s",
             Some(paper::BACKSTEPPING_GAINS.intercept.gains[0]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             paper::GAIN_BOUNDS,
             "decay A of the shunting model, eq. 23 (Table 6, theta_TVR)",
         ) => |c| Some(c.shunting.a), |c, v| c.shunting.a = v;
@@ -144,7 +144,7 @@ law_params! {
             "b",
             "m",
             Some(paper::BACKSTEPPING_GAINS.intercept.gains[1]),
-            Accepted::Positive,
+            Accepted::Magnitude,
             paper::GAIN_BOUNDS,
             "upper bound B of V_x in the shunting model, eq. 23 (Table 6, B = D)",
         ) => |c| Some(c.shunting.b), |c, v| c.shunting.b = v;
@@ -152,7 +152,7 @@ law_params! {
             "d",
             "m",
             None,
-            Accepted::Positive,
+            Accepted::Magnitude,
             paper::GAIN_BOUNDS,
             "lower bound D of V_x, eq. 23; equal to B unless given",
         ) => |c| Some(c.shunting.d), |c, v| c.shunting.d = v;

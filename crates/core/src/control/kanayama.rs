@@ -45,7 +45,7 @@ law_params! {
             "kx",
             "1/s",
             Some(paper::BACKSTEPPING_K[0]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             [0.0, 20.0],
             "K_x of v_c = v_d cos(theta_e) + K_x x_e",
         ) => |c| Some(c.kx), |c, v| c.kx = v;
@@ -53,7 +53,7 @@ law_params! {
             "ky",
             "1/m^2",
             Some(paper::BACKSTEPPING_K[1]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             [0.0, 80.0],
             "K_y of w_c = w_d + v_d (K_y y_e + K_theta sin(theta_e))",
         ) => |c| Some(c.ky), |c, v| c.ky = v;
@@ -61,7 +61,7 @@ law_params! {
             "ktheta",
             "1/m",
             Some(paper::BACKSTEPPING_K[2]),
-            Accepted::NonNegative,
+            Accepted::MagnitudeOrZero,
             [0.0, 40.0],
             "K_theta of w_c",
         ) => |c| Some(c.ktheta), |c, v| c.ktheta = v;

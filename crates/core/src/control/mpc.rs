@@ -170,7 +170,7 @@ law_params! {
             "v_max",
             "m/s",
             None,
-            Accepted::Positive,
+            Accepted::Magnitude,
             [0.1, 20.0],
             "largest |v_c|; default: the wheel-speed limit times R, none without",
         ) => |c| c.limits.v, |c, v| c.limits.v = Some(v);
@@ -178,7 +178,7 @@ law_params! {
             "w_max",
             "rad/s",
             None,
-            Accepted::Positive,
+            Accepted::Magnitude,
             [0.1, 100.0],
             "largest |w_c|; default: the wheel-speed limit times R / L",
         ) => |c| c.limits.w, |c, v| c.limits.w = Some(v);
@@ -186,7 +186,7 @@ law_params! {
             "accel_max",
             "m/s^2",
             None,
-            Accepted::Positive,
+            Accepted::Magnitude,
             [0.1, 100.0],
             "largest |v_c'|; default: 2 T_max / (m R) from the torque limit",
         ) => |c| c.limits.accel, |c, v| c.limits.accel = Some(v);
@@ -194,7 +194,7 @@ law_params! {
             "alpha_max",
             "rad/s^2",
             None,
-            Accepted::Positive,
+            Accepted::Magnitude,
             [0.1, 500.0],
             "largest |w_c'|; default: 2 L T_max / (R I) from the torque limit",
         ) => |c| c.limits.alpha, |c, v| c.limits.alpha = Some(v);

@@ -112,23 +112,23 @@ const SINGULARITY_MARGIN: f64 = 0.05;
 law_params! {
     /// The parameters of eqs. 19-21: name, unit, default (Tables 2 and 3), accepted range.
     SlidingMode, "sliding_mode" {
-        spec("g1", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[0]), Accepted::NonNegative, paper::GAIN_BOUNDS,
+        spec("g1", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[0]), Accepted::MagnitudeOrZero, paper::GAIN_BOUNDS,
             "switching gain g_1 of G = diag(g_1, g_2), eq. 21 (Table 3, theta_TVR)") => |c| Some(c.g1), |c, v| c.g1 = v;
-        spec("g2", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[1]), Accepted::NonNegative, paper::GAIN_BOUNDS,
+        spec("g2", "1/s", Some(paper::SLIDING_MODE_GAINS.intercept.gains[1]), Accepted::MagnitudeOrZero, paper::GAIN_BOUNDS,
             "switching gain g_2 of eq. 21 (Table 3, theta_TVR)") => |c| Some(c.g2), |c, v| c.g2 = v;
-        spec("phi", "", Some(paper::SLIDING_MODE_CONSTANTS.phi), Accepted::Positive, [0.05, 2.0],
+        spec("phi", "", Some(paper::SLIDING_MODE_CONSTANTS.phi), Accepted::Magnitude, [0.05, 2.0],
             "boundary layer phi of sat(sigma*), eq. 21 (Table 2)") => |c| Some(c.phi), |c, v| c.phi = v;
-        spec("lambda1", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda1), Accepted::Positive, [0.1, 10.0],
+        spec("lambda1", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda1), Accepted::Magnitude, [0.1, 10.0],
             "lambda_1 of sigma_1 = lambda_1 x_e, eq. 20 (Table 2)") => |c| Some(c.lambda1), |c, v| c.lambda1 = v;
-        spec("lambda2", "1/m", Some(paper::SLIDING_MODE_CONSTANTS.lambda2), Accepted::NonNegative, [0.0, 10.0],
+        spec("lambda2", "1/m", Some(paper::SLIDING_MODE_CONSTANTS.lambda2), Accepted::MagnitudeOrZero, [0.0, 10.0],
             "fixed lambda_2 of sigma_2 = lambda_2 y_e + lambda_3 theta_e, eq. 20 (Table 2)") => |c| match c.lambda2 { Lambda2::Fixed(l) => Some(l), Lambda2::StateDependent { .. } => None },
             |c, v| c.lambda2 = Lambda2::Fixed(v);
-        spec("lambda3", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda3), Accepted::Positive, [0.1, 10.0],
+        spec("lambda3", "", Some(paper::SLIDING_MODE_CONSTANTS.lambda3), Accepted::Magnitude, [0.1, 10.0],
             "lambda_3 of sigma_2, eq. 20 (Table 2)") => |c| Some(c.lambda3), |c, v| c.lambda3 = v;
         spec("kappa", "", Some(1.0), Accepted::Between(0.0, 1.0), [0.0, 1.0],
             "k of the state-dependent lambda_2 = lambda_3 k / (|x_e| + 1) (the paper's condition)") => |c| match c.lambda2 { Lambda2::StateDependent { kappa } => Some(kappa), Lambda2::Fixed(_) => None },
             |c, v| c.lambda2 = Lambda2::StateDependent { kappa: v };
-        spec("singularity_margin", "m", Some(SINGULARITY_MARGIN), Accepted::Positive, [0.01, 0.5],
+        spec("singularity_margin", "m", Some(SINGULARITY_MARGIN), Accepted::Magnitude, [0.01, 0.5],
             "smallest |lambda_2 x_e + lambda_3| the inversion of B_0sigma uses (det B_0sigma = lambda_1 times it)") => |c| Some(c.singularity_margin), |c, v| c.singularity_margin = v;
     }
     aliases {}

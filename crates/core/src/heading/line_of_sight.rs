@@ -19,7 +19,7 @@ impl<T> LineOfSight<T> {
         "blend_radius",
         "m",
         None,
-        crate::Accepted::NonNegative,
+        crate::Accepted::MagnitudeOrZero,
         [0.0, 1.0],
         "radius eps of the blend to theta_r as the target is reached; none unless given",
     )];

@@ -106,7 +106,7 @@ impl<T> PurePursuit<T> {
             "lookahead",
             "m",
             Some(LOOKAHEAD),
-            crate::Accepted::Positive,
+            crate::Accepted::Magnitude,
             [0.05, 5.0],
             "pure pursuit: the carrot is the first point of the path at least this far from the robot (Nav2's lookahead_dist)",
         ),

@@ -1,6 +1,6 @@
 //! Physical parameters of the robot (the paper's Table 1 and the symbols of eq. 8).
 
-use crate::Real;
+use crate::{Accepted, Real};
 
 /// Physical parameters of a differential-drive robot, the symbols of eq. 8.
 ///
@@ -58,30 +58,17 @@ impl<T: Real> RobotParams<T> {
         self.inertia + T::TWO * self.half_track.sq() * self.wheel_inertia / self.wheel_radius.sq()
     }
 
-    /// Checks that every parameter is finite and physical (lengths, masses and inertias positive,
-    /// `I_w >= 0`, `0 < m_c <= m`); returns the first offending field.
+    /// Checks that every parameter is a physical magnitude ([`RobotField::accepted`]: lengths,
+    /// masses and inertias in `[1e-6, 1e6]`, `I_w` in `[0, 1e6]`, `d` in `[-1e6, 1e6]`, and
+    /// `m_c <= m`); returns the first offending field.
     pub fn check(&self) -> Result<(), RobotField> {
-        let pos = |x: T| x.is_finite() && x > T::ZERO;
-        if !pos(self.half_track) {
-            return Err(RobotField::HalfTrack);
+        for field in RobotField::ALL {
+            if !field.accepted().contains(field.of(self).to_f64()) {
+                return Err(field);
+            }
         }
-        if !pos(self.wheel_radius) {
-            return Err(RobotField::WheelRadius);
-        }
-        if !pos(self.mass) {
-            return Err(RobotField::Mass);
-        }
-        if !pos(self.platform_mass) || self.platform_mass > self.mass {
+        if self.platform_mass > self.mass {
             return Err(RobotField::PlatformMass);
-        }
-        if !pos(self.inertia) {
-            return Err(RobotField::Inertia);
-        }
-        if !self.wheel_inertia.is_finite() || self.wheel_inertia < T::ZERO {
-            return Err(RobotField::WheelInertia);
-        }
-        if !self.com_offset.is_finite() {
-            return Err(RobotField::ComOffset);
         }
         Ok(())
     }
@@ -107,6 +94,17 @@ pub enum RobotField {
 }
 
 impl RobotField {
+    /// Every field, in the order [`RobotParams::check`] checks them.
+    pub const ALL: [Self; 7] = [
+        Self::HalfTrack,
+        Self::WheelRadius,
+        Self::Mass,
+        Self::PlatformMass,
+        Self::Inertia,
+        Self::WheelInertia,
+        Self::ComOffset,
+    ];
+
     /// The field's name in [`RobotParams`].
     pub const fn name(self) -> &'static str {
         match self {
@@ -120,14 +118,35 @@ impl RobotField {
         }
     }
 
-    /// What [`RobotParams::check`] accepts for it.
-    pub const fn accepted(self) -> &'static str {
+    /// The range [`RobotParams::check`] accepts it in, in its unit ([`RobotField::unit`]);
+    /// `platform_mass` must also be at most `mass`.
+    pub const fn accepted(self) -> Accepted {
         match self {
-            Self::PlatformMass => "0 < platform_mass <= mass (kg)",
-            Self::WheelInertia => "finite and >= 0 (kg m^2)",
-            Self::ComOffset => "finite (m)",
-            _ => "finite and > 0",
+            Self::WheelInertia => Accepted::MagnitudeOrZero,
+            Self::ComOffset => Accepted::SignedMagnitude,
+            _ => Accepted::Magnitude,
         }
+    }
+
+    /// Its unit.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Self::HalfTrack | Self::WheelRadius | Self::ComOffset => "m",
+            Self::Mass | Self::PlatformMass => "kg",
+            Self::Inertia | Self::WheelInertia => "kg m^2",
+        }
+    }
+
+    /// What [`RobotParams::check`] accepts for it, in words with its unit.
+    pub fn describe(self) -> impl core::fmt::Display {
+        struct Described(RobotField);
+        impl core::fmt::Display for Described {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                let also = if self.0 == RobotField::PlatformMass { ", at most mass" } else { "" };
+                write!(f, "{}{also} ({})", self.0.accepted(), self.0.unit())
+            }
+        }
+        Described(self)
     }
 
     /// Its value in `p`.

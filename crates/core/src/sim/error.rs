@@ -35,6 +35,16 @@ pub(crate) fn listed(values: &[f64]) -> String {
     std::format!("[{}]", shown.join(", "))
 }
 
+/// Whether each of `values` is a signed physical magnitude ([`crate::Accepted::SignedMagnitude`]),
+/// or the error for `field` that lists them.
+pub(crate) fn signed_magnitudes(field: Field, values: &[f64]) -> Result<(), ScenarioError> {
+    let signed = crate::Accepted::SignedMagnitude;
+    if values.iter().all(|x| signed.contains(*x)) {
+        return Ok(());
+    }
+    Err(ScenarioError::new(field, listed(values), std::format!("numbers, each {signed}")))
+}
+
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} = {} is not accepted: expected {}", self.field, self.value, self.accepted)

@@ -28,7 +28,7 @@ pub struct VelocityProfile<T> {
     grid: Vec<Pose<T>>,
 }
 
-/// Knots of increasing finite times, the first at `t = 0`, and a finite start.
+/// Knots of increasing times, the first at `t = 0`, and a start, each number in `[-1e6, 1e6]`.
 fn check_knots<T: Real>(knots: &[ProfileKnot<T>], start: &Pose<T>) -> Result<(), ScenarioError> {
     let Some(first) = knots.first() else {
         return Err(ScenarioError::new(
@@ -56,18 +56,11 @@ fn check_knots<T: Real>(knots: &[ProfileKnot<T>], start: &Pose<T>) -> Result<(),
         }
     }
     for (i, k) in knots.iter().enumerate() {
-        if !(k.t.is_finite() && k.v.is_finite() && k.w.is_finite()) {
-            return Err(ScenarioError::new(
-                Field::Reference(ReferenceField::Knots(Some(i))),
-                super::error::listed(&[k.t.to_f64(), k.v.to_f64(), k.w.to_f64()]),
-                "finite numbers",
-            ));
-        }
+        let knot = [k.t.to_f64(), k.v.to_f64(), k.w.to_f64()];
+        super::error::signed_magnitudes(Field::Reference(ReferenceField::Knots(Some(i))), &knot)?;
     }
-    if !start.is_finite() {
-        let shown = super::error::listed(&[start.x.to_f64(), start.y.to_f64(), start.theta.to_f64()]);
-        return Err(ScenarioError::new(Field::Reference(ReferenceField::Start), shown, "finite numbers"));
-    }
+    let pose = [start.x.to_f64(), start.y.to_f64(), start.theta.to_f64()];
+    super::error::signed_magnitudes(Field::Reference(ReferenceField::Start), &pose)?;
     Ok(())
 }
 

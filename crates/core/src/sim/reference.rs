@@ -2,7 +2,7 @@
 
 use super::{Field, ReferenceField, ScenarioError, SplinePath, VelocityProfile};
 use crate::trajectory::{AnalyticTrajectory, Trajectory};
-use crate::{Real, TargetState};
+use crate::{Accepted, Real, TargetState};
 
 /// A reference trajectory: analytic (no_std) or one that needs allocation.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,13 +55,14 @@ impl<T: Real> Reference<T> {
         }
     }
 
-    /// Checks the parameters: each finite, and a length, a radius or a period > 0. A profile
+    /// Checks the parameters: each in `[-1e6, 1e6]`, and a length, a radius or a period in
+    /// `[1e-6, 1e6]` ([`Accepted`]'s physical magnitudes). A profile
     /// and a spline are checked when built.
     pub fn check(&self) -> Result<(), ScenarioError> {
         use AnalyticTrajectory as A;
         use ReferenceField as F;
         let Self::Analytic(path) = self else { return Ok(()) };
-        let (finite, positive): (Values<'_, T>, Values<'_, T>) = match path {
+        let (signed, magnitudes): (Values<'_, T>, Values<'_, T>) = match path {
             A::Circle(c) => (
                 &[
                     (F::CenterX, c.center_x),
@@ -92,17 +93,19 @@ impl<T: Real> Reference<T> {
                 ],
                 &[(F::Period, s.period)],
             ),
-            A::Stationary(s) if !s.pose.is_finite() => {
-                let shown = super::error::listed(&[s.pose.x, s.pose.y, s.pose.theta].map(Real::to_f64));
-                return Err(ScenarioError::new(Field::Reference(F::Pose), shown, "finite numbers"));
+            A::Stationary(s) => {
+                let pose = [s.pose.x, s.pose.y, s.pose.theta].map(Real::to_f64);
+                return super::error::signed_magnitudes(Field::Reference(F::Pose), &pose);
             }
-            A::Stationary(_) => (&[], &[]),
         };
-        if let Some((f, x)) = finite.iter().find(|(_, x)| !x.is_finite()) {
-            return Err(ScenarioError::new(Field::Reference(*f), x, "a finite number"));
-        }
-        match positive.iter().find(|(_, x)| !(x.is_finite() && *x > T::ZERO)) {
-            Some((f, x)) => Err(ScenarioError::new(Field::Reference(*f), x, "finite and > 0")),
+        let first_not = |values: Values<'_, T>, accepted: Accepted| {
+            let (f, x) = values.iter().find(|(_, x)| !accepted.contains(x.to_f64()))?;
+            Some(ScenarioError::new(Field::Reference(*f), x, format!("{accepted}")))
+        };
+        match first_not(signed, Accepted::SignedMagnitude)
+            .or_else(|| first_not(magnitudes, Accepted::Magnitude))
+        {
+            Some(e) => Err(e),
             None => Ok(()),
         }
     }

@@ -3,7 +3,7 @@
 use super::{Field, Reference, ScenarioError, TargetSensing};
 use crate::closed_loop::{LoopConfig, PlantKind, MAX_STEPS};
 use crate::trajectory::{AnalyticTrajectory, Circle};
-use crate::{HeadingStrategy, Parameters, Real};
+use crate::{Accepted, HeadingStrategy, Parameters, Real};
 
 /// Seeded Gaussian measurement noise on the pose the controller sees.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -163,7 +163,7 @@ impl<T: Real> Scenario<T> {
             [(Field::Model, &self.closed_loop.model), (Field::Plant, &self.closed_loop.plant)];
         for (of, p) in robots {
             if let Err(field) = p.check() {
-                return Err(ScenarioError::new(of(field), field.of(p), field.accepted()));
+                return Err(ScenarioError::new(of(field), field.of(p), format!("{}", field.describe())));
             }
         }
         Ok(())
@@ -182,14 +182,9 @@ impl<T: Real> Scenario<T> {
             positive(Field::WheelSpeedLimit, w, "rad/s")?;
         }
         let (p, v) = (&c.initial.pose, &c.initial.velocity);
-        if !p.is_finite() {
-            let value = super::error::listed(&[p.x.to_f64(), p.y.to_f64(), p.theta.to_f64()]);
-            return Err(ScenarioError::new(Field::InitialPose, value, "finite numbers"));
-        }
-        if !v.is_finite() {
-            let value = super::error::listed(&[v.v.to_f64(), v.w.to_f64()]);
-            return Err(ScenarioError::new(Field::InitialVelocity, value, "finite"));
-        }
+        let pose = [p.x.to_f64(), p.y.to_f64(), p.theta.to_f64()];
+        super::error::signed_magnitudes(Field::InitialPose, &pose)?;
+        super::error::signed_magnitudes(Field::InitialVelocity, &[v.v.to_f64(), v.w.to_f64()])?;
         c.controller.check().map_err(|e| match e {
             crate::ParamError::OutOfRange { name, value, accepted } => {
                 ScenarioError::new(Field::ControllerParam(name), value, format!("{accepted}"))
@@ -207,13 +202,10 @@ impl<T: Real> Scenario<T> {
 
     /// What the simulator adds: the noise, the state filter and the disturbance.
     fn check_sensing(&self) -> Result<(), ScenarioError> {
-        let ok = |x: T| x.is_finite() && x >= T::ZERO;
+        let ok = |x: T| Accepted::MagnitudeOrZero.contains(x.to_f64());
         if let Some(n) = &self.noise {
-            for (f, x) in [(Field::NoisePosition, n.position), (Field::NoiseHeading, n.heading)] {
-                if !ok(x) {
-                    return Err(ScenarioError::new(f, x, "finite and >= 0"));
-                }
-            }
+            within(Field::NoisePosition, n.position, Accepted::MagnitudeOrZero, "m")?;
+            within(Field::NoiseHeading, n.heading, Accepted::MagnitudeOrZero, "rad")?;
         }
         if let Some(e) = &self.estimator {
             let stds = [e.wheel_speed_std, e.torque_std, e.torque_fraction, e.radius_scale_std];
@@ -222,16 +214,20 @@ impl<T: Real> Scenario<T> {
                 return Err(ScenarioError::new(
                     Field::Estimator,
                     super::error::listed(&stds.map(Real::to_f64)),
-                    "finite standard deviations >= 0 and fix_every >= 1 (wheel_speed_std, torque_std, torque_fraction, radius_scale_std)",
+                    "standard deviations in [0, 1e6] and fix_every >= 1 (wheel_speed_std, torque_std, torque_fraction, radius_scale_std)",
                 ));
             }
         }
         match self.disturbance {
-            Disturbance::Constant { right, left } if !(right.is_finite() && left.is_finite()) => Err(
-                ScenarioError::new(Field::ConstantDisturbance, format!("({right}, {left})"), "finite (N m)"),
-            ),
-            Disturbance::Random { std, .. } if !ok(std) => {
-                Err(ScenarioError::new(Field::DisturbanceStd, std, "finite and >= 0 (N m)"))
+            Disturbance::Constant { right, left }
+                if !(Accepted::SignedMagnitude.contains(right.to_f64())
+                    && Accepted::SignedMagnitude.contains(left.to_f64())) =>
+            {
+                let accepted = format!("each {} (N m)", Accepted::SignedMagnitude);
+                Err(ScenarioError::new(Field::ConstantDisturbance, format!("({right}, {left})"), accepted))
+            }
+            Disturbance::Random { std, .. } => {
+                within(Field::DisturbanceStd, std, Accepted::MagnitudeOrZero, "N m")
             }
             _ => Ok(()),
         }
@@ -311,13 +307,8 @@ impl<T: Real> Scenario<T> {
             return Err(ScenarioError::new(Field::EncoderCounts, 0, "at least 1 count per revolution"));
         }
         if let Some(s) = &self.target_sensing {
-            for (f, x) in
-                [(Field::TargetPositionStd, s.position_std), (Field::TargetHeadingStd, s.heading_std)]
-            {
-                if !(x.is_finite() && x >= T::ZERO) {
-                    return Err(ScenarioError::new(f, x, "finite and >= 0"));
-                }
-            }
+            within(Field::TargetPositionStd, s.position_std, Accepted::MagnitudeOrZero, "m")?;
+            within(Field::TargetHeadingStd, s.heading_std, Accepted::MagnitudeOrZero, "rad")?;
         }
         Ok(())
     }
@@ -326,15 +317,19 @@ impl<T: Real> Scenario<T> {
     /// inside its radius (beyond it the point would run backwards).
     fn check_standoff(&self) -> Result<(), ScenarioError> {
         let [behind, lateral] = self.standoff;
-        if !(behind.is_finite() && behind >= T::ZERO) {
-            return Err(ScenarioError::new(Field::StandoffBehind, behind, "finite and >= 0 (m)"));
-        }
-        if !lateral.is_finite() {
-            return Err(ScenarioError::new(Field::StandoffLateral, lateral, "finite (m)"));
-        }
+        within(Field::StandoffBehind, behind, Accepted::MagnitudeOrZero, "m")?;
+        within(Field::StandoffLateral, lateral, Accepted::SignedMagnitude, "m")?;
         if behind > T::ZERO && self.reference.constant_speed().is_none_or(|v| v == T::ZERO) {
             let kind = self.reference.kind();
             let accepted = format!("0 for this reference: a distance behind needs a moving reference of constant speed (circle, line), not {kind}");
+            return Err(ScenarioError::new(Field::StandoffBehind, behind, accepted));
+        }
+        if !self.standoff_delay().is_finite() {
+            let v = self.reference.constant_speed().map_or(0.0, Real::to_f64);
+            let accepted = format!(
+                "0 with a reference this slow ({} m/s): it travels that far in no finite time",
+                crate::spec::Num(v)
+            );
             return Err(ScenarioError::new(Field::StandoffBehind, behind, accepted));
         }
         if let Reference::Analytic(AnalyticTrajectory::Circle(c)) = &self.reference {
@@ -367,11 +362,17 @@ impl<T: Real> Scenario<T> {
     }
 }
 
-/// `x` finite and > 0, or the error for `field` naming its unit.
+/// `x` a positive physical magnitude ([`Accepted::Magnitude`]), or the error for `field`
+/// naming its unit.
 fn positive<T: Real>(field: Field, x: T, unit: &str) -> Result<(), ScenarioError> {
-    if x.is_finite() && x > T::ZERO {
+    within(field, x, Accepted::Magnitude, unit)
+}
+
+/// `x` within `accepted`, or the error for `field` naming its unit.
+fn within<T: Real>(field: Field, x: T, accepted: Accepted, unit: &str) -> Result<(), ScenarioError> {
+    if accepted.contains(x.to_f64()) {
         Ok(())
     } else {
-        Err(ScenarioError::new(field, x, format!("finite and > 0 ({unit})")))
+        Err(ScenarioError::new(field, x, format!("{accepted} ({unit})")))
     }
 }

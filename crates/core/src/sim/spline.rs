@@ -2,7 +2,7 @@
 
 use super::{Field, ReferenceField, ScenarioError};
 use crate::trajectory::Trajectory;
-use crate::{Pose, Real, TargetState};
+use crate::{Accepted, Pose, Real, TargetState};
 use std::vec::Vec;
 
 /// A natural cubic spline through waypoints, parameterized by chord length and traversed at a
@@ -40,25 +40,19 @@ impl<T: Real> SplinePath<T> {
                 "at least 2 waypoints",
             ));
         }
-        if !(speed > T::ZERO && speed.is_finite()) {
-            return Err(ScenarioError::new(
-                Field::Reference(ReferenceField::Speed),
-                speed,
-                "finite and > 0 (m/s)",
-            ));
+        if !Accepted::Magnitude.contains(speed.to_f64()) {
+            let accepted = format!("{} (m/s)", Accepted::Magnitude);
+            return Err(ScenarioError::new(Field::Reference(ReferenceField::Speed), speed, accepted));
+        }
+        for (i, p) in points.iter().enumerate() {
+            let field = Field::Reference(ReferenceField::Waypoints(Some(i)));
+            super::error::signed_magnitudes(field, &[p.0.to_f64(), p.1.to_f64()])?;
         }
         let mut u = Vec::with_capacity(points.len());
         let mut acc = T::ZERO;
         u.push(acc);
         for (i, w) in points.windows(2).enumerate() {
             if let [a, b] = w {
-                if !(a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite()) {
-                    return Err(ScenarioError::new(
-                        Field::Reference(ReferenceField::Waypoints(Some(i + 1))),
-                        super::error::listed(&[b.0.to_f64(), b.1.to_f64()]),
-                        "finite",
-                    ));
-                }
                 let d = (b.0 - a.0).hypot(b.1 - a.1);
                 if !(d > T::ZERO) {
                     return Err(ScenarioError::new(

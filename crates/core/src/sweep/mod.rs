@@ -138,9 +138,10 @@ impl Dimension {
     /// The values each end of its range accepts.
     pub const fn accepted(self) -> crate::Accepted {
         match self {
-            Self::StartX | Self::StartY | Self::StartHeading => crate::Accepted::Finite,
-            Self::NoisePosition | Self::NoiseHeading | Self::LatencyTicks => crate::Accepted::NonNegative,
-            _ => crate::Accepted::Positive,
+            Self::StartX | Self::StartY | Self::StartHeading => crate::Accepted::SignedMagnitude,
+            Self::NoisePosition | Self::NoiseHeading => crate::Accepted::MagnitudeOrZero,
+            Self::LatencyTicks => crate::Accepted::NonNegative,
+            _ => crate::Accepted::Magnitude,
         }
     }
 

@@ -233,12 +233,45 @@ fn command_bound_stops_the_run_with_time_and_quantity() {
 }
 
 #[test]
-fn non_finite_state_stops_with_time_and_quantity() {
+fn a_speed_beyond_a_physical_magnitude_is_refused_before_the_run() {
     let fast = Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: f64::MAX / 10.0 };
     let s = Scenario {
         reference: Reference::Analytic(AnalyticTrajectory::Line(fast)),
         ..Scenario::<f64>::paper()
     };
+    let err = Simulation::new(s).map(|_| ()).expect_err("refused");
+    assert_eq!(
+        err.to_string(),
+        "reference.speed = 1.7976931348623158e307 is not accepted: expected a number in [-1e6, 1e6]"
+    );
+}
+
+#[test]
+fn a_standoff_behind_a_reference_too_slow_to_travel_it_is_refused() {
+    // 0.3 m behind a target at 5e-324 m/s is an infinite delay along its path.
+    let slow = Circle { speed: f64::from_bits(1), ..Circle::paper() };
+    let s = Scenario {
+        reference: Reference::Analytic(AnalyticTrajectory::Circle(slow)),
+        standoff: [0.3, 0.0],
+        ..Scenario::<f64>::paper()
+    };
+    let err = Simulation::new(s).map(|_| ()).expect_err("refused");
+    assert!(
+        err.to_string().starts_with(
+            "standoff.behind = 0.3 is not accepted: expected 0 with a reference this slow (5e-324 m/s)"
+        ),
+        "{err}"
+    );
+    let moving = Scenario { standoff: [0.3, 0.0], ..Scenario::<f64>::paper() };
+    assert!(Simulation::new(moving).is_ok());
+}
+
+#[test]
+fn non_finite_state_stops_with_time_and_quantity() {
+    // A plant a million times lighter than the model its torques are computed for.
+    let mut s = Scenario::<f64>::paper();
+    s.closed_loop.plant.mass *= 1e-6;
+    s.closed_loop.plant.platform_mass *= 1e-6;
     let err = Simulation::new(s).unwrap().run(&mut ()).unwrap_err();
     match err {
         SimError::NonFinite { time, quantity } => {

@@ -19,7 +19,7 @@ const WHEEL_SPEED_STD: Key = num(
     "wheel_speed_std",
     "rad/s",
     0.05,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "standard deviation of each measured wheel speed (the encoders' noise, as the filter assumes it)",
 );
 const TORQUE_STD: Key = num(
@@ -27,7 +27,7 @@ const TORQUE_STD: Key = num(
     "N m",
     0.05,
     // Beyond a million N m its variance, over R^2 M^2, leaves f64 behind.
-    Accepted::Between(0.0, 1e6),
+    Accepted::MagnitudeOrZero,
     "standard deviation of each wheel's torque against the commanded one whatever the torque, as the filter assumes it (a disturbance)",
 );
 const TORQUE_FRACTION: Key = num(
@@ -49,14 +49,14 @@ const INITIAL_POSITION_STD: Key = num(
     "initial_position_std",
     "m",
     0.01,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "standard deviation of the initial estimate's x and y",
 );
 const INITIAL_HEADING_STD: Key = num(
     "initial_heading_std",
     "rad",
     0.01,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "standard deviation of the initial estimate's heading",
 );
 

@@ -20,7 +20,7 @@ const SERVO_TIME_CONSTANT: Key = num(
     "servo_time_constant",
     "s",
     0.05,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "time constant of each wheel's velocity servo, a first-order lag (model = \"servo\"; measure it from a step response)",
 );
 pub(crate) const LATENCY_TICKS: Key = int(
@@ -46,52 +46,62 @@ pub(crate) const TARGET_NOISE_POSITION_STD: Key = num(
     "target_noise_position_std",
     "m",
     0.0,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "standard deviation of the target's measured x and y (target_velocity = \"estimated\")",
 );
 pub(crate) const TARGET_NOISE_HEADING_STD: Key = num(
     "target_noise_heading_std",
     "rad",
     0.0,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "standard deviation of the target's measured heading (target_velocity = \"estimated\")",
 );
 pub(crate) const TARGET_FILTER_TIME_CONSTANT: Key = num(
     "target_filter_time_constant",
     "s",
     0.5,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "low-pass time constant of the target's estimated velocity (target_velocity = \"estimated\")",
 );
 const VELOCITY_GAIN: Key = num(
     "velocity_gain",
     "1/s",
     VelocityLoop::<f64>::DEFAULT_GAIN,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "K of both velocity loops v' = K (v_c - v) (dynamic plant)",
 );
 pub(crate) const VELOCITY_GAIN_V: Key = opt_num(
     "velocity_gain_v",
     "1/s",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "K_v of the linear-speed loop; default: velocity_gain",
 );
 pub(crate) const VELOCITY_GAIN_W: Key = opt_num(
     "velocity_gain_w",
     "1/s",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "K_w of the angular-speed loop; default: velocity_gain",
 );
 const MASS_SCALE: Key =
-    num("mass_scale", "", 1.0, Accepted::Positive, "plant mass (and platform mass) over the model's");
+    num("mass_scale", "", 1.0, Accepted::Magnitude, "plant mass (and platform mass) over the model's");
 const INERTIA_SCALE: Key =
-    num("inertia_scale", "", 1.0, Accepted::Positive, "plant inertia over the model's");
+    num("inertia_scale", "", 1.0, Accepted::Magnitude, "plant inertia over the model's");
 const WHEEL_RADIUS_SCALE: Key =
-    num("wheel_radius_scale", "", 1.0, Accepted::Positive, "plant wheel radius over the model's");
-pub(crate) const NOISE_POSITION_STD: Key =
-    num("noise_position_std", "m", 0.0, Accepted::NonNegative, "standard deviation of the measured x and y");
-pub(crate) const NOISE_HEADING_STD: Key =
-    num("noise_heading_std", "rad", 0.0, Accepted::NonNegative, "standard deviation of the measured theta");
+    num("wheel_radius_scale", "", 1.0, Accepted::Magnitude, "plant wheel radius over the model's");
+pub(crate) const NOISE_POSITION_STD: Key = num(
+    "noise_position_std",
+    "m",
+    0.0,
+    Accepted::MagnitudeOrZero,
+    "standard deviation of the measured x and y",
+);
+pub(crate) const NOISE_HEADING_STD: Key = num(
+    "noise_heading_std",
+    "rad",
+    0.0,
+    Accepted::MagnitudeOrZero,
+    "standard deviation of the measured theta",
+);
 const NOISE_SEED: Key = int("noise_seed", 1, 0, SEED_MAX, "seed of the noise (with noise only)");
 const DISTURBANCE: Key =
     choice("disturbance", &["none", "constant", "random"], "none", "disturbance torque on the wheels");
@@ -99,21 +109,21 @@ pub(crate) const DISTURBANCE_RIGHT: Key = num(
     "disturbance_right",
     "N m",
     0.0,
-    Accepted::Finite,
+    Accepted::SignedMagnitude,
     "constant torque on the right wheel (disturbance = \"constant\")",
 );
 const DISTURBANCE_LEFT: Key = num(
     "disturbance_left",
     "N m",
     0.0,
-    Accepted::Finite,
+    Accepted::SignedMagnitude,
     "constant torque on the left wheel (disturbance = \"constant\")",
 );
 pub(crate) const DISTURBANCE_STD: Key = num(
     "disturbance_std",
     "N m",
     0.0,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "standard deviation of the random torques, held over each tick (disturbance = \"random\")",
 );
 const DISTURBANCE_SEED: Key =
@@ -188,6 +198,24 @@ pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<P
         wheel_radius: model.wheel_radius * rs,
         ..*model
     };
+    // A scale within its own range can still take the plant's parameter beyond its magnitude.
+    if let Some((field, key)) = params.check().err().and_then(|f| Some((f, scale_key(f)?))) {
+        let scale = match field {
+            RobotField::Inertia => is,
+            RobotField::WheelRadius => rs,
+            _ => ms,
+        };
+        let why = format!(
+            "{} is not accepted: it makes the plant's {} {} {}, where a {} is {}",
+            Num(scale),
+            field.name(),
+            Num(field.of(&params)),
+            field.unit(),
+            field.name(),
+            field.describe()
+        );
+        return Err(t.fail(key.name, why));
+    }
     let (position, heading) = (t.num(&NOISE_POSITION_STD)?, t.num(&NOISE_HEADING_STD)?);
     let noise = if position > 0.0 || heading > 0.0 {
         Some(Noise { position, heading, seed: t.uint(&NOISE_SEED)? })

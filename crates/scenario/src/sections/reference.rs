@@ -22,18 +22,18 @@ pub const MAX_POINTS: usize = 10_000;
 pub const MAX_PROFILE_GRID: f64 = 2e6;
 
 const KIND: Key = choice("kind", KINDS, "circle", "the trajectory's shape");
-const CENTER: Key = point("center", "m", &[0.0, 0.0], Accepted::Finite, "centre [x, y]");
+const CENTER: Key = point("center", "m", &[0.0, 0.0], Accepted::SignedMagnitude, "centre [x, y]");
 const RADIUS: Key =
-    num("radius", "m", paper::CIRCLE.radius(), Accepted::Positive, "radius (eq. 27: v_d / w_d = 4 m)");
+    num("radius", "m", paper::CIRCLE.radius(), Accepted::Magnitude, "radius (eq. 27: v_d / w_d = 4 m)");
 const CIRCLE_SPEED: Key = num(
     "speed",
     "m/s",
     paper::CIRCLE.speed,
-    Accepted::Finite,
+    Accepted::SignedMagnitude,
     "speed v_d along it (eq. 27: 4 m/s); w_d = speed / radius",
 );
 const START_ANGLE: Key =
-    num("start_angle", "rad", 0.0, Accepted::Finite, "polar angle of the start about the centre");
+    num("start_angle", "rad", 0.0, Accepted::SignedMagnitude, "polar angle of the start about the centre");
 const CLOCKWISE: Key = Key {
     name: "clockwise",
     ty: Ty::Bool,
@@ -41,19 +41,24 @@ const CLOCKWISE: Key = Key {
     unit: "",
     doc: crate::key::doc_of("clockwise instead of counter-clockwise"),
 };
-const START: Key = point("start", "m", &[0.0, 0.0], Accepted::Finite, "start [x, y]");
-const HEADING: Key = num("heading", "rad", 0.0, Accepted::Finite, "direction");
-const SPEED: Key = num("speed", "m/s", 1.0, Accepted::Finite, "speed v_d");
-const A: Key = num("a", "m", 4.0, Accepted::Positive, "half-width");
-const B: Key = num("b", "m", 4.0, Accepted::Positive, "height scale");
-const RATE: Key = num("rate", "rad/s", 0.5, Accepted::Finite, "rate of the curve's parameter");
-const PHASE: Key = num("phase", "rad", 0.0, Accepted::Finite, "the parameter at t = 0");
-const AMPLITUDE: Key = num("amplitude", "m", 1.0, Accepted::Finite, "lateral amplitude");
-const PERIOD: Key = num("period", "s", 4.0, Accepted::Positive, "period");
-const POSE: Key =
-    point("pose", "m, m, rad", &[0.0, 0.0, 0.0], Accepted::Finite, "the pose [x, y, theta] it stands at");
+const START: Key = point("start", "m", &[0.0, 0.0], Accepted::SignedMagnitude, "start [x, y]");
+const HEADING: Key = num("heading", "rad", 0.0, Accepted::SignedMagnitude, "direction");
+const SPEED: Key = num("speed", "m/s", 1.0, Accepted::SignedMagnitude, "speed v_d");
+const A: Key = num("a", "m", 4.0, Accepted::Magnitude, "half-width");
+const B: Key = num("b", "m", 4.0, Accepted::Magnitude, "height scale");
+const RATE: Key = num("rate", "rad/s", 0.5, Accepted::SignedMagnitude, "rate of the curve's parameter");
+const PHASE: Key = num("phase", "rad", 0.0, Accepted::SignedMagnitude, "the parameter at t = 0");
+const AMPLITUDE: Key = num("amplitude", "m", 1.0, Accepted::SignedMagnitude, "lateral amplitude");
+const PERIOD: Key = num("period", "s", 4.0, Accepted::Magnitude, "period");
+const POSE: Key = point(
+    "pose",
+    "m, m, rad",
+    &[0.0, 0.0, 0.0],
+    Accepted::SignedMagnitude,
+    "the pose [x, y, theta] it stands at",
+);
 const START_POSE: Key =
-    point("start", "m, m, rad", &[0.0, 0.0, 0.0], Accepted::Finite, "start pose [x, y, theta]");
+    point("start", "m, m, rad", &[0.0, 0.0, 0.0], Accepted::SignedMagnitude, "start pose [x, y, theta]");
 const KNOTS: Key = Key {
     name: "knots",
     ty: Ty::Points { len: 3, max: MAX_POINTS },
@@ -68,19 +73,19 @@ const WAYPOINTS: Key = Key {
     unit: "m",
     doc: crate::key::doc_of("at least 2 waypoints [x, y] for a cubic spline"),
 };
-const SPLINE_SPEED: Key = num("speed", "m/s", 1.0, Accepted::Positive, "constant speed along the spline");
+const SPLINE_SPEED: Key = num("speed", "m/s", 1.0, Accepted::Magnitude, "constant speed along the spline");
 pub(crate) const STANDOFF_BEHIND: Key = num(
     "standoff_behind",
     "m",
     0.0,
-    Accepted::NonNegative,
+    Accepted::MagnitudeOrZero,
     "the robot follows this far behind the target along its path (a path of constant speed)",
 );
 pub(crate) const STANDOFF_LATERAL: Key = num(
     "standoff_lateral",
     "m",
     0.0,
-    Accepted::Finite,
+    Accepted::SignedMagnitude,
     "the robot follows this far to the target's left (negative: right), so that it ends beside it",
 );
 

@@ -7,77 +7,75 @@ use waylay_core::closed_loop::Limits;
 use waylay_core::spec::Num;
 use waylay_core::{paper, Accepted, CommandLimits, Pose, RobotField, RobotParams, Velocity};
 
+/// The key of a parameter of Table 1: its name, unit and range are the core's ([`RobotField`]).
+const fn table_1(field: RobotField, default: f64, doc: &'static str) -> Key {
+    num(field.name(), field.unit(), default, field.accepted(), doc)
+}
+
 const HALF_TRACK: Key =
-    num("half_track", "m", paper::ROBOT.half_track, Accepted::Positive, "half the track width L (Table 1)");
+    table_1(RobotField::HalfTrack, paper::ROBOT.half_track, "half the track width L (Table 1)");
 const WHEEL_RADIUS: Key =
-    num("wheel_radius", "m", paper::ROBOT.wheel_radius, Accepted::Positive, "wheel radius R (Table 1)");
-const MASS: Key = num("mass", "kg", paper::ROBOT.mass, Accepted::Positive, "total mass m (Table 1)");
+    table_1(RobotField::WheelRadius, paper::ROBOT.wheel_radius, "wheel radius R (Table 1)");
+const MASS: Key = table_1(RobotField::Mass, paper::ROBOT.mass, "total mass m (Table 1)");
 const PLATFORM_MASS: Key = opt_num(
-    "platform_mass",
-    "kg",
-    Accepted::Positive,
+    RobotField::PlatformMass.name(),
+    RobotField::PlatformMass.unit(),
+    RobotField::PlatformMass.accepted(),
     "mass without wheels and actuators m_c of eq. 8; default: mass",
 );
 const INERTIA: Key =
-    num("inertia", "kg m^2", paper::ROBOT.inertia, Accepted::Positive, "total moment of inertia I (Table 1)");
-const WHEEL_INERTIA: Key = num(
-    "wheel_inertia",
-    "kg m^2",
+    table_1(RobotField::Inertia, paper::ROBOT.inertia, "total moment of inertia I (Table 1)");
+const WHEEL_INERTIA: Key =
+    table_1(RobotField::WheelInertia, 0.0, "moment of inertia of each wheel I_w of eq. 8 (the paper: 0)");
+const COM_OFFSET: Key = table_1(
+    RobotField::ComOffset,
     0.0,
-    Accepted::NonNegative,
-    "moment of inertia of each wheel I_w of eq. 8 (the paper: 0)",
-);
-const COM_OFFSET: Key = num(
-    "com_offset",
-    "m",
-    0.0,
-    Accepted::Finite,
     "distance d of the centre of mass ahead of the axle, eq. 8 (the paper: 0)",
 );
 pub(crate) const TORQUE_LIMIT: Key = opt_num(
     "torque_limit",
     "N m",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "saturation of each wheel's torque; none unless given",
 );
 pub(crate) const WHEEL_SPEED_LIMIT: Key = opt_num(
     "wheel_speed_limit",
     "rad/s",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "limit of each wheel's speed; none unless given",
 );
 pub(crate) const LINEAR_SPEED_LIMIT: Key = opt_num(
     "linear_speed_limit",
     "m/s",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "largest |v| the robot drives at, whatever it is commanded; none unless given",
 );
 pub(crate) const ANGULAR_SPEED_LIMIT: Key = opt_num(
     "angular_speed_limit",
     "rad/s",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "largest |w| the robot turns at; none unless given",
 );
 pub(crate) const LINEAR_ACCEL_LIMIT: Key = opt_num(
     "linear_accel_limit",
     "m/s^2",
-    Accepted::Positive,
+    Accepted::Magnitude,
     "largest |v'| the robot accelerates at; none unless given",
 );
 pub(crate) const ANGULAR_ACCEL_LIMIT: Key =
-    opt_num("angular_accel_limit", "rad/s^2", Accepted::Positive, "largest |w'|; none unless given");
+    opt_num("angular_accel_limit", "rad/s^2", Accepted::Magnitude, "largest |w'|; none unless given");
 pub(crate) const INITIAL_POSE: Key = point(
     "initial_pose",
     "m, m, rad",
     &paper::INITIAL_POSE,
-    Accepted::Finite,
+    Accepted::SignedMagnitude,
     "start [x, y, theta] (the paper: 6 m, 2 m, pi)",
 );
 pub(crate) const INITIAL_VELOCITY: Key = point(
     "initial_velocity",
     "m/s, rad/s",
     &[0.0, 0.0],
-    Accepted::Finite,
+    Accepted::SignedMagnitude,
     "start body velocity [v, w] (the paper: at rest)",
 );
 
@@ -132,14 +130,11 @@ pub(crate) fn read(t: &Table<'_>) -> Result<Robot, InputError> {
         wheel_inertia: t.num(&WHEEL_INERTIA)?,
         com_offset: t.num(&COM_OFFSET)?,
     };
-    // Each key's own range is read above; what binds two keys is the core's bound, once.
+    // Each key's own range is read above; what binds two keys is the core's bound, once: the
+    // platform no heavier than the whole.
     if let Err(field) = model.check() {
-        let why = format!(
-            "{} is not accepted: expected {}; mass = {} kg",
-            Num(field.of(&model)),
-            field.accepted(),
-            Num(mass)
-        );
+        let why =
+            format!("{} is not accepted: expected at most mass ({} kg)", Num(field.of(&model)), Num(mass));
         return Err(t.fail(key_of(field).name, why));
     }
     let motion = CommandLimits {

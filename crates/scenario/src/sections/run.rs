@@ -18,9 +18,9 @@ pub(crate) const HORIZON: Key = num("horizon", "s", paper::HORIZON_S, Accepted::
 pub(crate) const CONTROL_EVERY: Key =
     int("control_every", 1, 1, 1_000_000, "the controller runs every this many steps and its output is held");
 pub(crate) const COMMAND_BOUND_V: Key =
-    opt_num("command_bound_v", "m/s", Accepted::Positive, "a run whose |v_c| exceeds this fails");
+    opt_num("command_bound_v", "m/s", Accepted::Magnitude, "a run whose |v_c| exceeds this fails");
 pub(crate) const COMMAND_BOUND_W: Key =
-    opt_num("command_bound_w", "rad/s", Accepted::Positive, "a run whose |w_c| exceeds this fails");
+    opt_num("command_bound_w", "rad/s", Accepted::Magnitude, "a run whose |w_c| exceeds this fails");
 const TRACE_DECIMATION: Key =
     int("trace_decimation", 10, 1, 1_000_000_000, "keep every this many steps in trace.csv");
 

@@ -77,14 +77,14 @@ const BOUND_V: Key = num(
     "command_bound_v",
     "m/s",
     100.0,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "during tuning, a run with |v_c| above this fails (unless [simulation] sets one)",
 );
 const BOUND_W: Key = num(
     "command_bound_w",
     "rad/s",
     1000.0,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "during tuning, a run with |w_c| above this fails",
 );
 const STARTS: Key = Key {
