@@ -247,7 +247,12 @@ test('Fit view frames the path again after the target was dragged out of the vie
 
 test('a blown-up run says it diverged, and a finished run that never converged says never', async () => {
   await page.click('#paper');
-  const blown = (await page.evaluate(() => window.__waylay.state.toml)).replace(/^g1 = .*$/m, 'g1 = 1e300');
+  // A plant 42 times lighter than the model its torques are computed for: its velocity loop,
+  // K dt / 0.024 > 2, swings wider at every step until its energy, then its speed, overflow.
+  const paper = await page.evaluate(() => window.__waylay.state.toml);
+  const blown = paper.includes('[plant]\n')
+    ? paper.replace('[plant]\n', '[plant]\nmass_scale = 0.024\n')
+    : `${paper}\n[plant]\nmass_scale = 0.024\n`;
   await page.evaluate((t) => window.__waylay.setToml(t, 'blown.toml'), blown);
   await page.evaluate(() => window.__waylay.runToEnd());
   await page.waitForFunction(() => !document.getElementById('diverged').hidden);
@@ -258,13 +263,16 @@ test('a blown-up run says it diverged, and a finished run that never converged s
   // The charts keep a readable scale and say what lies beyond it.
   const charts = await page.evaluate(() => window.__waylay.figures());
   for (const id of ['errors', 'signals']) {
-    assert.equal(charts[id].offScale, 'values beyond ±1e+6 are off the scale', id);
     assert.ok(charts[id].yTicks.every((v) => Math.abs(Number(v)) <= 2e6), `${id}: ${charts[id].yTicks}`);
   }
+  // The robot swings metres, then kilometres, then beyond: the errors' chart says so; the
+  // commands, saturated, stay on theirs.
+  assert.equal(charts.errors.offScale, 'values beyond ±1e+6 are off the scale');
+  assert.equal(charts.signals.offScale, '');
   // At its end the run is refused as the command line refuses the same file, in its words.
   await page.waitForFunction(() => !document.getElementById('error').hidden);
   assert.equal(await page.textContent('#error-text'),
-    "error: the run failed: the tracking error's integrals turned non-finite at t = 10.0000 s");
+    'error: the run failed: the velocity turned non-finite at t = 8.7230 s');
   // A line-of-sight run on the paper's circle ends without converging its tracking error.
   await page.click('#paper');
   await page.waitForFunction(() => document.getElementById('diverged').hidden);
