@@ -136,6 +136,9 @@ fn a_tune_whose_costs_all_reach_the_penalty_says_no_run_failed() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("no position the swarm tried cost less than tune.penalty"), "{}", stderr(&o));
     assert!(!stderr(&o).contains("every position the swarm tried failed"), "{}", stderr(&o));
+    // A penalty below every cost, named as messages name numbers.
+    let o = waylay(&["tune", p.to_str().unwrap(), "--quiet", "--set", "tune.penalty=1e-308"]);
+    assert!(stderr(&o).contains("cost less than tune.penalty = 1e-308 ("), "{}", stderr(&o));
 }
 
 #[test]

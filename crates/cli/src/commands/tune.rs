@@ -8,6 +8,7 @@ use crate::output::{check_replaceable, read_bounded, write_atomic, write_atomic_
 use crate::runner::{progress_bar, tune_scenario, Start, TuneReport};
 use crate::say;
 use std::path::{Path, PathBuf};
+use waylay_core::spec::Num;
 use waylay_core::tune::{Checkpoint, GainObjective, Tuning, MAX_CHECKPOINT_BYTES};
 use waylay_scenario::{edit, load_str, ScenarioFile};
 
@@ -228,14 +229,18 @@ fn refuse_all_failed(file: &ScenarioFile, report: &TuneReport, checkpoint: Optio
         format!(
             "every position the swarm tried failed ({} of {} runs diverged or left the command bound, each costing \
              tune.penalty = {}). Narrow tune.params or raise tune.command_bound_v/w",
-            report.failed_runs, report.runs, file.tune.penalty
+            report.failed_runs,
+            report.runs,
+            Num(file.tune.penalty)
         )
     } else {
         format!(
             "no position the swarm tried cost less than tune.penalty = {} ({} of {} runs failed; the others cost at \
              least that much). Lower the cost's weights or the constraints' weight, loosen the constraints, or raise \
              tune.penalty",
-            file.tune.penalty, report.failed_runs, report.runs
+            Num(file.tune.penalty),
+            report.failed_runs,
+            report.runs
         )
     };
     Err(CliError::Run(format!("{why}; no gains were tuned and {written}")))
