@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 use waylay_core::{Accepted, ControllerKind, HeadingKind};
 use waylay_scenario::key::{Dv, Key, Ty};
-use waylay_scenario::sections::{control, estimator, plant, reference, robot};
+use waylay_scenario::sections::{control, estimator, plant, reference, robot, run};
 
 /// The magnitudes a key may be bounded by.
 const MAGNITUDES: [Accepted; 3] = [Accepted::Magnitude, Accepted::MagnitudeOrZero, Accepted::SignedMagnitude];
@@ -61,6 +61,8 @@ struct Bounded {
 /// Every key of the sections a run is made of, with the reference kind of a reference's key.
 fn keys_and_kinds() -> Vec<(&'static str, Key, Option<&'static str>)> {
     let mut keys: Vec<(&'static str, Key, Option<&'static str>)> = Vec::new();
+    keys.extend(run::SIMULATION_KEYS.iter().map(|k| ("simulation", *k, None)));
+    keys.extend(run::METRICS_KEYS.iter().map(|k| ("metrics", *k, None)));
     keys.extend(robot::KEYS.iter().map(|k| ("robot", *k, None)));
     keys.extend(plant::KEYS.iter().map(|k| ("plant", *k, None)));
     keys.extend(estimator::KEYS.iter().map(|k| ("estimator", *k, None)));
@@ -172,7 +174,11 @@ fn every_magnitude_is_refused_just_beyond_and_runs_a_finite_first_step_at_its_en
             let out = String::from_utf8_lossy(&o.stdout);
             let fine = match o.status.code() {
                 Some(0) => !out.contains("inf") && !out.contains("NaN"),
-                Some(1) => err.contains("the run failed") && !err.contains("at t = 0.0000 s"),
+                // A command bound of 1e-6 m/s is left at once: the run fails as asked.
+                Some(1) => {
+                    err.contains("the run failed")
+                        && (!err.contains("at t = 0.0000 s") || err.contains("left its bound"))
+                }
                 // Refused for what it is against another key (a speed limit below the path's).
                 Some(2) => err.contains(&format!("{name}: ")) && !err.contains(&own_range),
                 _ => false,
@@ -186,7 +192,7 @@ fn every_magnitude_is_refused_just_beyond_and_runs_a_finite_first_step_at_its_en
 }
 
 #[test]
-fn every_number_of_a_run_is_bounded_within_the_magnitudes_but_the_mpcs_weights() {
+fn every_number_of_a_run_is_bounded_within_the_magnitudes_but_the_mpcs_weights_and_the_steps() {
     let mpc = control::controller_keys(ControllerKind::Mpc);
     let mut unbounded = Vec::new();
     let every = bounded_keys().len();
@@ -198,11 +204,14 @@ fn every_number_of_a_run_is_bounded_within_the_magnitudes_but_the_mpcs_weights()
         let within = accepted.range().is_some_and(|(lo, hi)| lo >= -1e6 && hi <= 1e6);
         if !within {
             unbounded.push(format!("{section}.{}", key.name));
-            // The MPC's weights are relative: its solver takes them at any size.
-            assert!(section == "controller" && mpc.contains(&key), "{section}.{} is {accepted:?}", key.name);
+            // The MPC's weights are relative: its solver takes them at any size. The step and
+            // the horizon are bounded by their quotient, the steps a run takes.
+            let steps = section == "simulation" && ["dt", "horizon"].contains(&key.name);
+            let weight = section == "controller" && mpc.contains(&key);
+            assert!(steps || weight, "{section}.{} is {accepted:?}", key.name);
         }
     }
     unbounded.dedup();
-    assert_eq!(unbounded.len(), 5, "{unbounded:?}");
+    assert_eq!(unbounded.len(), 7, "{unbounded:?}");
     assert!(every > 80, "{every} keys bounded by a magnitude");
 }

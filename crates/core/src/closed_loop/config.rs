@@ -60,9 +60,9 @@ pub struct Limits<T> {
 /// [`super::SimError::CommandBound`] (the tuner counts it as failed).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CommandBound<T> {
-    /// Largest `abs(v_c)` (m/s).
+    /// Largest `abs(v_c)` (m/s), in `[1e-6, 1e6]`; `T::MAX` for none.
     pub v: T,
-    /// Largest `abs(w_c)` (rad/s).
+    /// Largest `abs(w_c)` (rad/s), in `[1e-6, 1e6]`; `T::MAX` for none.
     pub w: T,
 }
 

@@ -119,8 +119,12 @@ impl<T: Real> Scenario<T> {
         self.check_sensing()?;
         let c = &self.closed_loop;
         if let Some(b) = &c.command_bound {
-            positive(Field::CommandBoundV, b.v, "m/s")?;
-            positive(Field::CommandBoundW, b.w, "rad/s")?;
+            for (f, x, unit) in [(Field::CommandBoundV, b.v, "m/s"), (Field::CommandBoundW, b.w, "rad/s")] {
+                // `MAX` bounds nothing (as `CommandBound` documents): the other was given alone.
+                if x != T::MAX {
+                    positive(f, x, unit)?;
+                }
+            }
         }
         self.check_robot_side()?;
         positive(Field::PositionThreshold, c.thresholds.position, "m")?;

@@ -233,6 +233,23 @@ fn command_bound_stops_the_run_with_time_and_quantity() {
 }
 
 #[test]
+fn a_command_bound_of_max_bounds_nothing_and_one_beyond_a_magnitude_is_refused() {
+    let bounded = |v: f64, w: f64| Scenario {
+        closed_loop: LoopConfig { command_bound: Some(CommandBound { v, w }), ..LoopConfig::paper() },
+        ..Scenario::<f64>::paper()
+    };
+    let only_w = Simulation::new(bounded(f64::MAX, 1.0)).unwrap().run(&mut ()).unwrap_err();
+    assert!(matches!(only_w, SimError::CommandBound { quantity: "w_c", .. }), "{only_w}");
+    assert!(Simulation::new(bounded(f64::MAX, f64::MAX)).unwrap().run(&mut ()).is_ok());
+    let err = Simulation::new(bounded(1e7, f64::MAX)).map(|_| ()).expect_err("refused");
+    assert!(
+        err.to_string()
+            .contains("command_bound.v = 10000000 is not accepted: expected a number in [1e-6, 1e6] (m/s)"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_speed_beyond_a_physical_magnitude_is_refused_before_the_run() {
     let fast = Line { x0: 0.0, y0: 0.0, heading: 0.0, speed: f64::MAX / 10.0 };
     let s = Scenario {

@@ -32,21 +32,21 @@ pub(crate) const POSITION: Key = num(
     "position_threshold",
     "m",
     Thresholds::<f64>::DEFAULT.position,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "|x_e|, |y_e| at most this count as converged",
 );
 pub(crate) const HEADING: Key = num(
     "heading_threshold",
     "rad",
     Thresholds::<f64>::DEFAULT.heading,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "|theta_e| at most this counts as converged",
 );
 pub(crate) const REACH: Key = num(
     "reach_radius",
     "m",
     Thresholds::<f64>::DEFAULT.reach_radius,
-    Accepted::Positive,
+    Accepted::Magnitude,
     "distance at which the target counts as reached",
 );
 
