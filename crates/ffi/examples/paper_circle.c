@@ -55,6 +55,7 @@ int main(void) {
     printf("nan %d\n", (int)waylay_tracker_step(&tracker, &nan_pose, &state.velocity, &target, dt, &out));
     printf("name %d\n", (int)waylay_controller_set(&tracker, "no_such_gain", 1.0f));
     printf("range %d\n", (int)waylay_controller_set(&tracker, "g1", -5.0f));
+    printf("range_magnitude %d\n", (int)waylay_controller_set(&tracker, "g1", 1e7f));
     WaylayTracker fresh;
     memset(&fresh, 0, sizeof fresh);
     printf("uninitialised %d\n", (int)waylay_tracker_reset(&fresh));
@@ -64,6 +65,9 @@ int main(void) {
     bad = config;
     bad.model.wheel_radius = 0.0f;
     printf("robot %d\n", (int)waylay_tracker_init(&fresh, &bad));
+    bad = config;
+    bad.model.mass = 1e30f;
+    printf("robot_magnitude %d\n", (int)waylay_tracker_init(&fresh, &bad));
     printf("null_config %d\n", (int)waylay_tracker_init(&fresh, NULL));
     printf("null_name %d\n", (int)waylay_controller_set(&tracker, NULL, 1.0f));
     printf("plant_period %d\n", (int)waylay_dynamic_step(&state, &config.model, &command_torques, -1.0f));

@@ -44,7 +44,8 @@ typedef enum WaylayStatus {
   WAYLAY_STATUS_BAD_PERIOD = 3,
   // No parameter of that name (or a name that is not UTF-8).
   WAYLAY_STATUS_UNKNOWN_NAME = 4,
-  // A value outside its accepted range (the parameter's spec; a physical parameter <= 0).
+  // A value outside its accepted range (the parameter's spec; a physical parameter outside its
+  // magnitude, `[1e-6, 1e6]` in its unit, or `[0, 1e6]`, `[-1e6, 1e6]`).
   WAYLAY_STATUS_OUT_OF_RANGE = 5,
   // The object was not initialised by its `_init`.
   WAYLAY_STATUS_NOT_INITIALISED = 6,

@@ -38,7 +38,8 @@ pub enum WaylayStatus {
     BadPeriod = 3,
     /// No parameter of that name (or a name that is not UTF-8).
     UnknownName = 4,
-    /// A value outside its accepted range (the parameter's spec; a physical parameter <= 0).
+    /// A value outside its accepted range (the parameter's spec; a physical parameter outside its
+    /// magnitude, `[1e-6, 1e6]` in its unit, or `[0, 1e6]`, `[-1e6, 1e6]`).
     OutOfRange = 5,
     /// The object was not initialised by its `_init`.
     NotInitialised = 6,

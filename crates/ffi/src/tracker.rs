@@ -87,14 +87,11 @@ fn robot_values(r: &WaylayRobot) -> [f32; 7] {
     [r.half_track, r.wheel_radius, r.mass, r.platform_mass, r.inertia, r.wheel_inertia, r.com_offset]
 }
 
+/// A robot of finite values ([`WaylayStatus::NotFinite`] else), each within its range as the
+/// core checks it ([`waylay_core::RobotParams::check`]: a physical magnitude, `m_c <= m`).
 fn check_robot(r: &WaylayRobot) -> Result<(), WaylayStatus> {
     finite(&robot_values(r))?;
-    if r.half_track > 0.0 && r.wheel_radius > 0.0 && r.mass > 0.0 && r.inertia > 0.0 && r.wheel_inertia >= 0.0
-    {
-        Ok(())
-    } else {
-        Err(WaylayStatus::OutOfRange)
-    }
+    r.check().map_err(|_| WaylayStatus::OutOfRange)
 }
 
 fn heading(kind: u32) -> Result<HeadingStrategy<f32>, WaylayStatus> {

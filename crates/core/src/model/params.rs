@@ -63,7 +63,10 @@ impl<T: Real> RobotParams<T> {
     /// `m_c <= m`); returns the first offending field.
     pub fn check(&self) -> Result<(), RobotField> {
         for field in RobotField::ALL {
-            if !field.accepted().contains(field.of(self).to_f64()) {
+            // Compared in `T`: on an M4F a step of the C ABI checks its robot in hardware floats.
+            let x = field.of(self);
+            let within = field.accepted().range().is_some_and(|(lo, hi)| x >= T::lit(lo) && x <= T::lit(hi));
+            if !within {
                 return Err(field);
             }
         }
