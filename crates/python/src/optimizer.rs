@@ -13,6 +13,7 @@ use std::time::Instant;
 use waylay_cli::commands::tune::tuned_toml;
 use waylay_cli::error::CliError;
 use waylay_cli::runner::{conclude, progress_bar, tune_scenario, Start, TuneReport, Tuned};
+use waylay_core::spec::Num;
 use waylay_core::tune::{GainObjective, Initial, Swarm, TunedParam, Tuning};
 use waylay_scenario::ScenarioFile;
 
@@ -46,8 +47,11 @@ pub fn candidates(x: &Bound<'_, PyAny>, params: &[TunedParam]) -> PyResult<(bool
         for (v, p) in row.iter().zip(params) {
             if !(v.is_finite() && *v >= p.min && *v <= p.max) {
                 return Err(bad_value(format!(
-                    "{}: {v} is not accepted: expected a finite number in [{}, {}] (tune.params)",
-                    p.name, p.min, p.max
+                    "{}: {} is not accepted: expected a finite number in [{}, {}] (tune.params)",
+                    p.name,
+                    Num(*v),
+                    Num(p.min),
+                    Num(p.max)
                 )));
             }
         }

@@ -125,7 +125,12 @@ fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
         return Ok(if value.extract::<bool>()? { "true" } else { "false" }.into());
     }
     if value.is_instance_of::<PyInt>() {
-        return Ok(value.extract::<i64>()?.to_string());
+        if let Ok(i) = value.extract::<i64>() {
+            return Ok(i.to_string());
+        }
+        // Beyond TOML's integers (`10**30`): the number it stands for, which the key's own
+        // range then names.
+        return toml_value(key, &PyFloat::new(value.py(), value.extract::<f64>()?).into_any());
     }
     if value.is_instance_of::<PyFloat>() {
         let v: f64 = value.extract()?;

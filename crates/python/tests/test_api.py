@@ -72,6 +72,9 @@ def test_edits_keep_comments_and_are_validated(paper):
         paper.with_values({"controller.g1": float("nan")})
     with pytest.raises(waylay.ScenarioError, match="controller.g1"):
         paper.with_values({"controller.g1": -1.0})
+    # An int beyond TOML's is the number it stands for, refused by the key's own range.
+    with pytest.raises(waylay.ScenarioError, match=r"robot.mass: 1e30 is not accepted: expected a number in \[1e-6, 1e6\]"):
+        paper.with_values({"robot.mass": 10**30})
     with pytest.raises(TypeError, match="not a scenario value"):
         paper.with_values({"controller.g1": object()})
     with pytest.raises(TypeError):
@@ -148,6 +151,8 @@ def test_a_cost_is_checked_and_can_stop_at_a_bound(paper):
     assert paper.cost(np.array([[13.1741, 32.7398], [20.0, 60.0]]))[0] == c
     with pytest.raises(ValueError, match="g2: 500"):
         paper.cost([13.0, 500.0])
+    with pytest.raises(ValueError, match=r"g1: 1e308 is not accepted: expected a finite number in \[0.1, 100\]"):
+        paper.cost([1e308, 3.0])
     with pytest.raises(ValueError, match="1 values, expected 2"):
         paper.cost([13.0])
     with pytest.raises(ValueError, match="finite"):
