@@ -200,19 +200,13 @@ pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<P
     };
     // A scale within its own range can still take the plant's parameter beyond its magnitude.
     if let Some((field, key)) = params.check().err().and_then(|f| Some((f, scale_key(f)?))) {
-        let scale = match field {
-            RobotField::Inertia => is,
-            RobotField::WheelRadius => rs,
-            _ => ms,
-        };
         let why = format!(
-            "{} is not accepted: it makes the plant's {} {} {}, where a {} is {}",
-            Num(scale),
-            field.name(),
+            "{} is not accepted: it makes the plant's {name} {} {}, where a {name} is {}",
+            Num(t.num(key)?),
             Num(field.of(&params)),
             field.unit(),
-            field.name(),
-            field.describe()
+            field.describe(),
+            name = field.name(),
         );
         return Err(t.fail(key.name, why));
     }
