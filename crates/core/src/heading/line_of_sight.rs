@@ -60,7 +60,8 @@ impl<T: Real> LineOfSight<T> {
 /// assert_eq!(rate, Some(1.0 * 0.0)); // w_d = 0 at the centre
 /// assert!(blended && (theta - 0.3).abs() < 1e-15); // at d_2 = 0 the heading is theta_r
 /// ```
-#[inline]
+// Always inlined: most calls take the early return, cheaper than a call.
+#[inline(always)]
 pub fn smoothstep_blend<T: Real>(
     raw_theta: T,
     raw_rate: Option<T>,

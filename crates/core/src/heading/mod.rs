@@ -248,6 +248,9 @@ impl<T: Real> HeadingStrategy<T> {
     pub fn update(&mut self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
         match self {
             Self::ProportionalNavigation(n) => n.update(input, with_rate),
+            // The paper's heading, inlined into the step on its own: through `evaluate`'s call
+            // its input and result pass through memory (0.22 M instructions of a paper run).
+            Self::Intercept(i) => i.evaluate(input, with_rate),
             _ => self.evaluate(input, with_rate),
         }
     }
