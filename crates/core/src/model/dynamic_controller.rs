@@ -113,7 +113,7 @@ impl<T: Real> DynamicController<T> {
     /// command within the motion and wheel-speed limits, desired accelerations
     /// `K (command - measured)` within the motion limits, mapped to torques by eq. 8, then
     /// limited.
-    #[inline]
+    #[inline(always)]
     pub fn torques(&self, command: Velocity<T>, measured: Velocity<T>) -> TorqueCommand<T> {
         let m = &self.motion;
         let ((v, v_held), (w, w_held)) = (within(command.v, m.v), within(command.w, m.w));
