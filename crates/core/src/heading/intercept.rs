@@ -71,8 +71,10 @@ pub fn solve_interception<T: Real>(x: T, y: T, v_i: T, target: &TargetState<T>) 
 /// The geometry on a known bearing: offset `(dx, dy)` (m), distance `d2` (m), line of sight
 /// `theta_tr` (rad).
 // Always inlined into the heading: its call and `smoothstep_blend`'s cost a paper run 0.59 M
-// instructions (callgrind on `one_run`).
-#[inline(always)]
+// instructions (callgrind on `one_run`). Not in the playground's modules, built for size, whose
+// budget the copies would exceed.
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+#[cfg_attr(target_arch = "wasm32", inline)]
 fn solve_on_bearing<T: Real>(
     dx: T,
     dy: T,
@@ -247,7 +249,10 @@ impl<T: Real> InterceptHeading<T> {
     }
 
     /// The desired heading, with its rate when `with_rate`.
-    #[inline(always)]
+    // Always inlined into the step (but for the playground's size-built modules), for the
+    // reason `solve_on_bearing` is.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn evaluate(&self, input: &HeadingInput<T>, with_rate: bool) -> DesiredHeading<T> {
         let target = &input.target;
         let b = Bearing::evaluate(&input.robot, input.robot_velocity, target, with_rate);

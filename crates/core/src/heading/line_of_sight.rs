@@ -60,8 +60,10 @@ impl<T: Real> LineOfSight<T> {
 /// assert_eq!(rate, Some(1.0 * 0.0)); // w_d = 0 at the centre
 /// assert!(blended && (theta - 0.3).abs() < 1e-15); // at d_2 = 0 the heading is theta_r
 /// ```
-// Always inlined: most calls take the early return, cheaper than a call.
-#[inline(always)]
+// Always inlined (but for the playground's size-built modules): most calls take the early
+// return, cheaper than a call.
+#[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+#[cfg_attr(target_arch = "wasm32", inline)]
 pub fn smoothstep_blend<T: Real>(
     raw_theta: T,
     raw_rate: Option<T>,

@@ -113,7 +113,10 @@ impl<T: Real> DynamicController<T> {
     /// command within the motion and wheel-speed limits, desired accelerations
     /// `K (command - measured)` within the motion limits, mapped to torques by eq. 8, then
     /// limited.
-    #[inline(always)]
+    // Always inlined into the step under LTO: 0.48 M instructions of a paper run (callgrind on
+    // `one_run`); not in the playground's size-built modules.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn torques(&self, command: Velocity<T>, measured: Velocity<T>) -> TorqueCommand<T> {
         let m = &self.motion;
         let ((v, v_held), (w, w_held)) = (within(command.v, m.v), within(command.w, m.w));
