@@ -56,6 +56,15 @@ pub struct Limits<T> {
     pub motion: CommandLimits<T>,
 }
 
+impl<T> Limits<T> {
+    /// Whether the robot's speeds or accelerations are bounded at all (the paper's robot's are
+    /// not): without such bounds [`super::hold_state`] takes every step as it is.
+    pub fn bound_motion(&self) -> bool {
+        let m = &self.motion;
+        self.wheel_speed.is_some() || [&m.v, &m.w, &m.accel, &m.alpha].iter().any(|l| l.is_some())
+    }
+}
+
 /// A bound on the commands: a run whose `abs(v_c)` or `abs(w_c)` exceeds it stops with
 /// [`super::SimError::CommandBound`] (the tuner counts it as failed).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -207,6 +207,9 @@ pub struct ClosedLoop<T: Real, R> {
     /// The index of the next control tick's sample (a multiple of `control_every`): one
     /// comparison a step instead of a division.
     next_tick: usize,
+    /// [`Limits::bound_motion`], worked out once: an unbounded robot's step skips
+    /// [`hold_state`]'s call.
+    motion_bounded: bool,
     held: Tick<T>,
     commanded: Torques<T>,
     applied: Torques<T>,
@@ -238,6 +241,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
             tracker,
             step: 0,
             next_tick: 0,
+            motion_bounded: config.limits.bound_motion(),
             steps: config.steps(),
             held: Tick::default(),
             commanded: Torques::default(),
@@ -309,8 +313,11 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
                 let derivative = |s: &DynamicState<T>| s.derivative(&cfg.plant, self.applied);
                 let k1 = self.state.derivative_with(sin_cos, &cfg.plant, self.applied);
                 let next = self.state.rk4_from(cfg.dt, k1, derivative);
-                let (velocity, reached) =
-                    hold_state(self.state.velocity, next.velocity, &cfg.limits, &cfg.plant, cfg.dt);
+                let (velocity, reached) = if self.motion_bounded {
+                    hold_state(self.state.velocity, next.velocity, &cfg.limits, &cfg.plant, cfg.dt)
+                } else {
+                    (next.velocity, LimitFlags::default())
+                };
                 (DynamicState { velocity, ..next }, reached)
             }
             PlantKind::Kinematic => {

@@ -103,7 +103,7 @@ pub fn hold_state<T: Real>(
 ) -> (Velocity<T>, LimitFlags) {
     let m = &limits.motion;
     // A robot without limits (the paper's) takes the step as it is, at no cost per step.
-    if limits.wheel_speed.is_none() && [m.v, m.w, m.accel, m.alpha].iter().all(Option::is_none) {
+    if !limits.bound_motion() {
         return (next, LimitFlags::default());
     }
     let (held, flags) = limit_velocity(next, limits, robot);
