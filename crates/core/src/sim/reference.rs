@@ -16,7 +16,10 @@ pub enum Reference<T> {
 }
 
 impl<T: Real> Trajectory<T> for Reference<T> {
-    #[inline]
+    // Always inlined into the step (but for the playground's size-built modules): its call
+    // cost a paper run 0.10 M instructions (callgrind on `one_run`).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn sample(&self, t: T) -> TargetState<T> {
         match self {
             Self::Analytic(a) => a.sample(t),
