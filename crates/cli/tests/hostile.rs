@@ -150,6 +150,7 @@ const BAD_FILES: &[(&str, &str, &str)] = &[
     ("[plant]\nmodel = \"servo\"\nservo_time_constant = -1.0\n", "plant.servo_time_constant: -1 is not accepted", ":3:23"),
     ("[plant]\nservo_time_constant = 0.1\n", "plant.servo_time_constant: has no effect with model = \"dynamic\"", ":2:23"),
     ("[plant]\nmodel = \"servo\"\nvelocity_gain = 20.0\n", "plant.velocity_gain: has no effect with model = \"servo\"", ":3:17"),
+    ("[plant]\ninertia_scale = 1e6\n", "plant.inertia_scale: 1000000 is not accepted: it makes the plant's inertia 3000000 kg m^2, and inertia must be a number in [1e-6, 1e6] (kg m^2)", ":2:17"),
     ("[plant]\nmodel = \"servo\"\nmass_scale = 1.2\n", "plant.mass_scale: has no effect with plant.model = \"servo\" (its wheels follow their speeds whatever the load", ":3:14"),
     ("[plant]\nmodel = \"servo\"\ndisturbance = \"random\"\ndisturbance_std = 0.1\n", "plant.disturbance: has no effect with model = \"servo\"", ":3:15"),
     ("[plant]\nlatency_ticks = 9\n", "plant.latency_ticks: 9 is not accepted: expected an integer in [0, 8]", ":2:17"),

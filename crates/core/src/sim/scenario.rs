@@ -223,12 +223,8 @@ impl<T: Real> Scenario<T> {
             }
         }
         match self.disturbance {
-            Disturbance::Constant { right, left }
-                if !(Accepted::SignedMagnitude.contains(right.to_f64())
-                    && Accepted::SignedMagnitude.contains(left.to_f64())) =>
-            {
-                let accepted = format!("each {} (N m)", Accepted::SignedMagnitude);
-                Err(ScenarioError::new(Field::ConstantDisturbance, format!("({right}, {left})"), accepted))
+            Disturbance::Constant { right, left } => {
+                super::error::signed_magnitudes(Field::ConstantDisturbance, &[right.to_f64(), left.to_f64()])
             }
             Disturbance::Random { std, .. } => {
                 within(Field::DisturbanceStd, std, Accepted::MagnitudeOrZero, "N m")

@@ -4,8 +4,8 @@
 use core::f64::consts::PI;
 use waylay_core::closed_loop::LoopConfig;
 use waylay_core::sim::{
-    CommandBound, Noise, PlantKind, ProfileKnot, Reference, Scenario, SimError, Simulation, SplinePath,
-    Trace, VelocityProfile,
+    CommandBound, Disturbance, Noise, PlantKind, ProfileKnot, Reference, Scenario, SimError, Simulation,
+    SplinePath, Trace, VelocityProfile,
 };
 use waylay_core::trajectory::{
     AnalyticTrajectory, Circle, FigureEight, Lemniscate, Line, Sinusoid, Stationary, Trajectory,
@@ -261,6 +261,24 @@ fn a_speed_beyond_a_physical_magnitude_is_refused_before_the_run() {
         err.to_string(),
         "reference.speed = 1.7976931348623158e307 is not accepted: expected a number in [-1e6, 1e6]"
     );
+}
+
+#[test]
+fn a_constant_disturbance_beyond_a_physical_magnitude_is_refused_with_both_torques_readable() {
+    let pushed = Scenario {
+        disturbance: Disturbance::Constant { right: 1e300, left: -0.5 },
+        ..Scenario::<f64>::paper()
+    };
+    let err = Simulation::new(pushed).map(|_| ()).expect_err("refused");
+    assert_eq!(
+        err.to_string(),
+        "disturbance.right = [1e300, -0.5] is not accepted: expected numbers, each a number in [-1e6, 1e6]"
+    );
+    let within = Scenario {
+        disturbance: Disturbance::Constant { right: 1e6, left: -1e6 },
+        ..Scenario::<f64>::paper()
+    };
+    assert!(Simulation::new(within).is_ok());
 }
 
 #[test]

@@ -201,7 +201,7 @@ pub(crate) fn read(t: &Table<'_>, model: &RobotParams<f64>, dt: f64) -> Result<P
     // A scale within its own range can still take the plant's parameter beyond its magnitude.
     if let Some((field, key)) = params.check().err().and_then(|f| Some((f, scale_key(f)?))) {
         let why = format!(
-            "{} is not accepted: it makes the plant's {name} {} {}, where a {name} is {}",
+            "{} is not accepted: it makes the plant's {name} {} {}, and {name} must be {}",
             Num(t.num(key)?),
             Num(field.of(&params)),
             field.unit(),
