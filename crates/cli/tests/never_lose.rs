@@ -172,6 +172,58 @@ fn a_file_put_at_the_checkpoint_during_a_tune_is_kept() {
     assert_eq!(std::fs::read_to_string(&ck).unwrap(), "{\"mine\": true}");
 }
 
+/// Two tunes with one `--checkpoint` would each replace the other's state at every iteration:
+/// the one that starts second is refused before any work, the first runs on, and the lock goes
+/// with it.
+#[test]
+fn a_second_tune_writing_the_same_checkpoint_is_refused() {
+    let (dir, s) = scratch();
+    let long = std::fs::read_to_string(&s).unwrap().replace("max_iterations = 2", "max_iterations = 100000")
+        + "max_stall_iterations = 100000\n";
+    std::fs::write(&s, long.replace("horizon = 2.0", "horizon = 20.0")).unwrap();
+    let ck = dir.path().join("ck.json");
+    let tune = |ck: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_waylay"))
+            .args(["tune", s.to_str().unwrap(), "--quiet", "--checkpoint", ck.to_str().unwrap()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let mut first = tune(&ck);
+    let start = std::time::Instant::now();
+    while !ck.exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // Refused at once; one that ran would run as long as the first, and is stopped here.
+    let mut second = tune(&ck);
+    let start = std::time::Instant::now();
+    while second.try_wait().unwrap().is_none() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let _ = second.kill();
+    let second = second.wait_with_output().unwrap();
+    refused(&second, &format!("--checkpoint {}: another waylay run is writing it", ck.display()));
+    assert!(stderr(&second).contains("choose another --checkpoint"), "{}", stderr(&second));
+    assert!(first.try_wait().unwrap().is_none(), "the first tune runs on");
+    let _ = Command::new("kill").args(["-INT", &first.id().to_string()]).status();
+    let o = first.wait_with_output().unwrap();
+    assert!(stderr(&o).contains(&format!("state saved to {}", ck.display())), "{}", stderr(&o));
+    assert_eq!(names(dir.path()), ["ck.json", "s.toml"], "the lock went with the first tune");
+}
+
+/// The empty lock a killed tune leaves is not held (the system released it with the process):
+/// the next tune takes it, and it goes when that tune ends.
+#[test]
+fn the_lock_a_killed_tune_left_is_taken_by_the_next() {
+    let (dir, s) = scratch();
+    std::fs::File::create(dir.path().join(".ck.json.waylay-lock")).unwrap();
+    let ck = dir.path().join("ck.json");
+    let o = waylay(&["tune", s.to_str().unwrap(), "--quiet", "--checkpoint", ck.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(names(dir.path()), ["ck.json", "s.toml"]);
+}
+
 #[test]
 fn a_fifo_is_neither_read_as_a_scenario_nor_written_as_a_checkpoint() {
     let (dir, s) = scratch();

@@ -4,7 +4,9 @@
 use crate::error::{CliError, CliResult};
 use crate::export::{figures, json};
 use crate::invocation::Invocation;
-use crate::output::{check_replaceable, read_bounded, write_atomic, write_atomic_checked, write_new, OutDir};
+use crate::output::{
+    check_replaceable, read_bounded, write_atomic, write_atomic_checked, write_new, OutDir, PathLock,
+};
 use crate::runner::{progress_bar, tune_scenario, Start, TuneReport};
 use crate::say;
 use std::path::{Path, PathBuf};
@@ -150,9 +152,10 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
         args.resume.as_deref().map(|p| (p, "--resume")),
     ];
     let output = inv.output(args.out.as_deref(), inputs.into_iter().flatten())?;
-    if let Some(p) = &args.checkpoint {
-        check_checkpoint(p, path)?;
-    }
+    let _checkpoint_lock = match &args.checkpoint {
+        Some(p) => Some(lock_checkpoint(p, path)?),
+        None => None,
+    };
     let dir = output.prepare()?;
     objective.set_cancel(crate::interrupt::cancel_flag());
     let mut each = |tuning: &Tuning| match &args.checkpoint {
@@ -193,6 +196,16 @@ fn check_checkpoint(path: &Path, scenario: &Path) -> CliResult<()> {
     check_replaceable(path, "--checkpoint", scenario, MAX_CHECKPOINT_BYTES, |head| {
         std::str::from_utf8(head).is_ok_and(Checkpoint::is_checkpoint)
     })
+}
+
+/// Checks `--checkpoint` `path` and locks it for this tune: a second tune writing the same
+/// checkpoint would replace this one's state at each iteration, and this one its, so the one
+/// that starts second is refused before any work.
+fn lock_checkpoint(path: &Path, scenario: &Path) -> CliResult<PathLock> {
+    check_checkpoint(path, scenario)?;
+    let bad = |why: String| CliError::Input(format!("--checkpoint {}: {why}", path.display()));
+    let name = path.file_name().ok_or_else(|| bad("names no file".into()))?;
+    PathLock::take(&crate::output::parent_of(path), name, "--checkpoint").map_err(bad)
 }
 
 /// Writes the checkpoint `text` to `path`, checked again at each write: a tune runs for

@@ -6,11 +6,13 @@
 //! never a mix of two runs, and it replaces only what waylay wrote.
 
 mod file;
+mod lock;
 mod manifest;
 mod out_dir;
 
 pub(crate) use file::refuse_unreadable;
 pub use file::{check_replaceable, write_new};
+pub use lock::PathLock;
 pub use out_dir::OutDir;
 
 use crate::error::{CliError, CliResult};

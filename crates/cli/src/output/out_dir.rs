@@ -3,10 +3,10 @@
 //! replaced only when it is empty or holds exactly what an earlier waylay run wrote there (its
 //! manifest); a link, a file, or a folder with anything of the user's is refused.
 
+use super::lock::PathLock;
 use super::manifest::{self, MANIFEST};
 use super::{parent_of, temp_prefix};
 use crate::error::{CliError, CliResult};
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
 /// The file that marks a folder being built, so that only a killed run's leftovers are cleared.
@@ -18,7 +18,7 @@ const STAGING_MARK: &str = ".waylay-staging";
 pub struct OutDir {
     target: PathBuf,
     staging: Option<tempfile::TempDir>,
-    lock: Option<(File, PathBuf)>,
+    lock: Option<PathLock>,
     /// The name prefix of what this target's runs build beside it, which [`clear_leftovers`]
     /// clears once marked.
     leftovers: String,
@@ -45,30 +45,6 @@ pub fn refusal(target: &Path) -> Option<String> {
             format!("{why}; waylay replaces only a folder that holds nothing but its own output: move that out or choose another --out")
         }),
     }
-}
-
-/// Opens (creating it empty if absent) and locks the lock file, never through a link.
-fn take_lock(path: &Path) -> Result<File, String> {
-    use std::os::unix::fs::OpenOptionsExt;
-    let file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .custom_flags(rustix::fs::OFlags::NOFOLLOW.bits() as i32)
-        .open(path)
-        .map_err(|e| format!("cannot write the lock {} beside it: {e}", path.display()))?;
-    let meta = file.metadata().map_err(|e| e.to_string())?;
-    if !meta.is_file() || meta.len() != 0 {
-        return Err(format!("{} is not a waylay lock (an empty file); move it away", path.display()));
-    }
-    if file.try_lock().is_err() {
-        return Err(format!(
-            "another waylay run is writing it (lock {}); wait for it, or choose another --out",
-            path.display()
-        ));
-    }
-    Ok(file)
 }
 
 /// The length of the random part of a temporary folder's name, after its target's prefix.
@@ -141,8 +117,7 @@ impl OutDir {
         let name = target.file_name().ok_or_else(|| bad("names no folder".into()))?;
         let parent = parent_of(target);
         std::fs::create_dir_all(&parent).map_err(|e| bad(format!("cannot create its parent: {e}")))?;
-        let lock_path = parent.join(format!(".{}.waylay-lock", name.to_string_lossy()));
-        let lock = take_lock(&lock_path).map_err(bad)?;
+        let lock = PathLock::take(&parent, name, "--out").map_err(bad)?;
         let prefix = temp_prefix(name);
         clear_leftovers(&parent, &prefix);
         let staging = tempfile::Builder::new()
@@ -152,8 +127,7 @@ impl OutDir {
             .map_err(|e| bad(format!("cannot write beside it: {e}")))?;
         mark(staging.path()).map_err(|e| bad(format!("cannot write: {e}")))?;
         crate::interrupt::remove_on_interrupt(staging.path());
-        crate::interrupt::remove_on_interrupt(&lock_path);
-        let (target, staging, lock) = (target.to_path_buf(), Some(staging), Some((lock, lock_path)));
+        let (target, staging, lock) = (target.to_path_buf(), Some(staging), Some(lock));
         Ok(Self { target, staging, lock, leftovers: prefix })
     }
 
@@ -319,15 +293,11 @@ fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
 
 impl Drop for OutDir {
     fn drop(&mut self) {
-        // Not committed: the temporary folder goes, its mark last. The lock file, which this
-        // run holds and which is empty, goes too.
+        // Not committed: the temporary folder goes, its mark last, and then the lock.
         if let Some(staging) = self.staging.take() {
             let _ = remove_marked(&staging.keep());
         }
-        if let Some((_, path)) = self.lock.take() {
-            let _ = std::fs::remove_file(&path);
-            crate::interrupt::keep(&path);
-        }
+        drop(self.lock.take());
     }
 }
 
