@@ -85,6 +85,37 @@ fn one_run_has_labelled_axes_and_a_legend_entry_for_everything_drawn() {
     }
 }
 
+/// A trace of huge positions (finite, so readable) is drawn with ticks a reader can read:
+/// `1.0e308`, not 309 digits; the paper's own axes keep their plain ticks.
+#[test]
+fn ticks_are_short_whatever_the_magnitude() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    waylay(&["simulate", "scenarios/paper-circle.toml", "--out", out.to_str().unwrap()]);
+    let plain = texts(&read(&out, "xy.svg"));
+    for tick in ["-4.0", "0.0", "1.0", "6.0"] {
+        assert!(plain.iter().any(|x| x == tick), "xy.svg lacks the tick {tick:?}: {plain:?}");
+    }
+    let trace = read(&out, "trace.csv");
+    let mut lines = trace.lines();
+    let header = lines.next().unwrap();
+    let x = header.split(',').position(|h| h == "x").unwrap();
+    let huge: Vec<String> = lines
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells[x] = "1e308";
+            cells.join(",")
+        })
+        .collect();
+    let far = dir.path().join("far");
+    std::fs::create_dir(&far).unwrap();
+    std::fs::write(far.join("trace.csv"), format!("{header}\n{}\n", huge.join("\n"))).unwrap();
+    waylay(&["plot", far.join("trace.csv").to_str().unwrap()]);
+    let t = texts(&read(&far, "xy.svg"));
+    assert!(t.iter().any(|x| x.ends_with("e308") || x.ends_with("e307")), "{t:?}");
+    assert!(t.iter().all(|x| x.len() <= 40), "a label too long to read: {t:?}");
+}
+
 #[test]
 fn the_paper_circle_is_drawn_round() {
     let dir = tempfile::tempdir().unwrap();

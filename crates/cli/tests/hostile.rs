@@ -240,6 +240,16 @@ fn plot_refuses_a_trace_without_rows() {
         ("header.csv", format!("{header}\n"), "a header and no rows"),
         ("short.csv", format!("{header}\n1,2\n"), "short.csv:2: 2 cells"),
         ("word.csv", format!("{header}\n{}\n", vec!["x"; 27].join(",")), "is not a number"),
+        (
+            "nan.csv",
+            format!("{header}\n{}\n", vec!["nan"; 27].join(",")),
+            "nan.csv:2: column t: \"nan\" is not a finite number",
+        ),
+        (
+            "inf.csv",
+            format!("{header}\n{}\n", vec!["1e999"; 27].join(",")),
+            "\"1e999\" is not a finite number",
+        ),
         ("nocol.csv", "t,x\n0,1\n".into(), "has no column"),
     ] {
         let f = dir.path().join(name);

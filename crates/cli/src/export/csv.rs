@@ -110,12 +110,16 @@ impl TraceTable {
                 return Err(bad(format!(": more than {MAX_ROWS} rows: not a trace a run records")));
             }
             for (h, c) in header.iter().zip(record.iter()) {
-                let v = if c.is_empty() {
-                    f64::NAN
-                } else {
-                    c.parse::<f64>().map_err(|_| {
-                        bad(format!(":{line}: column {h}: {} is not a number", waylay_scenario::quoted(c)))
-                    })?
+                // A run writes finite numbers and, for none, an empty cell: `nan` or `inf`
+                // there is not a trace's, and would be drawn as a gap or an endless axis.
+                let v = match c.parse::<f64>() {
+                    Ok(v) if v.is_finite() => v,
+                    _ if c.is_empty() => f64::NAN,
+                    parsed => {
+                        let why = if parsed.is_ok() { "is not a finite number" } else { "is not a number" };
+                        let c = waylay_scenario::quoted(c);
+                        return Err(bad(format!(":{line}: column {h}: {c} {why} (an empty cell is none)")));
+                    }
                 };
                 if let Some(col) = columns.get_mut(h) {
                     col.push(v);

@@ -22,7 +22,8 @@ pub fn box_figure(path: &Path, format: Format, title: &str, groups: &[(String, V
             .y_label_area_size(70)
             .build_cartesian_2d(labels.into_segmented(), (lo as f32)..(hi as f32))
             .map_err(draw_err)?;
-        chart.configure_mesh().disable_x_mesh().draw().map_err(draw_err)?;
+        let tick_f32 = |v: &f32| tick(&f64::from(*v));
+        chart.configure_mesh().disable_x_mesh().y_label_formatter(&tick_f32).draw().map_err(draw_err)?;
         for (i, (g, label)) in groups.iter().zip(&labels).enumerate() {
             let q = Quartiles::new(&g.1);
             let c = PALETTE[i % PALETTE.len()];
@@ -68,7 +69,14 @@ pub fn start_map_figure(
             .y_label_area_size(50)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?;
-        chart.configure_mesh().x_desc("start x (m)").y_desc("start y (m)").draw().map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("start x (m)")
+            .y_desc("start y (m)")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .draw()
+            .map_err(draw_err)?;
         let slowest = points.iter().filter_map(|p| p.2).fold(0.0, f64::max).max(1e-9);
         let color = |t: f64| {
             let a = (t / slowest).clamp(0.0, 1.0);

@@ -26,7 +26,14 @@ pub fn cost_figure(
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..n - 1.0, (lo..hi).log_scale())
             .map_err(draw_err)?;
-        chart.configure_mesh().x_desc("iteration").y_desc("best cost").draw().map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("iteration")
+            .y_desc("best cost")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .draw()
+            .map_err(draw_err)?;
         for (i, (label, h)) in histories.iter().enumerate() {
             let col = PALETTE[i % PALETTE.len()];
             let pts: Vec<(f64, f64)> =

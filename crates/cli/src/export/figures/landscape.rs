@@ -63,6 +63,8 @@ pub fn landscape_figure(
         chart
             .configure_mesh()
             .disable_mesh()
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .x_desc(marks.labels[0])
             .y_desc(marks.labels[1])
             .draw()

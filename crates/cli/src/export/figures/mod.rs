@@ -56,6 +56,14 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick's label: plotters' own (`0.0`, `0.5`, `12.0`), in scientific notation where that is
+/// shorter, so that an axis over a trace's `1e308` reads `1.0e308`, not 309 digits.
+pub(crate) fn tick(v: &f64) -> String {
+    // Its scientific printer writes zero as `0`, beside `1.0`: zero keeps the plain form.
+    let allow_scientific = *v != 0.0;
+    plotters::data::float::FloatPrettyPrinter { allow_scientific, min_decimal: 1, max_decimal: 5 }.print(*v)
+}
+
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> CliError {
     CliError::Run(format!("drawing a figure failed: {e}"))
 }
@@ -178,7 +186,14 @@ pub(crate) fn time_panel(
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(draw_err)?;
-    chart.configure_mesh().x_desc("t (s)").y_desc(y_label).draw().map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc(y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .draw()
+        .map_err(draw_err)?;
     for (label, color, pts) in lines {
         let c = *color;
         chart

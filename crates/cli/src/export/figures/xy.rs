@@ -76,7 +76,14 @@ pub fn xy_figure(path: &Path, format: Format, title: &str, runs: &[Run<'_>]) -> 
         let xs = runs.iter().flat_map(|r| r.table.col("x").iter().chain(r.table.col("x_d")).copied());
         let ys = runs.iter().flat_map(|r| r.table.col("y").iter().chain(r.table.col("y_d")).copied());
         let mut chart = chart_on(&root, title, equal_ranges(xs, ys, pixels))?;
-        chart.configure_mesh().x_desc("x (m)").y_desc("y (m)").draw().map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .draw()
+            .map_err(draw_err)?;
         // The reference first, as a wide pale band, so that a robot running over it shows on it.
         if let Some(first) = runs.first() {
             let band = RGBColor(150, 150, 150).mix(0.55);
