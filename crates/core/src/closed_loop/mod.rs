@@ -310,9 +310,7 @@ impl<T: Real, R: Trajectory<T>> ClosedLoop<T, R> {
         let cfg = &self.config;
         let (next, reached) = match cfg.plant_kind {
             PlantKind::Dynamic => {
-                let derivative = |s: &DynamicState<T>| s.derivative(&cfg.plant, self.applied);
-                let k1 = self.state.derivative_with(sin_cos, &cfg.plant, self.applied);
-                let next = self.state.rk4_from(cfg.dt, k1, derivative);
+                let next = self.state.rk4_step_with(sin_cos, &cfg.plant, self.applied, cfg.dt);
                 let (velocity, reached) = if self.motion_bounded {
                     hold_state(self.state.velocity, next.velocity, &cfg.limits, &cfg.plant, cfg.dt)
                 } else {

@@ -150,7 +150,7 @@ impl<T: Real> DynamicState<T> {
     /// ```
     #[inline]
     pub fn rk4_step(&self, params: &RobotParams<T>, tau: Torques<T>, h: T) -> DynamicState<T> {
-        self.rk4_with(h, |s| s.derivative(params, tau))
+        self.rk4_step_with(self.pose.theta.sin_cos(), params, tau, h)
     }
 
     /// One classical fourth-order Runge-Kutta step of `h` seconds of the state whose time
@@ -184,6 +184,41 @@ impl<T: Real> DynamicState<T> {
             velocity: Velocity::new(
                 self.velocity.v + combine(k1.velocity.v, k2.velocity.v, k3.velocity.v, k4.velocity.v),
                 self.velocity.w + combine(k1.velocity.w, k2.velocity.w, k3.velocity.w, k4.velocity.w),
+            ),
+        }
+    }
+
+    /// [`DynamicState::rk4_step`] from `(sin theta, cos theta)` of its heading already
+    /// computed, the same stages in the same arithmetic (so the same bits), ordered as eq. 8
+    /// allows: the velocity's stages depend on the velocity alone, so they come first, and the
+    /// headings' sines and cosines, which need nothing else, are taken one after another.
+    #[inline]
+    pub fn rk4_step_with(&self, sin_cos: (T, T), params: &RobotParams<T>, tau: Torques<T>, h: T) -> Self {
+        let half = h * T::HALF;
+        let (p, u) = (self.pose, self.velocity);
+        let at = |base: T, rate: T, step: T| base + step * rate;
+        let a1 = params.acceleration(u, tau);
+        let u2 = Velocity::new(at(u.v, a1.v, half), at(u.w, a1.w, half));
+        let a2 = params.acceleration(u2, tau);
+        let u3 = Velocity::new(at(u.v, a2.v, half), at(u.w, a2.w, half));
+        let a3 = params.acceleration(u3, tau);
+        let u4 = Velocity::new(at(u.v, a3.v, h), at(u.w, a3.w, h));
+        let a4 = params.acceleration(u4, tau);
+        let (s2, c2) = at(p.theta, u.w, half).sin_cos();
+        let (s3, c3) = at(p.theta, u2.w, half).sin_cos();
+        let (s4, c4) = at(p.theta, u3.w, h).sin_cos();
+        let (s1, c1) = sin_cos;
+        let sixth = h / T::lit(6.0);
+        let combine = |a: T, b: T, c: T, d: T| sixth * (a + T::TWO * (b + c) + d);
+        DynamicState {
+            pose: Pose::new(
+                p.x + combine(u.v * c1, u2.v * c2, u3.v * c3, u4.v * c4),
+                p.y + combine(u.v * s1, u2.v * s2, u3.v * s3, u4.v * s4),
+                p.theta + combine(u.w, u2.w, u3.w, u4.w),
+            ),
+            velocity: Velocity::new(
+                u.v + combine(a1.v, a2.v, a3.v, a4.v),
+                u.w + combine(a1.w, a2.w, a3.w, a4.w),
             ),
         }
     }
