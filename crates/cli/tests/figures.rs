@@ -86,7 +86,7 @@ fn one_run_has_labelled_axes_and_a_legend_entry_for_everything_drawn() {
 }
 
 /// A trace of huge positions (finite, so readable) is drawn with ticks a reader can read:
-/// `1.0e308`, not 309 digits; the paper's own axes keep their plain ticks.
+/// `1.0e308`, not 309 digits; the paper's own axes keep their plain ticks, and zero is `0.0`.
 #[test]
 fn ticks_are_short_whatever_the_magnitude() {
     let dir = tempfile::tempdir().unwrap();
@@ -96,6 +96,9 @@ fn ticks_are_short_whatever_the_magnitude() {
     for tick in ["-4.0", "0.0", "1.0", "6.0"] {
         assert!(plain.iter().any(|x| x == tick), "xy.svg lacks the tick {tick:?}: {plain:?}");
     }
+    // A tick at zero but for rounding (the heading error's axis) reads as zero.
+    let errors = texts(&read(&out, "errors.svg"));
+    assert!(!errors.iter().any(|x| x == "-0.0" || x.contains("e-16")), "{errors:?}");
     let trace = read(&out, "trace.csv");
     let mut lines = trace.lines();
     let header = lines.next().unwrap();

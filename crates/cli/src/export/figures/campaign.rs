@@ -22,7 +22,9 @@ pub fn box_figure(path: &Path, format: Format, title: &str, groups: &[(String, V
             .y_label_area_size(70)
             .build_cartesian_2d(labels.into_segmented(), (lo as f32)..(hi as f32))
             .map_err(draw_err)?;
-        let tick_f32 = |v: &f32| tick(&f64::from(*v));
+        let y = chart.y_range();
+        let ticks = tick_labels(f64::from(y.start)..f64::from(y.end));
+        let tick_f32 = |v: &f32| ticks(&f64::from(*v));
         chart.configure_mesh().disable_x_mesh().y_label_formatter(&tick_f32).draw().map_err(draw_err)?;
         for (i, (g, label)) in groups.iter().zip(&labels).enumerate() {
             let q = Quartiles::new(&g.1);
@@ -69,12 +71,13 @@ pub fn start_map_figure(
             .y_label_area_size(50)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?;
+        let (x_ticks, y_ticks) = (tick_labels(chart.x_range()), tick_labels(chart.y_range()));
         chart
             .configure_mesh()
             .x_desc("start x (m)")
             .y_desc("start y (m)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .x_label_formatter(&x_ticks)
+            .y_label_formatter(&y_ticks)
             .draw()
             .map_err(draw_err)?;
         let slowest = points.iter().filter_map(|p| p.2).fold(0.0, f64::max).max(1e-9);

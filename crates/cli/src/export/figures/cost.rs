@@ -26,12 +26,13 @@ pub fn cost_figure(
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..n - 1.0, (lo..hi).log_scale())
             .map_err(draw_err)?;
+        let (x_ticks, y_ticks) = (tick_labels(chart.x_range()), tick_labels(chart.y_range()));
         chart
             .configure_mesh()
             .x_desc("iteration")
             .y_desc("best cost")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .x_label_formatter(&x_ticks)
+            .y_label_formatter(&y_ticks)
             .draw()
             .map_err(draw_err)?;
         for (i, (label, h)) in histories.iter().enumerate() {

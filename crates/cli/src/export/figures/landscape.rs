@@ -60,11 +60,12 @@ pub fn landscape_figure(
             .y_label_area_size(56)
             .build_cartesian_2d((x0 - dx / 2.0)..(x1 + dx / 2.0), (y0 - dy / 2.0)..(y1 + dy / 2.0))
             .map_err(draw_err)?;
+        let (x_ticks, y_ticks) = (tick_labels(chart.x_range()), tick_labels(chart.y_range()));
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .x_label_formatter(&x_ticks)
+            .y_label_formatter(&y_ticks)
             .x_desc(marks.labels[0])
             .y_desc(marks.labels[1])
             .draw()

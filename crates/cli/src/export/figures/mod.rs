@@ -56,12 +56,19 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// A tick's label: plotters' own (`0.0`, `0.5`, `12.0`), in scientific notation where that is
-/// shorter, so that an axis over a trace's `1e308` reads `1.0e308`, not 309 digits.
-pub(crate) fn tick(v: &f64) -> String {
-    // Its scientific printer writes zero as `0`, beside `1.0`: zero keeps the plain form.
-    let allow_scientific = *v != 0.0;
-    plotters::data::float::FloatPrettyPrinter { allow_scientific, min_decimal: 1, max_decimal: 5 }.print(*v)
+/// The tick labels of an axis over `range`: plotters' own (`0.0`, `0.5`, `12.0`) on the axes a
+/// run draws, scientific notation on a huge or a tiny one (`1.0e308`, not 309 digits; `2.5e-6`,
+/// not `0.0`), and `0.0` for a tick that is zero but for rounding (`-2.2e-16` m).
+pub(crate) fn tick_labels(range: std::ops::Range<f64>) -> impl Fn(&f64) -> String {
+    let scale = range.start.abs().max(range.end.abs());
+    let scientific = !(1e-3..1e6).contains(&scale);
+    move |v: &f64| {
+        let v = if v.abs() <= scale * 1e-9 { 0.0 } else { *v };
+        // The scientific printer writes zero as `0`, beside `1.0`: zero keeps the plain form.
+        let allow_scientific = scientific && v != 0.0;
+        plotters::data::float::FloatPrettyPrinter { allow_scientific, min_decimal: 1, max_decimal: 5 }
+            .print(v)
+    }
 }
 
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> CliError {
@@ -186,12 +193,13 @@ pub(crate) fn time_panel(
         .y_label_area_size(60)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(draw_err)?;
+    let (x_ticks, y_ticks) = (tick_labels(chart.x_range()), tick_labels(chart.y_range()));
     chart
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc(y_label)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .x_label_formatter(&x_ticks)
+        .y_label_formatter(&y_ticks)
         .draw()
         .map_err(draw_err)?;
     for (label, color, pts) in lines {
@@ -236,4 +244,20 @@ pub fn run_figures(
 /// The names [`run_figures`] gives its three figures (as SVG; [`Format::file`] gives the PNG's).
 pub fn run_figure_names(stem: &str) -> [String; 3] {
     [format!("{stem}xy.svg"), format!("{stem}errors.svg"), format!("{stem}controls.svg")]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_labels;
+
+    #[test]
+    fn ticks_are_plain_on_a_runs_axes_and_scientific_on_huge_or_tiny_ones() {
+        let metres = tick_labels(-4.0..6.0);
+        assert_eq!([metres(&0.5), metres(&-4.0), metres(&0.0)], ["0.5", "-4.0", "0.0"]);
+        assert_eq!(metres(&-2.220446049250313e-16), "0.0", "zero but for rounding");
+        let huge = tick_labels(0.0..1e308);
+        assert_eq!([huge(&1e308), huge(&2e307), huge(&0.0)], ["1.0e308", "2.0e307", "0.0"]);
+        let tiny = tick_labels(0.0..2e-6);
+        assert_eq!([tiny(&5e-7), tiny(&1.5e-6)], ["5.0e-7", "1.5e-6"]);
+    }
 }

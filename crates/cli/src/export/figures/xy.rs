@@ -76,12 +76,13 @@ pub fn xy_figure(path: &Path, format: Format, title: &str, runs: &[Run<'_>]) -> 
         let xs = runs.iter().flat_map(|r| r.table.col("x").iter().chain(r.table.col("x_d")).copied());
         let ys = runs.iter().flat_map(|r| r.table.col("y").iter().chain(r.table.col("y_d")).copied());
         let mut chart = chart_on(&root, title, equal_ranges(xs, ys, pixels))?;
+        let (x_ticks, y_ticks) = (tick_labels(chart.x_range()), tick_labels(chart.y_range()));
         chart
             .configure_mesh()
             .x_desc("x (m)")
             .y_desc("y (m)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .x_label_formatter(&x_ticks)
+            .y_label_formatter(&y_ticks)
             .draw()
             .map_err(draw_err)?;
         // The reference first, as a wide pale band, so that a robot running over it shows on it.
