@@ -64,3 +64,21 @@ pub fn cli_error(e: CliError) -> PyErr {
 pub fn bad_value(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
 }
+
+/// The whole number `value` passed as `name`, within `lo..=hi`: a `TypeError` for what is not
+/// an integer and a `ValueError` for one out of range, each naming the argument, the value and
+/// what is accepted (`accepted` says what else it may be, as `or None for all`), rather than
+/// Python's conversion error (`can't convert negative int to unsigned`), which names none.
+pub fn whole(name: &str, value: &Bound<'_, PyAny>, lo: u64, hi: u64, accepted: &str) -> PyResult<u64> {
+    match value.extract::<u64>() {
+        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+        _ => {
+            let shown = value.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+            let why = format!(
+                "{name}: {shown} is not accepted: expected a whole number from {lo} to {hi}{accepted}"
+            );
+            let integer = value.is_instance_of::<pyo3::types::PyInt>();
+            Err(if integer { bad_value(why) } else { pyo3::exceptions::PyTypeError::new_err(why) })
+        }
+    }
+}

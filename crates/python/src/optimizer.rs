@@ -160,9 +160,6 @@ pub fn tune(
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<TuneResult> {
-    if threads == Some(0) {
-        return Err(bad_value("threads: 0 is not accepted: expected at least 1 (or None for all)"));
-    }
     let mut objective = file.objective(&file.scenario).map_err(|e| scenario_error(py, &e))?;
     let (evaluations, per) = waylay_cli::work::tuning(file, &objective);
     waylay_cli::work::check("this tune", evaluations, "evaluations", per).map_err(cli_error)?;

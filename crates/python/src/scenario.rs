@@ -1,7 +1,7 @@
 //! `Scenario`: a scenario file read and validated by `waylay-scenario`, with what can be done
 //! with it (run, cost, tune, sweep) and its text (edited with the user's comments kept).
 
-use crate::errors::{bad_value, cli_error, scenario_error};
+use crate::errors::{bad_value, cli_error, scenario_error, whole};
 use crate::interrupt::{briefly, interruptible};
 use crate::run::Run;
 use pyo3::exceptions::PyFileNotFoundError;
@@ -269,12 +269,17 @@ impl Scenario {
     #[pyo3(signature = (seed = None, threads = None, progress = None, executor = None))]
     fn tune(
         slf: &Bound<'_, Self>,
-        seed: Option<u64>,
-        threads: Option<usize>,
+        seed: Option<Bound<'_, PyAny>>,
+        threads: Option<Bound<'_, PyAny>>,
         progress: Option<Py<PyAny>>,
         executor: Option<Py<PyAny>>,
     ) -> PyResult<Py<PyAny>> {
         let py = slf.py();
+        let seed = seed.map(|s| seed_of(&s)).transpose()?;
+        let most = waylay_cli::invocation::MAX_THREADS as u64;
+        let threads = threads
+            .map(|t| whole("threads", &t, 1, most, " (or None for all)").map(|n| n as usize))
+            .transpose()?;
         if let Some(executor) = executor {
             let glue = py.import("waylay")?.getattr("_tune_on")?;
             return Ok(glue.call1((slf, executor, seed, progress))?.unbind());
@@ -286,7 +291,12 @@ impl Scenario {
     /// An ask/tell optimizer of `[tune]` from `seed` (default the file's `tune.seed`): evaluate
     /// each `ask()` anywhere and `tell()` the costs; driven to the end its `result()` is `tune`'s.
     #[pyo3(signature = (seed = None))]
-    fn optimizer(&self, py: Python<'_>, seed: Option<u64>) -> PyResult<crate::optimizer::Optimizer> {
+    fn optimizer(
+        &self,
+        py: Python<'_>,
+        seed: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<crate::optimizer::Optimizer> {
+        let seed = seed.map(|s| seed_of(&s)).transpose()?;
         crate::optimizer::Optimizer::new(py, &self.file, seed)
     }
 
@@ -304,9 +314,10 @@ impl Scenario {
     fn sweep(
         slf: &Bound<'_, Self>,
         executor: Option<Py<PyAny>>,
-        parts: Option<usize>,
+        parts: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
         let py = slf.py();
+        let parts = parts.map(|p| whole("parts", &p, 1, u32::MAX.into(), " (or None)")).transpose()?;
         if let Some(executor) = executor {
             let glue = py.import("waylay")?.getattr("_sweep_on")?;
             return Ok(glue.call1((slf, executor, parts))?.unbind());
@@ -317,7 +328,14 @@ impl Scenario {
 
     /// Part `index` of `count` of the `[sweep]` campaign (`waylay sweep --shard index/count`):
     /// its runs as the CSV text `waylay merge` and `waylay.merge` join.
-    fn sweep_part(&self, py: Python<'_>, index: usize, count: usize) -> PyResult<String> {
+    fn sweep_part(
+        &self,
+        py: Python<'_>,
+        index: &Bound<'_, PyAny>,
+        count: &Bound<'_, PyAny>,
+    ) -> PyResult<String> {
+        let count = whole("count", count, 1, u32::MAX.into(), "")? as usize;
+        let index = whole("index", index, 0, u32::MAX.into(), "")? as usize;
         crate::campaign::part(py, &self.file, index, count)
     }
 
@@ -336,4 +354,9 @@ impl Scenario {
             self.file.scenario.closed_loop.horizon
         )
     }
+}
+
+/// A seed passed from Python: any whole number a `u64` holds (the file's `tune.seed` is one).
+fn seed_of(seed: &Bound<'_, PyAny>) -> PyResult<u64> {
+    whole("seed", seed, 0, u64::MAX, " (or None for the file's tune.seed)")
 }

@@ -99,6 +99,27 @@ def test_a_tune_is_the_clis_bit_for_bit(paper, cli, root):
         paper.tune(seed="one")
 
 
+@pytest.mark.parametrize(
+    "call, error, message",
+    [
+        (lambda s: s.tune(seed=-1), ValueError, "seed: -1 is not accepted: expected a whole number from 0 to 18446744073709551615"),
+        (lambda s: s.tune(seed=2**70), ValueError, "seed: 1180591620717411303424 is not accepted"),
+        (lambda s: s.tune(seed=1.5), TypeError, "seed: 1.5 is not accepted"),
+        (lambda s: s.optimizer(seed=-5), ValueError, "seed: -5 is not accepted"),
+        (lambda s: s.tune(threads=10**9), ValueError, "threads: 1000000000 is not accepted: expected a whole number from 1 to 256"),
+        (lambda s: s.sweep_part(-1, 2), ValueError, "index: -1 is not accepted"),
+        (lambda s: s.sweep_part(0, 0), ValueError, "count: 0 is not accepted"),
+        (lambda s: s.sweep(parts=-1), ValueError, "parts: -1 is not accepted"),
+    ],
+)
+def test_a_whole_number_argument_out_of_range_is_named_with_what_is_accepted(paper, call, error, message):
+    # Python's own conversion says "can't convert negative int to unsigned" and names nothing; a
+    # billion threads would start a billion threads.
+    with pytest.raises(error) as raised:
+        call(paper)
+    assert message in str(raised.value)
+
+
 def test_a_progress_callback_that_raises_stops_the_tune(paper):
     def stop(_):
         raise RuntimeError("enough")
