@@ -65,6 +65,25 @@ proptest! {
         }
     }
 
+    /// Eq. 8's RK4 takes its velocity stages first and its headings' sines and cosines after:
+    /// the same bits as the generic RK4 over the full state's derivative, for any robot (with a
+    /// centre-of-mass offset and wheel inertia, whose terms couple `v` and `w`).
+    #[test]
+    fn the_dynamic_rk4_step_is_the_generic_one_bit_for_bit(
+        th in -40.0f64..40.0, v in -5.0f64..5.0, w in -10.0f64..10.0,
+        tr in -2.0f64..2.0, tl in -2.0f64..2.0, d in -0.2f64..0.2, iw in 0.0f64..0.01, h in 1e-5f64..0.1,
+    ) {
+        let params = waylay_core::RobotParams { com_offset: d, wheel_inertia: iw, ..waylay_core::RobotParams::paper() };
+        let s = waylay_core::DynamicState { pose: Pose::new(1.0, -2.0, th), velocity: Velocity::new(v, w) };
+        let tau = waylay_core::Torques::new(tr, tl);
+        let expected = s.rk4_with(h, |q| q.derivative(&params, tau));
+        let got = s.rk4_step(&params, tau, h);
+        let bits = |q: &waylay_core::DynamicState<f64>| {
+            [q.pose.x, q.pose.y, q.pose.theta, q.velocity.v, q.velocity.w].map(f64::to_bits)
+        };
+        prop_assert_eq!(bits(&got), bits(&expected));
+    }
+
     #[test]
     fn wrapped_angle_is_in_range(a in -1e12f64..1e12) {
         let w = wrap_angle(a);
