@@ -152,10 +152,7 @@ pub fn run(inv: &Invocation, args: &TuneArgs) -> CliResult<()> {
         args.resume.as_deref().map(|p| (p, "--resume")),
     ];
     let output = inv.output(args.out.as_deref(), inputs.into_iter().flatten())?;
-    let _checkpoint_lock = match &args.checkpoint {
-        Some(p) => Some(lock_checkpoint(p, path)?),
-        None => None,
-    };
+    let _checkpoint_lock = args.checkpoint.as_deref().map(|p| lock_checkpoint(p, path)).transpose()?;
     let dir = output.prepare()?;
     objective.set_cancel(crate::interrupt::cancel_flag());
     let mut each = |tuning: &Tuning| match &args.checkpoint {
